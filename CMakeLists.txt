@@ -1,0 +1,109 @@
+# USER-SPHFRAC: solid SPH with kappa-kernel failure, as a LAMMPS package.
+#
+#   cmake -S . -B build [-D LAMMPS_SOURCE_DIR=/path/to/lammps] [-D LAMMPS_BUILD_DIR=/path/to/build]
+#   cmake --build build
+#
+# Without LAMMPS_BUILD_DIR, scripts/build-lammps.sh builds (once, cached in
+# ~/.cache/sphfrac) a LAMMPS shared library + executable with MPI, OPENMP,
+# PLUGIN and MACHDYN from LAMMPS_SOURCE_DIR (default: the Debian source
+# fetched by scripts/install-deps.sh).  Produces build/lmp (LAMMPS with
+# this package built in), build/sphfracplugin.so (the package as a plugin),
+# build/lmp_plain (the plain LAMMPS executable) and build/liblammps.so.
+cmake_minimum_required(VERSION 3.16)
+project(USER-SPHFRAC VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(SPHFRAC_ENABLE_TESTS "Build the test suite" ON)
+set(SPHFRAC_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with numpy/matplotlib/pytest (Debian's)")
+
+# ---- locate LAMMPS -------------------------------------------------------
+if(NOT LAMMPS_SOURCE_DIR AND DEFINED ENV{SPHFRAC_LAMMPS_SOURCE_DIR})
+  set(LAMMPS_SOURCE_DIR "$ENV{SPHFRAC_LAMMPS_SOURCE_DIR}")
+endif()
+if(NOT LAMMPS_BUILD_DIR AND DEFINED ENV{SPHFRAC_LAMMPS_BUILD_DIR})
+  set(LAMMPS_BUILD_DIR "$ENV{SPHFRAC_LAMMPS_BUILD_DIR}")
+endif()
+if(NOT LAMMPS_BUILD_DIR)
+  set(_env "")
+  if(LAMMPS_SOURCE_DIR)
+    set(_env "SPHFRAC_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR}")
+  endif()
+  message(STATUS "Building or reusing the cached LAMMPS (scripts/build-lammps.sh)")
+  execute_process(COMMAND env ${_env} bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/build-lammps.sh
+                  OUTPUT_VARIABLE _out RESULT_VARIABLE _rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "LAMMPS build failed (scripts/build-lammps.sh); see the messages above")
+  endif()
+  string(REGEX REPLACE ".*\n" "" LAMMPS_BUILD_DIR "${_out}")
+endif()
+if(NOT LAMMPS_SOURCE_DIR)
+  file(STRINGS "${LAMMPS_BUILD_DIR}/.sphfrac-complete" LAMMPS_SOURCE_DIR LIMIT_COUNT 1)
+endif()
+set(LAMMPS_SOURCE_DIR "${LAMMPS_SOURCE_DIR}" CACHE PATH "LAMMPS source tree (with src/version.h)")
+set(LAMMPS_BUILD_DIR "${LAMMPS_BUILD_DIR}" CACHE PATH "LAMMPS CMake build with liblammps.so")
+if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/version.h")
+  message(FATAL_ERROR "LAMMPS_SOURCE_DIR='${LAMMPS_SOURCE_DIR}' has no src/version.h")
+endif()
+find_library(LAMMPS_LIBRARY NAMES lammps lammps_mpi PATHS "${LAMMPS_BUILD_DIR}" NO_DEFAULT_PATH)
+if(NOT LAMMPS_LIBRARY)
+  message(FATAL_ERROR "no liblammps in LAMMPS_BUILD_DIR='${LAMMPS_BUILD_DIR}' (build LAMMPS with -DBUILD_SHARED_LIBS=on)")
+endif()
+message(STATUS "LAMMPS source: ${LAMMPS_SOURCE_DIR}")
+message(STATUS "LAMMPS library: ${LAMMPS_LIBRARY}")
+
+# numeric version YYYYMMDD from version.h, for sphfrac_compat.h
+file(STRINGS "${LAMMPS_SOURCE_DIR}/src/version.h" _verline REGEX "LAMMPS_VERSION ")
+string(REGEX REPLACE ".*\"([0-9]+) ([A-Za-z]+) ([0-9]+)\".*" "\\1;\\2;\\3" _vl "${_verline}")
+list(GET _vl 0 _day)
+list(GET _vl 1 _mon)
+list(GET _vl 2 _year)
+set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
+list(FIND _months "${_mon}" _mi)
+math(EXPR _mi "${_mi} + 1")
+math(EXPR LAMMPS_VERSION_NUMBER "${_year} * 10000 + ${_mi} * 100 + ${_day}")
+message(STATUS "LAMMPS version number: ${LAMMPS_VERSION_NUMBER}")
+
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(OpenMP COMPONENTS CXX)
+
+# interface target with what the LAMMPS headers need (must match the library)
+add_library(lammps_headers INTERFACE)
+target_include_directories(lammps_headers INTERFACE "${LAMMPS_SOURCE_DIR}/src" "${LAMMPS_SOURCE_DIR}/src/PLUGIN")
+target_compile_definitions(lammps_headers INTERFACE LAMMPS_SMALLBIG LAMMPS_EXCEPTIONS
+  LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER} OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+target_link_libraries(lammps_headers INTERFACE MPI::MPI_CXX)
+
+# ---- the package ----------------------------------------------------------
+set(PKG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/src/USER-SPHFRAC")
+add_library(sphfrac_core STATIC
+  ${PKG_DIR}/pair_sphfrac.cpp ${PKG_DIR}/fix_sphfrac_pull.cpp
+  ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/sphfrac_register.cpp)
+target_include_directories(sphfrac_core PUBLIC "${PKG_DIR}")
+target_link_libraries(sphfrac_core PUBLIC lammps_headers)
+target_compile_options(sphfrac_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# the package as a LAMMPS plugin
+add_library(sphfracplugin MODULE ${PKG_DIR}/sphfrac_plugin.cpp)
+target_link_libraries(sphfracplugin PRIVATE sphfrac_core)
+set_target_properties(sphfracplugin PROPERTIES PREFIX "" SUFFIX ".so")
+
+# LAMMPS executable with the package built in
+add_executable(lmp src/main/main.cpp)
+target_link_libraries(lmp PRIVATE sphfrac_core "${LAMMPS_LIBRARY}")
+set_target_properties(lmp PROPERTIES BUILD_RPATH "${LAMMPS_BUILD_DIR}" ENABLE_EXPORTS ON)
+
+# convenience links to the cached LAMMPS
+add_custom_target(lammps_links ALL
+  COMMAND ${CMAKE_COMMAND} -E create_symlink "${LAMMPS_BUILD_DIR}/lmp" "${CMAKE_BINARY_DIR}/lmp_plain"
+  COMMAND ${CMAKE_COMMAND} -E create_symlink "${LAMMPS_LIBRARY}" "${CMAKE_BINARY_DIR}/liblammps.so"
+  VERBATIM)
+
+if(SPHFRAC_ENABLE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,233 @@
+/* ----------------------------------------------------------------------
+   USER-SPHFRAC: fix sphfrac/pull
+
+   fix ID group sphfrac/pull vx vy vz [ramp T] [area A|auto]
+
+   Each step the velocity of the group atoms is set to ramp(t)*(vx,vy,vz)
+   (NULL leaves a component free) and their force in the imposed
+   components is zeroed, after the internal force on the group has been
+   summed.  Use together with fix nve on all atoms.  The reaction force
+   is the force the grip applies to the specimen, R = -sum(f_internal);
+   the nominal stress is R.n / A, tension positive when the grip pulls
+   outwards (n = direction of the imposed velocity).
+------------------------------------------------------------------------- */
+
+#include "fix_sphfrac_pull.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+/* ---------------------------------------------------------------------- */
+
+FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), speed(0.0), ramp(0.0), area(0.0), step0(0), disp(0.0), force_flag(0)
+{
+  if (narg < 6)
+    error->all(FLERR, "Illegal fix sphfrac/pull command: expected 'fix ID group sphfrac/pull vx vy vz "
+               "[ramp T] [area A|auto]'");
+  if (domain->box_exist == 0) error->all(FLERR, "fix sphfrac/pull needs a simulation box");
+
+  for (int k = 0; k < 3; k++) {
+    const char *s = arg[3 + k];
+    if (strcmp(s, "NULL") == 0) {
+      vset[k] = 0;
+      vel[k] = 0.0;
+    } else {
+      vset[k] = 1;
+      vel[k] = utils::numeric(FLERR, s, false, lmp);
+    }
+  }
+  if (domain->dimension == 2 && vset[2] && vel[2] != 0.0)
+    error->all(FLERR, "Illegal fix sphfrac/pull command: vz must be 0 or NULL for dimension 2");
+  if (!vset[0] && !vset[1] && !vset[2])
+    error->all(FLERR, "Illegal fix sphfrac/pull command: at least one of vx vy vz must be a number, not NULL");
+
+  int iarg = 6;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "ramp") == 0) {
+      if (iarg + 1 >= narg) error->all(FLERR, "Illegal fix sphfrac/pull ramp: needs a time value");
+      ramp = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ramp < 0.0) error->all(FLERR, "Illegal fix sphfrac/pull ramp {}: the ramp time must be >= 0", ramp);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "area") == 0) {
+      if (iarg + 1 >= narg) error->all(FLERR, "Illegal fix sphfrac/pull area: needs a value or 'auto'");
+      if (strcmp(arg[iarg + 1], "auto") == 0) area = 0.0;
+      else {
+        area = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (!(area > 0.0)) error->all(FLERR, "Illegal fix sphfrac/pull area {}: must be > 0 or 'auto'", area);
+      }
+      iarg += 2;
+    } else {
+      error->all(FLERR, "Illegal fix sphfrac/pull keyword '{}': allowed ramp, area", arg[iarg]);
+    }
+  }
+
+  speed = sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
+  for (int k = 0; k < 3; k++) nvec[k] = (speed > 0.0) ? vel[k] / speed : 0.0;
+  if (speed == 0.0) {
+    // a fixed grip: measure along the first constrained axis
+    for (int k = 0; k < 3; k++)
+      if (vset[k]) {
+        nvec[k] = 1.0;
+        break;
+      }
+  }
+  if (area == 0.0) {
+    int naxes = 0;
+    for (int k = 0; k < 3; k++) naxes += (fabs(nvec[k]) > 0.0);
+    if (naxes != 1)
+      error->all(FLERR, "Illegal fix sphfrac/pull command: 'area auto' needs a velocity along x, y or z; "
+                 "give 'area A' for an oblique pull");
+  }
+
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "fix sphfrac/pull: group '{}' has no atoms", group->names[igroup]);
+
+  step0 = update->ntimestep;
+  fsum[0] = fsum[1] = fsum[2] = 0.0;
+  fall[0] = fall[1] = fall[2] = 0.0;
+
+  vector_flag = 1;
+  size_vector = 7;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  dynamic_group_allow = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSPHFracPull::setmask()
+{
+  return POST_FORCE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHFracPull::init()
+{
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "fix sphfrac/pull: group '{}' has no atoms", group->names[igroup]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHFracPull::setup(int vflag)
+{
+  post_force(vflag);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSPHFracPull::ramp_factor(bigint step) const
+{
+  if (ramp <= 0.0) return 1.0;
+  const double t = (double) (step - step0) * update->dt;
+  if (t <= 0.0) return 0.0;
+  return (t >= ramp) ? 1.0 : t / ramp;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHFracPull::post_force(int /*vflag*/)
+{
+  double **v = atom->v;
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+
+  // the grip moved during this step with the speed imposed at the previous one
+  if (!update->setupflag) disp += update->dt * speed * ramp_factor(update->ntimestep - 1);
+
+  const double fac = ramp_factor(update->ntimestep);
+  double vnow[3];
+  for (int k = 0; k < 3; k++) vnow[k] = fac * vel[k];
+
+  fsum[0] = fsum[1] = fsum[2] = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int k = 0; k < 3; k++) {
+      fsum[k] += f[i][k];
+      if (vset[k]) {
+        f[i][k] = 0.0;
+        v[i][k] = vnow[k];
+      }
+    }
+  }
+  force_flag = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSPHFracPull::cross_section() const
+{
+  if (area > 0.0) return area;
+  int axis = 0;
+  for (int k = 0; k < 3; k++)
+    if (fabs(nvec[k]) > 0.0) axis = k;
+  const double *prd = domain->prd;
+  if (domain->dimension == 2) return (axis == 0) ? prd[1] : prd[0];    // unit thickness
+  if (axis == 0) return prd[1] * prd[2];
+  if (axis == 1) return prd[0] * prd[2];
+  return prd[0] * prd[1];
+}
+
+/* ----------------------------------------------------------------------
+   1-3 reaction force, 4 reaction along n, 5 nominal stress,
+   6 grip displacement along n, 7 cross-section area
+------------------------------------------------------------------------- */
+
+double FixSPHFracPull::compute_vector(int n)
+{
+  if (force_flag == 0) {
+    MPI_Allreduce(fsum, fall, 3, MPI_DOUBLE, MPI_SUM, world);
+    force_flag = 1;
+  }
+  const double rn = -(fall[0] * nvec[0] + fall[1] * nvec[1] + fall[2] * nvec[2]);
+  switch (n) {
+    case 0:
+    case 1:
+    case 2:
+      return -fall[n];
+    case 3:
+      return rn;
+    case 4:
+      return rn / cross_section();
+    case 5:
+      return disp;
+    case 6:
+      return cross_section();
+    default:
+      return 0.0;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHFracPull::write_restart(FILE *fp)
+{
+  double list[2] = {(double) step0, disp};
+  int size = 2 * sizeof(double);
+  if (comm->me == 0) {
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 2, fp);
+  }
+}
+
+void FixSPHFracPull::restart(char *buf)
+{
+  double *list = (double *) buf;
+  step0 = (bigint) list[0];
+  disp = list[1];
+}

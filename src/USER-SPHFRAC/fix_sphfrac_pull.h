@@ -1,0 +1,50 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   USER-SPHFRAC: fix sphfrac/pull
+   Imposes a (ramped) velocity on a grip group and reports the reaction
+   force, the nominal stress and the grip displacement.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(sphfrac/pull,FixSPHFracPull);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SPHFRAC_PULL_H
+#define LMP_FIX_SPHFRAC_PULL_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixSPHFracPull : public Fix {
+ public:
+  FixSPHFracPull(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+ protected:
+  double vel[3];       // target velocity
+  int vset[3];         // 1 if the component is imposed
+  double nvec[3];      // unit vector along the imposed velocity
+  double speed;        // |imposed velocity|
+  double ramp;         // ramp time (0 = step)
+  double area;         // loaded cross-section (<= 0: auto from the box)
+  bigint step0;        // time step at which the pull started
+  double disp;         // displacement of the grip along nvec
+  double fsum[3], fall[3];
+  int force_flag;
+
+  double ramp_factor(bigint) const;
+  double cross_section() const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

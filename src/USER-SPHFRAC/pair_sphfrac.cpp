@@ -1,0 +1,1008 @@
+/* ----------------------------------------------------------------------
+   USER-SPHFRAC: pair_style sphfrac
+
+   Updated-Lagrangian solid SPH for elastic-brittle rock:
+     continuity      drho_i/dt = sum_j m_j v_ij . grad_i I_ij
+     velocity grad.  L_i = sum_j V_j (v_j - v_i) (x) grad_i I_ij  [optionally * B_i]
+     stress          Hooke + Jaumann rate
+     momentum        dv_i/dt = sum_j m_j (s_i/rho_i^2 + s_j/rho_j^2 + T_ij) . grad_i I_ij
+   with I_ij = kappa_i kappa_j W_ij, kappa = 1 intact, 0 failed, and
+   Mohr-Coulomb failure with a tension cut-off switching kappa to 0.
+
+   Time integration: fix nve integrates x and v; this pair style updates
+   density and stress with the half-step velocities at every force call
+   (leap-frog), then evaluates the forces with the new state.
+------------------------------------------------------------------------- */
+
+#include "pair_sphfrac.h"
+
+#include "sphfrac_compat.h"
+#include "sphfrac_kernels.h"
+#include "sphfrac_physics.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace SPHFRAC_NS;
+
+static constexpr double DEG2RAD = SPHFRAC_PI / 180.0;
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
+    Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane_strain(0), alpha(1.0),
+    beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), contact(0.0), cfl(0.3),
+    dtcheck(2), failgroup("all"), failbit(1), rho0(nullptr), youngs(nullptr), poisson(nullptr),
+    sigt(nullptr), coh(nullptr), phi(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
+    cp(nullptr), dp(nullptr), wdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
+    nmax(0), Lg(nullptr), Mg(nullptr), drho(nullptr), Ras(nullptr), idx_rho(-1),
+    idx_mode(-1), idx_tfail(-1), idx_kappa(-1)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  writedata = 1;
+  one_coeff = 0;
+  manybody_flag = 0;
+  no_virial_fdotr_compute = 1;
+  comm_forward = 8;
+  comm_reverse = 19;
+  for (int k = 0; k < 6; k++) idx_s[k] = -1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHFrac::~PairSPHFrac()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(rho0);
+    memory->destroy(youngs);
+    memory->destroy(poisson);
+    memory->destroy(sigt);
+    memory->destroy(coh);
+    memory->destroy(phi);
+    memory->destroy(prefailed);
+    memory->destroy(lam);
+    memory->destroy(shear);
+    memory->destroy(cp);
+    memory->destroy(dp);
+    memory->destroy(wdp);
+    memory->destroy(cbar);
+  }
+  memory->destroy(Lg);
+  memory->destroy(Mg);
+  memory->destroy(drho);
+  memory->destroy(Ras);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHFrac::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(rho0, n + 1, "pair:rho0");
+  memory->create(youngs, n + 1, "pair:youngs");
+  memory->create(poisson, n + 1, "pair:poisson");
+  memory->create(sigt, n + 1, "pair:sigt");
+  memory->create(coh, n + 1, "pair:coh");
+  memory->create(phi, n + 1, "pair:phi");
+  memory->create(prefailed, n + 1, "pair:prefailed");
+  memory->create(lam, n + 1, "pair:lam");
+  memory->create(shear, n + 1, "pair:shear");
+  memory->create(cp, n + 1, "pair:cp");
+  memory->create(dp, n + 1, "pair:dp");
+  memory->create(wdp, n + 1, n + 1, "pair:wdp");
+  memory->create(cbar, n + 1, n + 1, "pair:cbar");
+  for (int i = 0; i <= n; i++) prefailed[i] = 0;
+}
+
+/* ----------------------------------------------------------------------
+   pair_style sphfrac h VALUE [keyword value ...]
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::settings(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "Illegal pair_style sphfrac command: expected 'h <smoothing length>' and optional keywords");
+
+  h = 0.0;
+  kernel = KERNEL_CUBIC;
+  plane_strain = 0;
+  alpha = 1.0;
+  beta = 0.0;
+  eps_as = 0.3;
+  npow = 4.0;
+  correct = 1;
+  failure_on = 1;
+  contact = 0.0;
+  cfl = 0.3;
+  dtcheck = 2;
+  failgroup = "all";
+  seg.clear();
+
+  int iarg = 0;
+  auto need = [&](int n, const char *kw) {
+    if (iarg + n >= narg)
+      error->all(FLERR, "Illegal pair_style sphfrac command: keyword '{}' needs {} value(s)", kw, n);
+  };
+  auto yesno = [&](const char *kw, const char *val) -> int {
+    if (strcmp(val, "yes") == 0) return 1;
+    if (strcmp(val, "no") == 0) return 0;
+    error->all(FLERR, "Illegal pair_style sphfrac {} value '{}': expected yes or no", kw, val);
+    return 0;
+  };
+  int have_h = 0;
+  while (iarg < narg) {
+    const char *kw = arg[iarg];
+    if (strcmp(kw, "h") == 0) {
+      need(1, kw);
+      h = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(h > 0.0)) error->all(FLERR, "Illegal pair_style sphfrac h {}: the smoothing length must be > 0", h);
+      have_h = 1;
+      iarg += 2;
+    } else if (strcmp(kw, "kernel") == 0) {
+      need(1, kw);
+      if (strcmp(arg[iarg + 1], "cubic") == 0) kernel = KERNEL_CUBIC;
+      else if (strcmp(arg[iarg + 1], "wendland") == 0) kernel = KERNEL_WENDLAND;
+      else error->all(FLERR, "Illegal pair_style sphfrac kernel '{}': expected cubic or wendland", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(kw, "plane") == 0) {
+      need(1, kw);
+      if (strcmp(arg[iarg + 1], "stress") == 0) plane_strain = 0;
+      else if (strcmp(arg[iarg + 1], "strain") == 0) plane_strain = 1;
+      else error->all(FLERR, "Illegal pair_style sphfrac plane '{}': expected stress or strain", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(kw, "visc") == 0) {
+      need(2, kw);
+      alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      beta = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (alpha < 0.0 || beta < 0.0)
+        error->all(FLERR, "Illegal pair_style sphfrac visc {} {}: alpha and beta must be >= 0", alpha, beta);
+      iarg += 3;
+    } else if (strcmp(kw, "astress") == 0) {
+      need(2, kw);
+      eps_as = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      npow = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (eps_as < 0.0 || eps_as > 1.0)
+        error->all(FLERR, "Illegal pair_style sphfrac astress epsilon {}: allowed 0 <= epsilon <= 1", eps_as);
+      if (npow <= 0.0)
+        error->all(FLERR, "Illegal pair_style sphfrac astress exponent {}: must be > 0", npow);
+      iarg += 3;
+    } else if (strcmp(kw, "correct") == 0) {
+      need(1, kw);
+      correct = yesno(kw, arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(kw, "failure") == 0) {
+      need(1, kw);
+      failure_on = yesno(kw, arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(kw, "failgroup") == 0) {
+      need(1, kw);
+      failgroup = arg[iarg + 1];
+      if (group->find(failgroup) < 0)
+        error->all(FLERR, "Illegal pair_style sphfrac failgroup: group '{}' does not exist", failgroup);
+      iarg += 2;
+    } else if (strcmp(kw, "contact") == 0) {
+      need(1, kw);
+      if (strcmp(arg[iarg + 1], "no") == 0) contact = 0.0;
+      else {
+        contact = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (!(contact > 0.0))
+          error->all(FLERR, "Illegal pair_style sphfrac contact {}: expected no or a stiffness factor > 0", contact);
+      }
+      iarg += 2;
+    } else if (strcmp(kw, "cfl") == 0) {
+      need(1, kw);
+      cfl = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(cfl > 0.0) || cfl > 1.0)
+        error->all(FLERR, "Illegal pair_style sphfrac cfl {}: allowed 0 < cfl <= 1", cfl);
+      iarg += 2;
+    } else if (strcmp(kw, "dtcheck") == 0) {
+      need(1, kw);
+      if (strcmp(arg[iarg + 1], "error") == 0) dtcheck = 2;
+      else if (strcmp(arg[iarg + 1], "warn") == 0) dtcheck = 1;
+      else if (strcmp(arg[iarg + 1], "no") == 0) dtcheck = 0;
+      else error->all(FLERR, "Illegal pair_style sphfrac dtcheck '{}': expected error, warn or no", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(kw, "fissures") == 0) {
+      need(1, kw);
+      read_fissure_file(arg[iarg + 1]);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "Illegal pair_style sphfrac keyword '{}': allowed h, kernel, plane, visc, astress, "
+                 "correct, failure, failgroup, contact, cfl, dtcheck, fissures", kw);
+    }
+  }
+  if (!have_h) error->all(FLERR, "Illegal pair_style sphfrac command: the smoothing length 'h <value>' is required");
+  if (plane_strain && domain->dimension == 3)
+    error->all(FLERR, "Illegal pair_style sphfrac plane strain: plane stress/strain apply to dimension 2 only");
+}
+
+/* ----------------------------------------------------------------------
+   fissure segment file: '#' comments, then lines 'x1 y1 x2 y2'
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::read_fissure_file(const std::string &file)
+{
+  seg.clear();
+  int nseg = 0;
+  int err = 0;
+  std::string errmsg;
+  if (comm->me == 0) {
+    FILE *fp = fopen(file.c_str(), "r");
+    if (!fp) {
+      err = 1;
+      errmsg = fmt::format("cannot open fissure file '{}': {}", file, utils::getsyserror());
+    } else {
+      char line[1024];
+      int lineno = 0;
+      while (fgets(line, sizeof(line), fp)) {
+        lineno++;
+        char *hash = strchr(line, '#');
+        if (hash) *hash = '\0';
+        double v[4];
+        char extra[2];
+        const int nread = sscanf(line, "%lg %lg %lg %lg %1s", &v[0], &v[1], &v[2], &v[3], extra);
+        if (nread <= 0) continue;
+        if (nread != 4) {
+          err = 1;
+          errmsg = fmt::format("fissure file '{}' line {}: expected 4 numbers 'x1 y1 x2 y2'", file, lineno);
+          break;
+        }
+        for (int k = 0; k < 4; k++) seg.push_back(v[k]);
+      }
+      fclose(fp);
+    }
+    nseg = seg.size() / 4;
+  }
+  MPI_Bcast(&err, 1, MPI_INT, 0, world);
+  if (err) {
+    if (comm->me == 0) error->one(FLERR, "Illegal pair_style sphfrac fissures: {}", errmsg);
+    MPI_Barrier(world);
+    error->all(FLERR, "Illegal pair_style sphfrac fissures: cannot read fissure file");
+  }
+  MPI_Bcast(&nseg, 1, MPI_INT, 0, world);
+  seg.resize(4 * nseg);
+  if (nseg) MPI_Bcast(seg.data(), 4 * nseg, MPI_DOUBLE, 0, world);
+  if (comm->me == 0) utils::logmesg(lmp, "pair sphfrac: read {} fissure segments from {}\n", nseg, file);
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I I rho0 E nu sigma_t c phi [prefailed]
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::coeff(int narg, char **arg)
+{
+  if (narg != 8 && narg != 9)
+    error->all(FLERR, "Incorrect args for pair coefficients: pair_coeff I J rho0 E nu sigma_t c phi [prefailed] "
+               "expects 8 or 9 arguments, got {}", narg);
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  const double rho_one = utils::numeric(FLERR, arg[2], false, lmp);
+  const double e_one = utils::numeric(FLERR, arg[3], false, lmp);
+  const double nu_one = utils::numeric(FLERR, arg[4], false, lmp);
+  const double st_one = utils::numeric(FLERR, arg[5], false, lmp);
+  const double c_one = utils::numeric(FLERR, arg[6], false, lmp);
+  const double phi_one = utils::numeric(FLERR, arg[7], false, lmp);
+  int pre_one = 0;
+  if (narg == 9) {
+    if (strcmp(arg[8], "prefailed") != 0)
+      error->all(FLERR, "Incorrect args for pair coefficients: unknown 9th argument '{}', allowed: prefailed", arg[8]);
+    pre_one = 1;
+  }
+  if (!(rho_one > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: rho0 = {} must be > 0", rho_one);
+  if (!(e_one > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: E = {} must be > 0", e_one);
+  if (!(nu_one > -1.0 && nu_one < 0.5))
+    error->all(FLERR, "Incorrect args for pair coefficients: nu = {} must lie in (-1, 0.5)", nu_one);
+  if (!(st_one > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: sigma_t = {} must be > 0", st_one);
+  if (!(c_one > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: cohesion c = {} must be > 0", c_one);
+  if (!(phi_one >= 0.0 && phi_one < 90.0))
+    error->all(FLERR, "Incorrect args for pair coefficients: phi = {} degrees must lie in [0, 90)", phi_one);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      if (i == j) {
+        rho0[i] = rho_one;
+        youngs[i] = e_one;
+        poisson[i] = nu_one;
+        sigt[i] = st_one;
+        coh[i] = c_one;
+        phi[i] = phi_one * DEG2RAD;
+        prefailed[i] = pre_one;
+        setflag[i][i] = 1;
+        count++;
+      } else if (ilo == jlo && ihi == jhi) {
+        // '* *' style ranges: cross pairs are derived from the per-type materials
+        continue;
+      } else {
+        error->all(FLERR, "Incorrect args for pair coefficients: pair_coeff {} {} sets a per-type material; "
+                   "use I I (or * *), cross pairs are derived", arg[0], arg[1]);
+      }
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type I I in range {} {}", arg[0], arg[1]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHFrac::init_one(int i, int j)
+{
+  if (setflag[i][i] == 0 || setflag[j][j] == 0)
+    error->all(FLERR, "All pair coeffs are not set: pair sphfrac needs pair_coeff for every type I I");
+  for (int t : {i, j}) {
+    Elastic el = elastic_constants(youngs[t], poisson[t], rho0[t], planar);
+    lam[t] = el.lambda;
+    shear[t] = el.G;
+    cp[t] = el.cp;
+    if (!atom->mass_setflag[t]) error->all(FLERR, "pair sphfrac: mass of atom type {} is not set", t);
+    dp[t] = pow(atom->mass[t] / rho0[t], 1.0 / dim);
+  }
+  const double dpij = 0.5 * (dp[i] + dp[j]);
+  wdp[i][j] = wdp[j][i] = kernel_value(kernel, dim, dpij, h);
+  cbar[i][j] = cbar[j][i] = 0.5 * (cp[i] + cp[j]);
+  return 2.0 * h;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHFrac::init_style()
+{
+  dim = domain->dimension;
+  planar = (dim == 3) ? SOLID_3D : (plane_strain ? PLANE_STRAIN : PLANE_STRESS);
+  if (plane_strain && dim == 3)
+    error->all(FLERR, "pair sphfrac: plane strain applies to dimension 2 only");
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "pair sphfrac requires ghost velocities: use 'comm_modify vel yes'");
+  if (atom->rmass_flag)
+    error->all(FLERR, "pair sphfrac uses per-type masses: per-atom masses (rmass) are not supported");
+  if (atom->tag_enable == 0) error->all(FLERR, "pair sphfrac requires atom IDs");
+
+  const int ig = group->find(failgroup);
+  if (ig < 0) error->all(FLERR, "pair sphfrac: failgroup '{}' no longer exists", failgroup);
+  failbit = group->bitmask[ig];
+
+  // internal per-atom state; restored automatically from a restart file
+  if (!SPHFRAC_NS::find_fix(modify, STATE_FIX_ID)) {
+    modify->add_fix(fmt::format("{} all property/atom d_rho d_sxx d_syy d_szz d_sxy d_sxz d_syz "
+                                "i_mode d_tfail ghost yes", STATE_FIX_ID));
+  }
+  find_state_fields();
+
+  request_half_list(neighbor, this, instance_me);
+
+  // stable time step from the fastest material
+  cpmax = 0.0;
+  for (int t = 1; t <= atom->ntypes; t++) {
+    if (!setflag[t][t]) continue;
+    Elastic el = elastic_constants(youngs[t], poisson[t], rho0[t], planar);
+    cpmax = MAX(cpmax, el.cp);
+  }
+  dt_stable = cfl * h / cpmax;
+  if (comm->me == 0)
+    utils::logmesg(lmp, "pair sphfrac: h = {:.6g}, support 2h = {:.6g}, max P-wave speed = {:.6g}, "
+                   "stable dt (cfl {}) = {:.6g}, dt = {:.6g}\n", h, 2.0 * h, cpmax, cfl, dt_stable, update->dt);
+  if (update->dt > dt_stable && dtcheck) {
+    const std::string msg = fmt::format("pair sphfrac: timestep {:.6g} exceeds the stable estimate {:.6g} "
+                                        "= cfl*h/c_p (cfl {}); reduce the timestep", update->dt, dt_stable, cfl);
+    if (dtcheck == 2) error->all(FLERR, msg + " or use 'dtcheck warn'");
+    else if (comm->me == 0) error->warning(FLERR, msg);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHFrac::find_state_fields()
+{
+  static const char *snames[6] = {"sxx", "syy", "szz", "sxy", "sxz", "syz"};
+  int flag, cols;
+  idx_rho = atom->find_custom("rho", flag, cols);
+  if (idx_rho < 0 || flag != 1) error->all(FLERR, "pair sphfrac: per-atom field d_rho is missing");
+  for (int k = 0; k < 6; k++) {
+    idx_s[k] = atom->find_custom(snames[k], flag, cols);
+    if (idx_s[k] < 0 || flag != 1) error->all(FLERR, "pair sphfrac: per-atom field d_{} is missing", snames[k]);
+  }
+  idx_mode = atom->find_custom("mode", flag, cols);
+  if (idx_mode < 0 || flag != 0) error->all(FLERR, "pair sphfrac: per-atom field i_mode is missing");
+  idx_tfail = atom->find_custom("tfail", flag, cols);
+  if (idx_tfail < 0 || flag != 1) error->all(FLERR, "pair sphfrac: per-atom field d_tfail is missing");
+  idx_kappa = atom->find_custom("kappa", flag, cols);
+  if (idx_kappa >= 0 && flag != 0)
+    error->all(FLERR, "pair sphfrac: per-atom property 'kappa' must be an integer (i_kappa)");
+}
+
+/* ----------------------------------------------------------------------
+   atoms without a state yet (new run, new atoms): intact or pre-failed
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::init_new_atoms()
+{
+  int *mode = atom->ivector[idx_mode];
+  double *rho = atom->dvector[idx_rho];
+  int *kappa = (idx_kappa >= 0) ? atom->ivector[idx_kappa] : nullptr;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    if (mode[i] != MODE_UNSET) continue;
+    const int t = type[i];
+    rho[i] = rho0[t];
+    for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = 0.0;
+    atom->dvector[idx_tfail][i] = -1.0;
+    const int pre = prefailed[t] || (kappa && kappa[i] == 0);
+    mode[i] = pre ? MODE_FISSURE : MODE_INTACT;
+    if (kappa) kappa[i] = pre ? 0 : 1;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHFrac::grow_work()
+{
+  if (atom->nmax <= nmax) return;
+  nmax = atom->nmax;
+  memory->destroy(Lg);
+  memory->destroy(Mg);
+  memory->destroy(drho);
+  memory->destroy(Ras);
+  memory->create(Lg, nmax, 9, "pair:Lg");
+  memory->create(Mg, nmax, 9, "pair:Mg");
+  memory->create(drho, nmax, "pair:drho");
+  memory->create(Ras, nmax, 6, "pair:Ras");
+}
+
+/* ----------------------------------------------------------------------
+   flag neighbor pairs whose connecting segment crosses a fissure;
+   done when the neighbor list is rebuilt (positions move little in between)
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::build_pair_cuts()
+{
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  double **x = atom->x;
+  const int nall = atom->nlocal + atom->nghost;
+  const int nseg = seg.size() / 4;
+
+  // per atom: is it within reach (cutoff + skin) of any fissure?
+  const double reach = 2.0 * h + neighbor->skin;
+  const double reach2 = reach * reach;
+  std::vector<unsigned char> near(nall, 0);
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < nseg; k++) {
+      const double *s = &seg[4 * k];
+      if (point_segment_dist2(x[i][0], x[i][1], s[0], s[1], s[2], s[3]) < reach2) {
+        near[i] = 1;
+        break;
+      }
+    }
+
+  pairoff.assign(inum + 1, 0);
+  for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + numneigh[ilist[ii]];
+  paircut.assign(pairoff[inum], 0);
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!near[i]) continue;
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!near[j]) continue;
+      for (int k = 0; k < nseg; k++) {
+        const double *s = &seg[4 * k];
+        if (segments_cross(x[i][0], x[i][1], x[j][0], x[j][1], s[0], s[1], s[2], s[3])) {
+          paircut[pairoff[ii] + jj] = 1;
+          break;
+        }
+      }
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHFrac::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  grow_work();
+  find_state_fields();
+  init_new_atoms();
+
+  if (!seg.empty()) {
+    if (neighbor->ago == 0 || (int) pairoff.size() != list->inum + 1) build_pair_cuts();
+  }
+
+  // at setup the state is as stored (no update), so a restarted run continues exactly
+  if (!update->setupflag) {
+    if (dim == 2) {
+      rate_loop<2>();
+      update_state<2>();
+    } else {
+      rate_loop<3>();
+      update_state<3>();
+    }
+  }
+
+  forward_comm_pair(comm, this);
+
+  if (dim == 2) force_loop<2>(eflag, vflag);
+  else force_loop<3>(eflag, vflag);
+}
+
+/* ----------------------------------------------------------------------
+   loop 1: velocity gradient, correction matrix and density rate
+------------------------------------------------------------------------- */
+
+template <int DIM> void PairSPHFrac::rate_loop()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const int *type = atom->type;
+  const double *mass = atom->mass;
+  const int *mode = atom->ivector[idx_mode];
+  const double *rho = atom->dvector[idx_rho];
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const int ntotal = newton_pair ? nall : nlocal;
+
+  for (int i = 0; i < ntotal; i++) {
+    for (int k = 0; k < 9; k++) Lg[i][k] = Mg[i][k] = 0.0;
+    drho[i] = 0.0;
+  }
+
+  const double norm = kernel_norm(kernel, DIM, h);
+  const double hinv = 1.0 / h;
+  const double cut2 = 4.0 * h * h;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const bool cuts = !seg.empty();
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (mode[i] != MODE_INTACT) continue;
+    const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+    const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
+    const double Vi = mass[type[i]] / rho[i];
+    const double mi = mass[type[i]];
+    double *Li = Lg[i], *Mi = Mg[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (mode[j] != MODE_INTACT) continue;
+      const double dx = xi0 - x[j][0], dy = xi1 - x[j][1];
+      const double dz = (DIM == 3) ? xi2 - x[j][2] : 0.0;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= cut2) continue;
+      if (cuts && paircut[pairoff[ii] + jj]) continue;
+      const double r = sqrt(r2);
+      double w, dw;
+      kernel_eval(kernel, r * hinv, norm, hinv, w, dw);
+      const double fr = dw / r;
+      const double g[3] = {fr * dx, fr * dy, fr * dz};    // grad_i W_ij
+      const double vji[3] = {v[j][0] - vi0, v[j][1] - vi1, (DIM == 3) ? v[j][2] - vi2 : 0.0};
+      const double xij[3] = {dx, dy, dz};
+      const double mj = mass[type[j]];
+      const double Vj = mj / rho[j];
+      const double vdotg = -(vji[0] * g[0] + vji[1] * g[1] + vji[2] * g[2]);    // v_ij . g
+      for (int a = 0; a < DIM; a++)
+        for (int b = 0; b < DIM; b++) {
+          Li[3 * a + b] += Vj * vji[a] * g[b];
+          Mi[3 * a + b] -= Vj * xij[a] * g[b];
+        }
+      drho[i] += mj * vdotg;
+      if (newton_pair || j < nlocal) {
+        double *Lj = Lg[j], *Mj = Mg[j];
+        for (int a = 0; a < DIM; a++)
+          for (int b = 0; b < DIM; b++) {
+            Lj[3 * a + b] += Vi * vji[a] * g[b];
+            Mj[3 * a + b] -= Vi * xij[a] * g[b];
+          }
+        drho[j] += mi * vdotg;
+      }
+    }
+  }
+
+  if (newton_pair) {
+    reverse_comm_pair(comm, this);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   stress and density update (leap-frog) and failure check, local atoms
+------------------------------------------------------------------------- */
+
+template <int DIM> void PairSPHFrac::update_state()
+{
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  const int *amask = atom->mask;
+  int *mode = atom->ivector[idx_mode];
+  double *rho = atom->dvector[idx_rho];
+  double *tfail = atom->dvector[idx_tfail];
+  int *kappa = (idx_kappa >= 0) ? atom->ivector[idx_kappa] : nullptr;
+  double *sp[6];
+  for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
+  const double dt = update->dt;
+  const double time = update->atime + (update->ntimestep - update->atimestep) * dt;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (mode[i] != MODE_INTACT) continue;
+    const int t = type[i];
+    double L[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int a = 0; a < DIM; a++)
+      for (int b = 0; b < DIM; b++) L[a][b] = Lg[i][3 * a + b];
+    if (correct) {
+      double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, Minv[3][3];
+      for (int a = 0; a < DIM; a++)
+        for (int b = 0; b < DIM; b++) M[a][b] = Mg[i][3 * a + b];
+      if (invert(DIM, M, Minv)) {
+        double Lc[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+        for (int a = 0; a < DIM; a++)
+          for (int b = 0; b < DIM; b++) {
+            double sum = 0.0;
+            for (int k = 0; k < DIM; k++) sum += L[a][k] * Minv[k][b];
+            Lc[a][b] = sum;
+          }
+        for (int a = 0; a < DIM; a++)
+          for (int b = 0; b < DIM; b++) L[a][b] = Lc[a][b];
+      }
+    }
+    double s[6], ds[6];
+    for (int k = 0; k < 6; k++) s[k] = sp[k][i];
+    Elastic el;
+    el.lambda = lam[t];
+    el.G = shear[t];
+    el.cp = cp[t];
+    stress_rate(L, s, el, planar, ds);
+    for (int k = 0; k < 6; k++) s[k] += dt * ds[k];
+    rho[i] += dt * drho[i];
+
+    int newmode = MODE_INTACT;
+    if (failure_on && (amask[i] & failbit)) {
+      double smax, smin;
+      principal_extremes(s, planar, smax, smin);
+      newmode = failure_mode(smax, smin, sigt[t], coh[t], phi[t]);
+    }
+    if (newmode != MODE_INTACT) {
+      mode[i] = newmode;
+      tfail[i] = time;
+      if (kappa) kappa[i] = 0;
+      for (int k = 0; k < 6; k++) sp[k][i] = 0.0;
+    } else {
+      for (int k = 0; k < 6; k++) sp[k][i] = s[k];
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   loop 2: momentum equation with artificial viscosity and artificial stress
+------------------------------------------------------------------------- */
+
+template <int DIM> void PairSPHFrac::force_loop(int /*eflag*/, int /*vflag*/)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  const int *type = atom->type;
+  const double *mass = atom->mass;
+  const int *mode = atom->ivector[idx_mode];
+  const double *rho = atom->dvector[idx_rho];
+  const double *sp[6];
+  for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+
+  // per-atom artificial stress and s/rho^2, stored as Ras (6) and reusing Lg (6)
+  double **sr = Lg;
+  for (int i = 0; i < nall; i++) {
+    if (mode[i] != MODE_INTACT) continue;
+    double s[6];
+    for (int k = 0; k < 6; k++) s[k] = sp[k][i];
+    const double ir2 = 1.0 / (rho[i] * rho[i]);
+    for (int k = 0; k < 6; k++) sr[i][k] = s[k] * ir2;
+    if (eps_as > 0.0) artificial_stress(s, rho[i], eps_as, planar, Ras[i]);
+    else
+      for (int k = 0; k < 6; k++) Ras[i][k] = 0.0;
+  }
+
+  const double norm = kernel_norm(kernel, DIM, h);
+  const double hinv = 1.0 / h;
+  const double cut2 = 4.0 * h * h;
+  const double eta2 = 0.01 * h * h;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const bool cuts = !seg.empty();
+  const bool use_as = eps_as > 0.0;
+  const bool use_contact = contact > 0.0;
+  int nonfinite = 0;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const int intact_i = (mode[i] == MODE_INTACT);
+    if (!intact_i && !use_contact) continue;
+    const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+    const double mi = mass[itype];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int intact_j = (mode[j] == MODE_INTACT);
+      const double dx = xi0 - x[j][0], dy = xi1 - x[j][1];
+      const double dz = (DIM == 3) ? xi2 - x[j][2] : 0.0;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= cut2) continue;
+      const int jtype = type[j];
+      const bool bonded = intact_i && intact_j && !(cuts && paircut[pairoff[ii] + jj]);
+      double fx, fy, fz;
+      if (bonded) {
+        const double r = sqrt(r2);
+        double w, dw;
+        kernel_eval(kernel, r * hinv, norm, hinv, w, dw);
+        const double fr = dw / r;
+        const double g0 = fr * dx, g1 = fr * dy, g2 = fr * dz;
+        const double *si = sr[i], *sj = sr[j];
+        double A[6];
+        for (int k = 0; k < 6; k++) A[k] = si[k] + sj[k];
+        if (use_as) {
+          const double fw = pow(w / wdp[itype][jtype], npow);
+          for (int k = 0; k < 6; k++) A[k] += fw * (Ras[i][k] + Ras[j][k]);
+        }
+        const double dvx = v[i][0] - v[j][0], dvy = v[i][1] - v[j][1];
+        const double dvz = (DIM == 3) ? v[i][2] - v[j][2] : 0.0;
+        const double vx = dvx * dx + dvy * dy + dvz * dz;
+        if (vx < 0.0) {
+          const double mu = h * vx / (r2 + eta2);
+          const double pi = (-alpha * cbar[itype][jtype] * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]));
+          A[0] -= pi;
+          A[1] -= pi;
+          A[2] -= pi;
+        }
+        const double mm = mi * mass[jtype];
+        // F = m_i m_j A . g ; A layout xx yy zz xy xz yz
+        fx = mm * (A[0] * g0 + A[3] * g1 + A[4] * g2);
+        fy = mm * (A[3] * g0 + A[1] * g1 + A[5] * g2);
+        fz = (DIM == 3) ? mm * (A[4] * g0 + A[5] * g1 + A[2] * g2) : 0.0;
+      } else if (use_contact) {
+        // compression-only contact across failed particles and fissure cuts
+        const double d0 = 0.5 * (dp[itype] + dp[jtype]);
+        if (r2 >= d0 * d0) continue;
+        const double r = sqrt(r2);
+        const double kc = contact * 0.5 * (youngs[itype] + youngs[jtype]) * ((DIM == 3) ? d0 : 1.0);
+        const double fmag = kc * (d0 - r) / r;
+        fx = fmag * dx;
+        fy = fmag * dy;
+        fz = fmag * dz;
+      } else {
+        continue;
+      }
+      fxi += fx;
+      fyi += fy;
+      fzi += fz;
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        f[j][2] -= fz;
+      }
+      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    if (!std::isfinite(fxi) || !std::isfinite(fyi) || !std::isfinite(fzi)) nonfinite = i + 1;
+  }
+
+  if (nonfinite) {
+    const int i = nonfinite - 1;
+    error->one(FLERR, "pair sphfrac: non-finite force on atom {} at step {} (position {} {} {}): the run "
+               "became unstable; reduce the timestep or increase artificial viscosity",
+               atom->tag[i], update->ntimestep, x[i][0], x[i][1], x[i][2]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairSPHFrac::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  const int *mode = atom->ivector[idx_mode];
+  const double *rho = atom->dvector[idx_rho];
+  int m = 0;
+  for (int ii = 0; ii < n; ii++) {
+    const int j = list_[ii];
+    buf[m++] = mode[j];
+    buf[m++] = rho[j];
+    for (int k = 0; k < 6; k++) buf[m++] = atom->dvector[idx_s[k]][j];
+  }
+  return m;
+}
+
+void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
+{
+  int *mode = atom->ivector[idx_mode];
+  double *rho = atom->dvector[idx_rho];
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) {
+    mode[i] = (int) buf[m++];
+    rho[i] = buf[m++];
+    for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = buf[m++];
+  }
+}
+
+int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) {
+    for (int k = 0; k < 9; k++) buf[m++] = Lg[i][k];
+    for (int k = 0; k < 9; k++) buf[m++] = Mg[i][k];
+    buf[m++] = drho[i];
+  }
+  return m;
+}
+
+void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  int m = 0;
+  for (int ii = 0; ii < n; ii++) {
+    const int j = list_[ii];
+    for (int k = 0; k < 9; k++) Lg[j][k] += buf[m++];
+    for (int k = 0; k < 9; k++) Mg[j][k] += buf[m++];
+    drho[j] += buf[m++];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHFrac::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    fwrite(&setflag[i][i], sizeof(int), 1, fp);
+    if (setflag[i][i]) {
+      double vals[6] = {rho0[i], youngs[i], poisson[i], sigt[i], coh[i], phi[i]};
+      fwrite(vals, sizeof(double), 6, fp);
+      fwrite(&prefailed[i], sizeof(int), 1, fp);
+    }
+  }
+}
+
+void PairSPHFrac::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    if (me == 0) utils::sfread(FLERR, &setflag[i][i], sizeof(int), 1, fp, nullptr, error);
+    MPI_Bcast(&setflag[i][i], 1, MPI_INT, 0, world);
+    if (setflag[i][i]) {
+      double vals[6];
+      if (me == 0) {
+        utils::sfread(FLERR, vals, sizeof(double), 6, fp, nullptr, error);
+        utils::sfread(FLERR, &prefailed[i], sizeof(int), 1, fp, nullptr, error);
+      }
+      MPI_Bcast(vals, 6, MPI_DOUBLE, 0, world);
+      MPI_Bcast(&prefailed[i], 1, MPI_INT, 0, world);
+      rho0[i] = vals[0];
+      youngs[i] = vals[1];
+      poisson[i] = vals[2];
+      sigt[i] = vals[3];
+      coh[i] = vals[4];
+      phi[i] = vals[5];
+    }
+  }
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i + 1; j <= atom->ntypes; j++) setflag[i][j] = setflag[i][i] && setflag[j][j];
+}
+
+void PairSPHFrac::write_restart_settings(FILE *fp)
+{
+  double dvals[8] = {h, alpha, beta, eps_as, npow, contact, cfl, 0.0};
+  int ivals[5] = {kernel, plane_strain, correct, failure_on, dtcheck};
+  fwrite(dvals, sizeof(double), 8, fp);
+  fwrite(ivals, sizeof(int), 5, fp);
+  int n = failgroup.size() + 1;
+  fwrite(&n, sizeof(int), 1, fp);
+  fwrite(failgroup.c_str(), sizeof(char), n, fp);
+  int nseg = seg.size() / 4;
+  fwrite(&nseg, sizeof(int), 1, fp);
+  if (nseg) fwrite(seg.data(), sizeof(double), 4 * nseg, fp);
+}
+
+void PairSPHFrac::read_restart_settings(FILE *fp)
+{
+  double dvals[8];
+  int ivals[5];
+  int n = 0, nseg = 0;
+  std::vector<char> name;
+  const int me = comm->me;
+  if (me == 0) {
+    utils::sfread(FLERR, dvals, sizeof(double), 8, fp, nullptr, error);
+    utils::sfread(FLERR, ivals, sizeof(int), 5, fp, nullptr, error);
+    utils::sfread(FLERR, &n, sizeof(int), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(dvals, 8, MPI_DOUBLE, 0, world);
+  MPI_Bcast(ivals, 5, MPI_INT, 0, world);
+  MPI_Bcast(&n, 1, MPI_INT, 0, world);
+  name.resize(n);
+  if (me == 0) utils::sfread(FLERR, name.data(), sizeof(char), n, fp, nullptr, error);
+  MPI_Bcast(name.data(), n, MPI_CHAR, 0, world);
+  if (me == 0) utils::sfread(FLERR, &nseg, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&nseg, 1, MPI_INT, 0, world);
+  seg.resize(4 * nseg);
+  if (me == 0 && nseg) utils::sfread(FLERR, seg.data(), sizeof(double), 4 * nseg, fp, nullptr, error);
+  if (nseg) MPI_Bcast(seg.data(), 4 * nseg, MPI_DOUBLE, 0, world);
+  h = dvals[0];
+  alpha = dvals[1];
+  beta = dvals[2];
+  eps_as = dvals[3];
+  npow = dvals[4];
+  contact = dvals[5];
+  cfl = dvals[6];
+  kernel = ivals[0];
+  plane_strain = ivals[1];
+  correct = ivals[2];
+  failure_on = ivals[3];
+  dtcheck = ivals[4];
+  failgroup = name.data();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHFrac::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    fprintf(fp, "%d %g %g %g %g %g %g%s\n", i, rho0[i], youngs[i], poisson[i], sigt[i], coh[i],
+            phi[i] / DEG2RAD, prefailed[i] ? " prefailed" : "");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void *PairSPHFrac::extract(const char *str, int &dim_out)
+{
+  dim_out = 0;
+  if (strcmp(str, "dt_stable") == 0) return (void *) &dt_stable;
+  if (strcmp(str, "h") == 0) return (void *) &h;
+  return nullptr;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHFrac::memory_usage()
+{
+  double bytes = (double) nmax * (9 + 9 + 1 + 6) * sizeof(double);
+  bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
+  return bytes;
+}

@@ -1,0 +1,104 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   USER-SPHFRAC: pair_style sphfrac
+   Updated-Lagrangian solid SPH (Hooke + Jaumann) with a failure flag kappa
+   multiplying the kernel (I = kappa W) and Mohr-Coulomb failure with a
+   tension cut-off.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(sphfrac,PairSPHFrac);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_SPHFRAC_H
+#define LMP_PAIR_SPHFRAC_H
+
+#include "pair.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairSPHFrac : public Pair {
+ public:
+  PairSPHFrac(class LAMMPS *);
+  ~PairSPHFrac() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  // names of the per-atom fields kept in the internal fix property/atom
+  static constexpr const char *STATE_FIX_ID = "SPHFRAC_STATE";
+
+ protected:
+  // global settings
+  double h;             // smoothing length (support radius is 2h)
+  int kernel;           // SPHFRAC_NS::KernelType
+  int planar;           // SPHFRAC_NS::Planar (set from dimension + plane keyword)
+  int plane_strain;     // 2D: 1 = plane strain, 0 = plane stress
+  double alpha, beta;   // Monaghan artificial viscosity
+  double eps_as;        // artificial stress strength epsilon
+  double npow;          // artificial stress exponent n
+  int correct;          // kernel-gradient correction of the velocity gradient
+  int failure_on;       // failure checks enabled
+  double contact;       // compression-only contact stiffness factor (0 = off)
+  double cfl;           // Courant number for the stable time step
+  int dtcheck;          // 0 none, 1 warn, 2 error
+  std::string failgroup;
+  int failbit;
+  std::vector<double> seg;    // fissure segments, 4 per segment (x1 y1 x2 y2)
+
+  // per-type material
+  double *rho0, *youngs, *poisson, *sigt, *coh, *phi;
+  int *prefailed;
+  double *lam, *shear, *cp, *dp;
+  double **wdp, **cbar;
+
+  // derived
+  double dt_stable, cpmax;
+  int dim;
+
+  // per-atom work arrays (local + ghost)
+  int nmax;
+  double **Lg;    // velocity gradient accumulators, 9 per atom
+  double **Mg;    // correction-matrix accumulators, 9 per atom
+  double *drho;
+  double **Ras;   // artificial stress, 6 per atom
+
+  // per-pair fissure cuts, aligned with the half neighbor list
+  std::vector<int> pairoff;
+  std::vector<unsigned char> paircut;
+
+  // indices of custom per-atom fields
+  int idx_rho, idx_s[6], idx_mode, idx_tfail, idx_kappa;
+
+  void allocate();
+  void grow_work();
+  void find_state_fields();
+  void init_new_atoms();
+  void build_pair_cuts();
+  void read_fissure_file(const std::string &);
+  template <int DIM> void rate_loop();
+  template <int DIM> void update_state();
+  template <int DIM> void force_loop(int, int);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

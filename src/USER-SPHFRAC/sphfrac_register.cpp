@@ -1,0 +1,55 @@
+/* ----------------------------------------------------------------------
+   USER-SPHFRAC: registration of the package styles
+------------------------------------------------------------------------- */
+
+#include "sphfrac_register.h"
+
+#include "compute_sphfrac_status.h"
+#include "fix_sphfrac_pull.h"
+#include "pair_sphfrac.h"
+
+#include "version.h"
+
+using namespace LAMMPS_NS;
+
+
+static Pair *pair_sphfrac_creator(LAMMPS *lmp)
+{
+  return new PairSPHFrac(lmp);
+}
+
+static Fix *fix_sphfrac_pull_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHFracPull(lmp, argc, argv);
+}
+
+static Compute *compute_sphfrac_status_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeSPHFracStatus(lmp, argc, argv);
+}
+
+void SPHFRAC_NS::register_styles(void *lmp, void *handle, lammpsplugin_regfunc regfunc)
+{
+  lammpsplugin_t plugin;
+  plugin.version = LAMMPS_VERSION;
+  plugin.author = "USER-SPHFRAC developers";
+  plugin.handle = handle;
+
+  plugin.style = "pair";
+  plugin.name = "sphfrac";
+  plugin.info = "USER-SPHFRAC pair style sphfrac v0.1.0";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_sphfrac_creator;
+  (*regfunc)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sphfrac/pull";
+  plugin.info = "USER-SPHFRAC fix style sphfrac/pull v0.1.0";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sphfrac_pull_creator;
+  (*regfunc)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "sphfrac/status";
+  plugin.info = "USER-SPHFRAC compute style sphfrac/status v0.1.0";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_sphfrac_status_creator;
+  (*regfunc)(&plugin, lmp);
+}

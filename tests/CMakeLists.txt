@@ -1,0 +1,44 @@
+# USER-SPHFRAC test suite (CTest): GoogleTest unit tests, deck tests through
+# the LAMMPS library interface (serial and 2 MPI ranks), plugin smoke tests,
+# and pytest for tools/ under Debian's /usr/bin/python3.
+find_package(GTest REQUIRED)
+find_program(MPIEXEC_EXE NAMES mpirun mpiexec REQUIRED)
+set(MPIRUN ${MPIEXEC_EXE} --oversubscribe -np 2)
+execute_process(COMMAND id -u OUTPUT_VARIABLE _uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(_uid STREQUAL "0")
+  set(MPIRUN ${MPIEXEC_EXE} --allow-run-as-root --oversubscribe -np 2)
+endif()
+
+add_executable(test_physics unit/test_physics.cpp)
+target_link_libraries(test_physics PRIVATE sphfrac_core GTest::gtest_main)
+add_test(NAME unit.physics COMMAND test_physics)
+
+add_executable(test_styles unit/test_styles.cpp unit/lmp_fixture.cpp)
+target_link_libraries(test_styles PRIVATE sphfrac_core "${LAMMPS_LIBRARY}" GTest::gtest)
+target_compile_definitions(test_styles PRIVATE SPHFRAC_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+set_target_properties(test_styles PROPERTIES BUILD_RPATH "${LAMMPS_BUILD_DIR}")
+add_test(NAME styles.serial COMMAND test_styles)
+add_test(NAME styles.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_styles> --gtest_filter=Mpi*:Smoke*)
+
+add_executable(test_validation unit/test_validation.cpp unit/lmp_fixture.cpp)
+target_link_libraries(test_validation PRIVATE sphfrac_core "${LAMMPS_LIBRARY}" GTest::gtest)
+target_compile_definitions(test_validation PRIVATE SPHFRAC_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+set_target_properties(test_validation PROPERTIES BUILD_RPATH "${LAMMPS_BUILD_DIR}")
+add_test(NAME validation COMMAND test_validation)
+
+# plugin smoke tests: the built-in executable and the plugin in plain LAMMPS, serial and MPI
+add_test(NAME smoke.builtin COMMAND $<TARGET_FILE:lmp> -log none -in ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.smoke)
+add_test(NAME smoke.builtin_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:lmp> -log none -in ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.smoke)
+add_test(NAME smoke.plugin COMMAND ${LAMMPS_BUILD_DIR}/lmp -log none
+  -var plugin $<TARGET_FILE:sphfracplugin> -in ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.smoke_plugin)
+add_test(NAME smoke.plugin_mpi2 COMMAND ${MPIRUN} ${LAMMPS_BUILD_DIR}/lmp -log none
+  -var plugin $<TARGET_FILE:sphfracplugin> -in ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.smoke_plugin)
+set_tests_properties(smoke.builtin smoke.builtin_mpi2 smoke.plugin smoke.plugin_mpi2 PROPERTIES
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks
+  PASS_REGULAR_EXPRESSION "SMOKE OK: pair sphfrac fix sphfrac/pull compute sphfrac/status"
+  FAIL_REGULAR_EXPRESSION "ERROR")
+
+# Python tools
+add_test(NAME python.tools COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.tools PROPERTIES
+  ENVIRONMENT "SPHFRAC_LIBLAMMPS=${LAMMPS_LIBRARY};SPHFRAC_BUILD_DIR=${CMAKE_BINARY_DIR};SPHFRAC_LMP=$<TARGET_FILE:lmp>")

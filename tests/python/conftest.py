@@ -1,0 +1,80 @@
+"""Shared fixtures for the Python tool tests (run: /usr/bin/python3 -m pytest tests/python -q)."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+TOOLS = os.path.join(REPO, "tools")
+TOOL = os.path.join(TOOLS, "sphfrac")
+GOLDEN = os.path.join(HERE, "golden")
+
+for p in (TOOLS, HERE):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+
+
+def run_tool(*args, cwd=None):
+    """Run tools/sphfrac with this interpreter; returns CompletedProcess (text)."""
+    return subprocess.run([sys.executable, TOOL] + [str(a) for a in args], cwd=cwd,
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          universal_newlines=True, timeout=300)
+
+
+@pytest.fixture
+def sphfrac():
+    return run_tool
+
+
+def read_header(path):
+    """key=value pairs of the '#' parameter lines of a data or segment file."""
+    values = {}
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith("#"):
+                for tok in line[1:].split():
+                    if "=" in tok:
+                        k, v = tok.split("=", 1)
+                        values[k] = v
+            elif values and not line.strip():
+                break
+    return values
+
+
+def read_data(path):
+    """Parse the data file written by the tool: (header, atoms, kappa) with
+    atoms = {id: (type, x, y, z)} and kappa = {id: k}."""
+    header = read_header(path)
+    atoms, kappa = {}, {}
+    section = None
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    for line in lines[1:]:
+        s = line.strip()
+        if not s or s.startswith("#"):
+            continue
+        if s.startswith("Atoms"):
+            section = "atoms"
+            continue
+        if s in ("Kappa", "Masses"):
+            section = s.lower()
+            continue
+        f = s.split()
+        if section == "atoms":
+            atoms[int(f[0])] = (int(f[1]), float(f[2]), float(f[3]), float(f[4]))
+        elif section == "kappa":
+            kappa[int(f[0])] = int(f[1])
+    return header, atoms, kappa
+
+
+def read_segments(path):
+    segs = []
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith("#") or not line.strip():
+                continue
+            segs.append(tuple(float(v) for v in line.split()))
+    return segs

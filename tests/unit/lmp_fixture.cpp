@@ -1,0 +1,145 @@
+#include "lmp_fixture.h"
+
+#include "sphfrac_register.h"
+
+#include "atom.h"
+#include "input.h"
+#include "library.h"
+#include "plugin.h"
+#include "variable.h"
+
+#include <dlfcn.h>
+#include <mpi.h>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+#if defined(LAMMPS_EXCEPTIONS)
+#include "exceptions.h"
+#endif
+
+using namespace LAMMPS_NS;
+
+namespace sphfrac_test {
+
+LAMMPS *open_lammps(const std::vector<std::string> &extra, MPI_Comm comm)
+{
+  std::vector<std::string> args = {"sphfrac_test", "-nocite"};
+  if (!getenv("SPHFRAC_TEST_VERBOSE")) {
+    args.insert(args.end(), {"-log", "none", "-screen", "none"});
+  }
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char *> argv;
+  for (auto &a : args) argv.push_back(const_cast<char *>(a.c_str()));
+  argv.push_back(nullptr);
+  auto lmp = new LAMMPS((int) args.size(), argv.data(), comm);
+  SPHFRAC_NS::register_styles(lmp, dlopen(nullptr, RTLD_LAZY), &plugin_register);
+  return lmp;
+}
+
+void close_lammps(LAMMPS *lmp)
+{
+  delete lmp;
+}
+
+void run_commands(LAMMPS *lmp, const std::string &cmds)
+{
+  std::istringstream in(cmds);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+#if defined(LAMMPS_EXCEPTIONS)
+    try {
+      lmp->input->one(line);
+    } catch (LAMMPSException &e) {
+      throw std::runtime_error(std::string(e.what()) + " [command: " + line + "]");
+    }
+#else
+    lmp->input->one(line);
+#endif
+  }
+}
+
+std::string error_of(LAMMPS *lmp, const std::string &cmds)
+{
+  try {
+    run_commands(lmp, cmds);
+  } catch (std::runtime_error &e) {
+    return e.what();
+  }
+  return "";
+}
+
+double evaluate(LAMMPS *lmp, const std::string &expr)
+{
+  run_commands(lmp, "variable sphfrac_test_eval equal " + expr);
+  return lmp->input->variable->compute_equal("sphfrac_test_eval");
+}
+
+std::vector<double> gather(LAMMPS *lmp, const std::string &what)
+{
+  Atom *atom = lmp->atom;
+  const int natoms = (int) atom->natoms;
+  std::vector<double> local(natoms, 0.0), all(natoms, 0.0);
+  const double *field = nullptr;
+  double **vec = nullptr;
+  int comp = 0;
+  if (what.size() == 2 && (what[0] == 'x' || what[0] == 'v' || what[0] == 'f')) {
+    vec = (what[0] == 'x') ? atom->x : ((what[0] == 'v') ? atom->v : atom->f);
+    comp = what[1] - '0';
+  } else {
+    int flag, cols;
+    const int idx = atom->find_custom(what.c_str(), flag, cols);
+    if (idx < 0) throw std::runtime_error("no per-atom field " + what);
+    if (flag == 1) field = atom->dvector[idx];
+    else {
+      for (int i = 0; i < atom->nlocal; i++) local[atom->tag[i] - 1] = atom->ivector[idx][i];
+    }
+  }
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (field) local[atom->tag[i] - 1] = field[i];
+    if (vec) local[atom->tag[i] - 1] = vec[i][comp];
+  }
+  MPI_Allreduce(local.data(), all.data(), natoms, MPI_DOUBLE, MPI_SUM, lmp->world);
+  return all;
+}
+
+std::string plate_commands(int nx, int ny, double dx, const std::string &pair_extra, const std::string &coeff)
+{
+  const double m = 2600.0 * dx * dx;
+  std::ostringstream c;
+  c.precision(17);
+  c << "units si\ndimension 2\nboundary s s p\natom_style atomic\natom_modify map array\n"
+    << "comm_modify vel yes\n"
+    << "lattice sq " << dx << " origin 0.5 0.5 0.0\n"
+    << "region box block 0 " << nx << " 0 " << ny << " -0.5 0.5\n"
+    << "create_box 2 box\ncreate_atoms 1 box\n"
+    << "mass * " << m << "\n"
+    << "pair_style sphfrac h " << 1.2 * dx << " " << pair_extra << "\n"
+    << "pair_coeff * * " << coeff << "\n"
+    << "neighbor " << 0.3 * dx << " bin\n"
+    << "region rtop block INF INF " << ny - 3 << " INF INF INF\n"
+    << "region rbot block INF INF INF 3 INF INF\n"
+    << "group top region rtop\ngroup bot region rbot\ngroup grips union top bot\n"
+    << "group body subtract all grips\n"
+    << "timestep " << 0.25 * 1.2 * dx / 2661.0 << "\n";
+  return c.str();
+}
+
+std::string test_dir()
+{
+  return SPHFRAC_TEST_DIR;
+}
+
+std::string tmp_path(const std::string &name)
+{
+  const char *tmp = getenv("TMPDIR");
+  std::string dir = tmp ? tmp : "/tmp";
+  int pid = (int) getpid();
+  MPI_Bcast(&pid, 1, MPI_INT, 0, MPI_COMM_WORLD);    // same name on every rank
+  return dir + "/sphfrac_test_" + std::to_string(pid) + "_" + name;
+}
+
+}    // namespace sphfrac_test

@@ -1,0 +1,34 @@
+// Test helper: a LAMMPS instance with the USER-SPHFRAC styles, driven through the library interface.
+#ifndef SPHFRAC_TEST_LMP_FIXTURE_H
+#define SPHFRAC_TEST_LMP_FIXTURE_H
+
+#include "lammps.h"
+
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+namespace sphfrac_test {
+
+// create an instance (screen and log off unless SPHFRAC_TEST_VERBOSE is set) with the package registered
+LAMMPS_NS::LAMMPS *open_lammps(const std::vector<std::string> &extra = {}, MPI_Comm comm = MPI_COMM_WORLD);
+void close_lammps(LAMMPS_NS::LAMMPS *);
+// run commands (one per line); throws std::runtime_error with LAMMPS' message on error
+void run_commands(LAMMPS_NS::LAMMPS *, const std::string &);
+// run commands and return the error message ("" if none)
+std::string error_of(LAMMPS_NS::LAMMPS *, const std::string &);
+// a LAMMPS equal-style variable or thermo keyword expression evaluated now
+double evaluate(LAMMPS_NS::LAMMPS *, const std::string &expr);
+// gather a per-atom double field (custom d_NAME, or x/v/f component "x0".."f2") sorted by atom ID on all ranks
+std::vector<double> gather(LAMMPS_NS::LAMMPS *, const std::string &what);
+std::string test_dir();
+// commands that set up an nx x ny 2D plate of spacing dx (E = 17 GPa, nu = 0.2, rho = 2600)
+// with groups top/bot (3 rows each) and body; pair_extra is appended to the pair_style line
+std::string plate_commands(int nx, int ny, double dx, const std::string &pair_extra = "",
+                           const std::string &coeff = "2600 17e9 0.2 1e6 3e6 30");
+std::string tmp_path(const std::string &name);
+
+}    // namespace sphfrac_test
+
+#endif

@@ -1,0 +1,241 @@
+// Unit tests of the pure physics functions of USER-SPHFRAC.
+#include "sphfrac_kernels.h"
+#include "sphfrac_physics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace SPHFRAC_NS;
+
+// integral of W over the plane / space by the midpoint rule in polar / spherical shells
+static double kernel_integral(int kernel, int dim, double h)
+{
+  const int n = 20000;
+  const double rmax = 2.0 * h, dr = rmax / n;
+  double sum = 0.0;
+  for (int k = 0; k < n; k++) {
+    const double r = (k + 0.5) * dr;
+    const double shell = (dim == 2) ? 2.0 * SPHFRAC_PI * r : 4.0 * SPHFRAC_PI * r * r;
+    sum += kernel_value(kernel, dim, r, h) * shell * dr;
+  }
+  return sum;
+}
+
+TEST(Kernel, NormalisedIn2DAnd3D)
+{
+  for (int kernel : {KERNEL_CUBIC, KERNEL_WENDLAND})
+    for (int dim : {2, 3}) EXPECT_NEAR(kernel_integral(kernel, dim, 0.0036), 1.0, 1e-6) << kernel << " " << dim;
+}
+
+TEST(Kernel, CompactSupportIsTwoH)
+{
+  const double h = 0.01;
+  for (int kernel : {KERNEL_CUBIC, KERNEL_WENDLAND}) {
+    EXPECT_GT(kernel_value(kernel, 2, 1.999 * h, h), 0.0);
+    EXPECT_EQ(kernel_value(kernel, 2, 2.0 * h, h), 0.0);
+    EXPECT_EQ(kernel_deriv(kernel, 3, 2.5 * h, h), 0.0);
+  }
+}
+
+TEST(Kernel, DerivativeMatchesFiniteDifference)
+{
+  const double h = 0.003;
+  for (int kernel : {KERNEL_CUBIC, KERNEL_WENDLAND})
+    for (double q : {0.1, 0.5, 0.99, 1.01, 1.5, 1.9}) {
+      const double r = q * h, e = 1e-7 * h;
+      const double fd = (kernel_value(kernel, 2, r + e, h) - kernel_value(kernel, 2, r - e, h)) / (2 * e);
+      EXPECT_NEAR(kernel_deriv(kernel, 2, r, h), fd, 1e-6 * std::fabs(fd) + 1e-3) << kernel << " q=" << q;
+      EXPECT_LT(kernel_deriv(kernel, 2, r, h), 0.0);
+    }
+}
+
+TEST(Kernel, CubicValueAtOrigin)
+{
+  const double h = 2.0;
+  EXPECT_NEAR(kernel_value(KERNEL_CUBIC, 2, 0.0, h), 10.0 / (7.0 * SPHFRAC_PI * 4.0), 1e-14);
+  EXPECT_NEAR(kernel_value(KERNEL_WENDLAND, 3, 0.0, h), 21.0 / (16.0 * SPHFRAC_PI * 8.0), 1e-14);
+}
+
+TEST(Elastic, ConstantsFromTheMethodNotes)
+{
+  const Elastic ps = elastic_constants(17e9, 0.2, 2500.0, PLANE_STRESS);
+  const Elastic pe = elastic_constants(17e9, 0.2, 2500.0, PLANE_STRAIN);
+  EXPECT_NEAR(ps.lambda, 3.54e9, 0.01e9);
+  EXPECT_NEAR(pe.lambda, 4.72e9, 0.01e9);
+  EXPECT_NEAR(ps.G, 7.08e9, 0.01e9);
+  EXPECT_NEAR(ps.cp, 2661.0, 1.0);
+  EXPECT_NEAR(pe.cp, 2749.0, 1.0);
+  // plane-stress P-wave modulus is E/(1-nu^2)
+  EXPECT_NEAR(ps.lambda + 2 * ps.G, 17e9 / (1 - 0.04), 1.0);
+}
+
+TEST(StressRate, UniaxialStressInPlaneStress)
+{
+  // strain rates of a uniaxial stress state: d_yy = r, d_xx = -nu r
+  const double E = 17e9, nu = 0.2, r = 1e-3;
+  const Elastic el = elastic_constants(E, nu, 2600.0, PLANE_STRESS);
+  double L[3][3] = {{-nu * r, 0, 0}, {0, r, 0}, {0, 0, 0}};
+  double s[6] = {0, 0, 0, 0, 0, 0}, ds[6];
+  stress_rate(L, s, el, PLANE_STRESS, ds);
+  EXPECT_NEAR(ds[1], E * r, 1e-6 * E * r);
+  EXPECT_NEAR(ds[0], 0.0, 1e-9 * E * r);
+  EXPECT_EQ(ds[2], 0.0);
+}
+
+TEST(StressRate, PlaneStrainOutOfPlaneStress)
+{
+  const Elastic el = elastic_constants(17e9, 0.2, 2600.0, PLANE_STRAIN);
+  double L[3][3] = {{1e-3, 0, 0}, {0, 2e-3, 0}, {0, 0, 0}};
+  double s[6] = {0, 0, 0, 0, 0, 0}, ds[6];
+  stress_rate(L, s, el, PLANE_STRAIN, ds);
+  EXPECT_NEAR(ds[2], 0.2 * (ds[0] + ds[1]), 1e-6 * ds[2]);
+}
+
+TEST(StressRate, JaumannSpinRotatesWithoutChangingInvariants)
+{
+  // pure rigid rotation: stress must rotate, keeping trace and the principal values
+  const Elastic el = elastic_constants(17e9, 0.2, 2600.0, PLANE_STRESS);
+  const double w = 1.0, dt = 1e-5;
+  double L[3][3] = {{0, w, 0}, {-w, 0, 0}, {0, 0, 0}};
+  double s[6] = {3e6, -1e6, 0, 0.5e6, 0, 0};
+  double p1, p2, th;
+  principal_2d(s[0], s[1], s[3], p1, p2, th);
+  const int nstep = 10000;    // rotate by 0.1 rad
+  for (int n = 0; n < nstep; n++) {
+    double ds[6];
+    stress_rate(L, s, el, PLANE_STRESS, ds);
+    for (int k = 0; k < 6; k++) s[k] += dt * ds[k];
+  }
+  double q1, q2, th2;
+  principal_2d(s[0], s[1], s[3], q1, q2, th2);
+  EXPECT_NEAR(q1, p1, 1e-4 * p1);
+  EXPECT_NEAR(q2, p2, 1e-4 * std::fabs(p2));
+  EXPECT_NEAR(std::fabs(th2 - th), 0.1, 1e-4);
+}
+
+TEST(StressRate, ThreeDimensionalMatchesPlaneStrainInPlane)
+{
+  const Elastic e3 = elastic_constants(17e9, 0.2, 2600.0, SOLID_3D);
+  const Elastic e2 = elastic_constants(17e9, 0.2, 2600.0, PLANE_STRAIN);
+  double L[3][3] = {{1e-3, 2e-4, 0}, {-5e-4, -3e-4, 0}, {0, 0, 0}};
+  double s[6] = {1e6, -2e6, 0.2e6, 3e5, 0, 0}, d3[6], d2[6];
+  stress_rate(L, s, e3, SOLID_3D, d3);
+  stress_rate(L, s, e2, PLANE_STRAIN, d2);
+  for (int k : {0, 1, 3}) EXPECT_NEAR(d3[k], d2[k], 1e-6 * std::fabs(d2[k]) + 1e-3) << k;
+  EXPECT_NEAR(d3[4], 0.0, 1e-9);
+}
+
+TEST(Principal, TwoDimensionalValues)
+{
+  double s1, s2, th;
+  principal_2d(2.0, 0.0, 1.0, s1, s2, th);
+  EXPECT_NEAR(s1, 1.0 + std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s2, 1.0 - std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(th, SPHFRAC_PI / 8.0, 1e-12);
+  principal_2d(0.0, 5.0, 0.0, s1, s2, th);
+  EXPECT_NEAR(s1, 5.0, 1e-12);
+  EXPECT_NEAR(std::fabs(th), SPHFRAC_PI / 2.0, 1e-12);
+}
+
+TEST(Principal, JacobiDiagonalisesSymmetric3x3)
+{
+  const double A[3][3] = {{4, 1, -2}, {1, 2, 0.5}, {-2, 0.5, -1}};
+  double ev[3], V[3][3];
+  jacobi_sym3(A, ev, V);
+  EXPECT_NEAR(ev[0] + ev[1] + ev[2], 5.0, 1e-10);
+  for (int k = 0; k < 3; k++)
+    for (int a = 0; a < 3; a++) {
+      double av = 0.0;
+      for (int b = 0; b < 3; b++) av += A[a][b] * V[b][k];
+      EXPECT_NEAR(av, ev[k] * V[a][k], 1e-10);
+    }
+  double smax, smin;
+  const double s[6] = {4, 2, -1, 1, -2, 0.5};
+  principal_extremes(s, SOLID_3D, smax, smin);
+  EXPECT_NEAR(smax, std::max(ev[0], std::max(ev[1], ev[2])), 1e-10);
+  EXPECT_NEAR(smin, std::min(ev[0], std::min(ev[1], ev[2])), 1e-10);
+}
+
+TEST(Principal, PlaneStressIncludesZeroOutOfPlane)
+{
+  double smax, smin;
+  const double s[6] = {2e6, 1e6, 0, 0, 0, 0};
+  principal_extremes(s, PLANE_STRESS, smax, smin);
+  EXPECT_EQ(smax, 2e6);
+  EXPECT_EQ(smin, 0.0);
+}
+
+TEST(Failure, TensionCutOff)
+{
+  const double st = 1e6, c = 3e6, phi = 30.0 * SPHFRAC_PI / 180.0;
+  EXPECT_EQ(failure_mode(0.99e6, 0.0, st, c, phi), MODE_INTACT);
+  EXPECT_EQ(failure_mode(1.0e6, 0.0, st, c, phi), MODE_TENSILE);
+  EXPECT_EQ(failure_mode(1.5e6, -20e6, st, c, phi), MODE_TENSILE);    // tension checked first
+}
+
+TEST(Failure, MohrCoulombShearAtUCS)
+{
+  const double st = 1e9, c = 3e6, phi = 30.0 * SPHFRAC_PI / 180.0;
+  const double ucs = mc_ucs(c, phi);
+  EXPECT_NEAR(ucs, 2 * c * std::cos(phi) / (1 - std::sin(phi)), 1e-6);
+  EXPECT_NEAR(ucs, 10.392e6, 0.001e6);
+  EXPECT_EQ(failure_mode(0.0, -0.999 * ucs, st, c, phi), MODE_INTACT);
+  EXPECT_EQ(failure_mode(0.0, -1.001 * ucs, st, c, phi), MODE_SHEAR);
+  // confinement raises the strength: sigma1 = -ucs - 3*p at confinement p (tan^2(45+phi/2) = 3)
+  EXPECT_EQ(failure_mode(-1e6, -ucs - 2.9e6, st, c, phi), MODE_INTACT);
+  EXPECT_EQ(failure_mode(-1e6, -ucs - 3.1e6, st, c, phi), MODE_SHEAR);
+  // pure shear tau = c at phi = 0
+  EXPECT_EQ(failure_mode(0.99 * c, -0.99 * c, st, c, 0.0), MODE_INTACT);
+  EXPECT_EQ(failure_mode(1.01 * c, -1.01 * c, st, c, 0.0), MODE_SHEAR);
+}
+
+TEST(ArtificialStress, OnlyTensilePrincipalStresses)
+{
+  double r[6];
+  const double s_comp[6] = {-1e6, -2e6, 0, 3e5, 0, 0};
+  artificial_stress(s_comp, 2600.0, 0.3, PLANE_STRESS, r);
+  for (int k = 0; k < 6; k++) EXPECT_NEAR(r[k], 0.0, 1e-20);
+  const double s_t[6] = {1e6, 0, 0, 0, 0, 0};
+  artificial_stress(s_t, 2000.0, 0.3, PLANE_STRESS, r);
+  EXPECT_NEAR(r[0], -0.3 * 1e6 / 4e6, 1e-12);
+  EXPECT_NEAR(r[1], 0.0, 1e-12);
+  EXPECT_NEAR(r[3], 0.0, 1e-12);
+  // rotated state: 2D and 3D agree
+  const double s_r[6] = {1e6, -5e5, 0, 4e5, 0, 0};
+  double r2[6], r3[6];
+  artificial_stress(s_r, 2600.0, 0.3, PLANE_STRESS, r2);
+  artificial_stress(s_r, 2600.0, 0.3, SOLID_3D, r3);
+  for (int k : {0, 1, 3}) EXPECT_NEAR(r2[k], r3[k], 1e-9 * std::fabs(r2[0]));
+  EXPECT_LT(r2[0], 0.0);
+}
+
+TEST(Matrix, InverseTwoAndThree)
+{
+  const double M2[3][3] = {{2, 1, 0}, {1, 3, 0}, {0, 0, 0}};
+  double I2[3][3];
+  ASSERT_TRUE(invert(2, M2, I2));
+  EXPECT_NEAR(I2[0][0], 0.6, 1e-12);
+  EXPECT_NEAR(I2[0][1], -0.2, 1e-12);
+  const double M3[3][3] = {{4, 1, -2}, {1, 2, 0.5}, {-2, 0.5, -1}};
+  double I3[3][3];
+  ASSERT_TRUE(invert(3, M3, I3));
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double sum = 0.0;
+      for (int k = 0; k < 3; k++) sum += M3[a][k] * I3[k][b];
+      EXPECT_NEAR(sum, a == b ? 1.0 : 0.0, 1e-12);
+    }
+  const double S[3][3] = {{1, 2, 0}, {2, 4, 0}, {0, 0, 0}};
+  EXPECT_FALSE(invert(2, S, I2));
+}
+
+TEST(Geometry, SegmentCrossingAndDistance)
+{
+  EXPECT_TRUE(segments_cross(0, 0, 1, 1, 0, 1, 1, 0));
+  EXPECT_FALSE(segments_cross(0, 0, 1, 0, 0, 1, 1, 1));
+  EXPECT_FALSE(segments_cross(0, 0, 0.4, 0.4, 0, 1, 1, 0));
+  EXPECT_TRUE(segments_cross(0.5, -1, 0.5, 1, 0, 0, 1, 0));
+  EXPECT_NEAR(point_segment_dist2(0.5, 1.0, 0, 0, 1, 0), 1.0, 1e-15);
+  EXPECT_NEAR(point_segment_dist2(2.0, 0.0, 0, 0, 1, 0), 1.0, 1e-15);
+}

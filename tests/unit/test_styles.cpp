@@ -1,0 +1,274 @@
+// Deck-driven tests of the USER-SPHFRAC styles through the LAMMPS library interface:
+// registration, every rejected argument, newton on/off, restart and data round trips,
+// and (under mpirun -np 2) 1 vs 2 ranks.
+#include "lmp_fixture.h"
+
+#include "comm.h"
+#include "lammps.h"
+
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+using namespace sphfrac_test;
+using LAMMPS_NS::LAMMPS;
+
+namespace {
+
+const std::string PULL = "fix nve all nve\n"
+                         "fix top top sphfrac/pull 0 0.05 0 ramp 2e-5\n"
+                         "fix bot bot sphfrac/pull 0 -0.05 0 ramp 2e-5\n";
+
+double max_abs_diff(const std::vector<double> &a, const std::vector<double> &b)
+{
+  double d = 0.0;
+  for (size_t i = 0; i < a.size(); i++) d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
+
+double max_abs(const std::vector<double> &a)
+{
+  double d = 0.0;
+  for (double v : a) d = std::max(d, std::fabs(v));
+  return d;
+}
+
+struct State {
+  std::vector<double> x, y, vy, syy, rho, mode;
+};
+
+State snapshot(LAMMPS *lmp)
+{
+  return {gather(lmp, "x0"), gather(lmp, "x1"), gather(lmp, "v1"), gather(lmp, "syy"), gather(lmp, "rho"),
+          gather(lmp, "mode")};
+}
+
+}    // namespace
+
+TEST(Smoke, StylesAreRegistered)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(6, 6, 0.01) + PULL + "compute st all sphfrac/status\nrun 0\n");
+  EXPECT_DOUBLE_EQ(evaluate(lmp, "c_st[1]"), 36.0);
+  EXPECT_GT(evaluate(lmp, "c_st[6]"), 0.0);
+  EXPECT_DOUBLE_EQ(evaluate(lmp, "f_top[7]"), 0.06);    // auto area = box width x unit thickness
+  close_lammps(lmp);
+}
+
+// ---- every rejected argument gives a clear error ---------------------------------------
+
+struct BadInput {
+  const char *name;
+  const char *pair_extra;    // appended to 'pair_style sphfrac h H'
+  const char *coeff;         // pair_coeff values
+  const char *extra;         // commands after the plate set-up
+  const char *expect;        // substring of the error message
+};
+
+class Rejected : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(Rejected, GivesClearError)
+{
+  const BadInput &b = GetParam();
+  LAMMPS *lmp = open_lammps();
+  std::string deck = plate_commands(6, 6, 0.01, b.pair_extra, b.coeff) + b.extra;
+  const std::string msg = error_of(lmp, deck);
+  EXPECT_NE(msg.find(b.expect), std::string::npos) << "message was: " << msg;
+  close_lammps(lmp);
+}
+
+static const std::string G = "2600 17e9 0.2 1e6 3e6 30";
+
+INSTANTIATE_TEST_SUITE_P(
+    Args, Rejected,
+    ::testing::Values(
+        BadInput{"h_zero", "h 0", "2600 17e9 0.2 1e6 3e6 30", "", "smoothing length must be > 0"},
+        BadInput{"h_missing_value", "kernel", "2600 17e9 0.2 1e6 3e6 30", "", "keyword 'kernel' needs 1"},
+        BadInput{"kernel", "kernel gauss", "2600 17e9 0.2 1e6 3e6 30", "", "expected cubic or wendland"},
+        BadInput{"plane", "plane shell", "2600 17e9 0.2 1e6 3e6 30", "", "expected stress or strain"},
+        BadInput{"visc_negative", "visc -1 0", "2600 17e9 0.2 1e6 3e6 30", "", "alpha and beta must be >= 0"},
+        BadInput{"astress_eps", "astress 2 4", "2600 17e9 0.2 1e6 3e6 30", "", "allowed 0 <= epsilon <= 1"},
+        BadInput{"astress_n", "astress 0.3 0", "2600 17e9 0.2 1e6 3e6 30", "", "exponent 0: must be > 0"},
+        BadInput{"correct", "correct maybe", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes or no"},
+        BadInput{"failure", "failure 1", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes or no"},
+        BadInput{"failgroup", "failgroup nogroup", "2600 17e9 0.2 1e6 3e6 30", "", "group 'nogroup' does not exist"},
+        BadInput{"contact", "contact -1", "2600 17e9 0.2 1e6 3e6 30", "", "stiffness factor > 0"},
+        BadInput{"cfl", "cfl 2", "2600 17e9 0.2 1e6 3e6 30", "", "allowed 0 < cfl <= 1"},
+        BadInput{"dtcheck", "dtcheck sometimes", "2600 17e9 0.2 1e6 3e6 30", "", "expected error, warn or no"},
+        BadInput{"fissure_file", "fissures /nonexistent/f.txt", "2600 17e9 0.2 1e6 3e6 30", "", "cannot read fissure file"},
+        BadInput{"unknown_keyword", "color red", "2600 17e9 0.2 1e6 3e6 30", "", "keyword 'color'"},
+        BadInput{"coeff_count", "", "2600 17e9 0.2 1e6 3e6", "", "expects 8 or 9 arguments"},
+        BadInput{"rho", "", "0 17e9 0.2 1e6 3e6 30", "", "rho0 = 0 must be > 0"},
+        BadInput{"youngs", "", "2600 -17e9 0.2 1e6 3e6 30", "", "must be > 0"},
+        BadInput{"nu_high", "", "2600 17e9 0.5 1e6 3e6 30", "", "nu = 0.5 must lie in (-1, 0.5)"},
+        BadInput{"nu_low", "", "2600 17e9 -1 1e6 3e6 30", "", "must lie in (-1, 0.5)"},
+        BadInput{"sigma_t", "", "2600 17e9 0.2 0 3e6 30", "", "sigma_t = 0 must be > 0"},
+        BadInput{"cohesion", "", "2600 17e9 0.2 1e6 -3 30", "", "cohesion c = -3 must be > 0"},
+        BadInput{"phi_negative", "", "2600 17e9 0.2 1e6 3e6 -1", "", "must lie in [0, 90)"},
+        BadInput{"phi_90", "", "2600 17e9 0.2 1e6 3e6 90", "", "must lie in [0, 90)"},
+        BadInput{"coeff_9th", "", "2600 17e9 0.2 1e6 3e6 30 broken", "", "allowed: prefailed"},
+        BadInput{"coeff_value", "", "2600 abc 0.2 1e6 3e6 30", "", "Expected floating point"},
+        BadInput{"coeff_cross", "", "2600 17e9 0.2 1e6 3e6 30", "pair_coeff 1 2 2600 17e9 0.2 1e6 3e6 30\n", "use I I"},
+        BadInput{"ghost_velocity", "", "2600 17e9 0.2 1e6 3e6 30", "comm_modify vel no\nrun 0\n", "comm_modify vel yes"},
+        BadInput{"timestep", "", "2600 17e9 0.2 1e6 3e6 30", "timestep 1e-5\nrun 0\n", "exceeds the stable estimate"},
+        BadInput{"fix_few_args", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull 0 1\n", "expected 'fix ID group"},
+        BadInput{"fix_all_null", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull NULL NULL NULL\n", "must be a number"},
+        BadInput{"fix_vz_2d", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull 0 1 1\n", "vz must be 0 or NULL"},
+        BadInput{"fix_ramp", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull 0 1 0 ramp -1\n", "ramp time must be >= 0"},
+        BadInput{"fix_area", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull 0 1 0 area 0\n", "must be > 0 or 'auto'"},
+        BadInput{"fix_keyword", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull 0 1 0 speed 3\n", "allowed ramp, area"},
+        BadInput{"fix_oblique_auto", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull 1 1 0\n", "give 'area A'"},
+        BadInput{"fix_empty_group", "", "2600 17e9 0.2 1e6 3e6 30", "group none empty\nfix p none sphfrac/pull 0 1 0\n", "has no atoms"},
+        BadInput{"fix_value", "", "2600 17e9 0.2 1e6 3e6 30", "fix p top sphfrac/pull 0 fast 0\n", "Expected floating point"},
+        BadInput{"compute_args", "", "2600 17e9 0.2 1e6 3e6 30", "compute s all sphfrac/status 3\n", "takes no arguments"},
+        BadInput{"compute_pair", "", "2600 17e9 0.2 1e6 3e6 30", "pair_style zero 0.1\npair_coeff * *\ncompute s all sphfrac/status\nrun 0\n", "requires pair_style sphfrac"}),
+    [](const ::testing::TestParamInfo<BadInput> &info) { return std::string(info.param.name); });
+
+TEST(Rejected3D, PlaneStrainIn3D)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, "units si\ndimension 3\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+                                        "pair_style sphfrac h 0.1 plane strain\n");
+  EXPECT_NE(msg.find("dimension 2 only"), std::string::npos) << msg;
+  close_lammps(lmp);
+}
+
+TEST(Rejected3D, AtomStyleWithPerAtomMass)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, "units si\ndimension 2\natom_style sphere\ncomm_modify vel yes\n"
+                                        "region b block 0 1 0 1 -0.5 0.5\ncreate_box 1 b\ncreate_atoms 1 single 0.5 0.5 0\n"
+                                        "pair_style sphfrac h 0.1\npair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nrun 0\n");
+  EXPECT_NE(msg.find("per-atom masses (rmass) are not supported"), std::string::npos) << msg;
+  close_lammps(lmp);
+}
+
+// ---- newton on/off -----------------------------------------------------------------------
+
+TEST(Newton, OnAndOffAgree)
+{
+  State st[2];
+  for (int n = 0; n < 2; n++) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, std::string(n ? "newton on\n" : "newton off\n") + plate_commands(12, 16, 0.005) + PULL +
+                          "run 300\n");
+    st[n] = snapshot(lmp);
+    close_lammps(lmp);
+  }
+  ASSERT_GT(max_abs(st[0].syy), 1e3);
+  EXPECT_LT(max_abs_diff(st[0].y, st[1].y), 1e-12);
+  EXPECT_LT(max_abs_diff(st[0].syy, st[1].syy), 1e-9 * max_abs(st[0].syy));
+  EXPECT_LT(max_abs_diff(st[0].vy, st[1].vy), 1e-9 * max_abs(st[0].vy));
+}
+
+// ---- restart round trip --------------------------------------------------------------------
+
+static std::string failing_plate()
+{
+  // weak plate that fails during the run, so failure records are part of the restart
+  return plate_commands(12, 16, 0.005, "failgroup body", "2600 17e9 0.2 2e4 3e6 30") + PULL;
+}
+
+TEST(Restart, SplitRunMatchesUnsplitRun)
+{
+  const std::string file = tmp_path("split.restart");
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, failing_plate() + "run 400\n");
+  const State ref = snapshot(lmp);
+  const double disp_ref = evaluate(lmp, "f_top[6]");
+  close_lammps(lmp);
+
+  lmp = open_lammps();
+  run_commands(lmp, failing_plate() + "run 200\nwrite_restart " + file + "\n");
+  close_lammps(lmp);
+
+  lmp = open_lammps();
+  run_commands(lmp, "read_restart " + file + "\n" + "comm_modify vel yes\nneighbor 0.0015 bin\n" + PULL + "run 200\n");
+  const State got = snapshot(lmp);
+  const double disp = evaluate(lmp, "f_top[6]");
+  close_lammps(lmp);
+  std::remove(file.c_str());
+
+  int nfailed = 0;
+  for (double m : ref.mode) nfailed += (m >= 3);
+  EXPECT_GT(nfailed, 0) << "the reference run should contain failures";
+  EXPECT_EQ(ref.mode, got.mode);
+  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-13);
+  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-6 * max_abs(ref.syy) + 1e-6);
+  EXPECT_LT(max_abs_diff(ref.rho, got.rho), 1e-9);
+  EXPECT_NEAR(disp, disp_ref, 1e-15);
+}
+
+TEST(Restart, WriteDataKeepsKappa)
+{
+  const std::string file = tmp_path("kappa.data");
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, "fix kappa all property/atom i_kappa ghost yes\n" + failing_plate() + "run 400\n" +
+                        "write_data " + file + "\n");
+  const auto mode = gather(lmp, "mode");
+  close_lammps(lmp);
+  int nfailed = 0;
+  for (double m : mode) nfailed += (m != 1);
+  ASSERT_GT(nfailed, 0);
+
+  lmp = open_lammps();
+  run_commands(lmp, "units si\ndimension 2\nboundary s s p\natom_style atomic\natom_modify map array\n"
+                    "comm_modify vel yes\nfix kappa all property/atom i_kappa ghost yes\n"
+                    "read_data " + file + " fix kappa NULL kappa\n" +
+                    "pair_style sphfrac h 0.006\npair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nrun 0\n");
+  const auto kappa = gather(lmp, "kappa");
+  const auto mode2 = gather(lmp, "mode");
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  for (size_t i = 0; i < mode.size(); i++) {
+    EXPECT_EQ(kappa[i], mode[i] == 1 ? 1.0 : 0.0) << "atom " << i + 1;
+    EXPECT_EQ(mode2[i], mode[i] == 1 ? 1.0 : 2.0) << "atom " << i + 1;
+  }
+}
+
+// ---- 1 vs 2 MPI ranks (run under mpirun -np 2) ---------------------------------------------
+
+TEST(Mpi, OneAndTwoRanksAgreeBeforeFailure)
+{
+  int nprocs, me;
+  MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  const std::string deck = plate_commands(12, 16, 0.005) + PULL + "run 300\n";
+
+  State serial;
+  if (me == 0) {
+    LAMMPS *lmp = open_lammps({}, MPI_COMM_SELF);
+    run_commands(lmp, deck);
+    serial = snapshot(lmp);
+    close_lammps(lmp);
+  }
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, deck);
+  const State par = snapshot(lmp);
+  EXPECT_EQ(lmp->comm->nprocs, nprocs);
+  close_lammps(lmp);
+  if (me == 0) {
+    ASSERT_GT(max_abs(serial.syy), 1e3);
+    EXPECT_LT(max_abs_diff(serial.y, par.y), 1e-12);
+    EXPECT_LT(max_abs_diff(serial.syy, par.syy), 1e-8 * max_abs(serial.syy));
+  }
+}
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  int me;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  if (me != 0) {
+    auto &listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  const int rc = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return rc;
+}

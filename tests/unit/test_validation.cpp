@@ -1,0 +1,12 @@
+// Validation against analytic answers at reduced resolution (filled in below).
+#include "lmp_fixture.h"
+#include <gtest/gtest.h>
+#include <mpi.h>
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  const int rc = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return rc;
+}
