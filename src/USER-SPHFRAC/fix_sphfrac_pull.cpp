@@ -93,6 +93,8 @@ FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
 
   if (group->count(igroup) == 0)
     error->all(FLERR, "fix sphfrac/pull: group '{}' has no atoms", group->names[igroup]);
+  // 'area auto': the box cross-section perpendicular to the pull, when the fix is defined
+  if (area == 0.0) area = cross_section();
 
   step0 = update->ntimestep;
   fsum[0] = fsum[1] = fsum[2] = 0.0;
@@ -172,7 +174,6 @@ void FixSPHFracPull::post_force(int /*vflag*/)
 
 double FixSPHFracPull::cross_section() const
 {
-  if (area > 0.0) return area;
   int axis = 0;
   for (int k = 0; k < 3; k++)
     if (fabs(nvec[k]) > 0.0) axis = k;
@@ -203,11 +204,11 @@ double FixSPHFracPull::compute_vector(int n)
     case 3:
       return rn;
     case 4:
-      return rn / cross_section();
+      return rn / area;
     case 5:
       return disp;
     case 6:
-      return cross_section();
+      return area;
     default:
       return 0.0;
   }
@@ -217,11 +218,11 @@ double FixSPHFracPull::compute_vector(int n)
 
 void FixSPHFracPull::write_restart(FILE *fp)
 {
-  double list[2] = {(double) step0, disp};
-  int size = 2 * sizeof(double);
+  double list[3] = {(double) step0, disp, area};
+  int size = 3 * sizeof(double);
   if (comm->me == 0) {
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 2, fp);
+    fwrite(list, sizeof(double), 3, fp);
   }
 }
 
@@ -230,4 +231,5 @@ void FixSPHFracPull::restart(char *buf)
   double *list = (double *) buf;
   step0 = (bigint) list[0];
   disp = list[1];
+  area = list[2];
 }

@@ -55,7 +55,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
 {
   single_enable = 0;
   restartinfo = 1;
-  writedata = 1;
+  writedata = 0;    // material lives in pair_coeff lines of the input deck
   one_coeff = 0;
   manybody_flag = 0;
   no_virial_fdotr_compute = 1;
@@ -277,9 +277,12 @@ void PairSPHFrac::read_fissure_file(const std::string &file)
   }
   MPI_Bcast(&err, 1, MPI_INT, 0, world);
   if (err) {
-    if (comm->me == 0) error->one(FLERR, "Illegal pair_style sphfrac fissures: {}", errmsg);
-    MPI_Barrier(world);
-    error->all(FLERR, "Illegal pair_style sphfrac fissures: cannot read fissure file");
+    int n = errmsg.size() + 1;
+    MPI_Bcast(&n, 1, MPI_INT, 0, world);
+    std::vector<char> buf(n);
+    if (comm->me == 0) memcpy(buf.data(), errmsg.c_str(), n);
+    MPI_Bcast(buf.data(), n, MPI_CHAR, 0, world);
+    error->all(FLERR, "Illegal pair_style sphfrac fissures: {}", buf.data());
   }
   MPI_Bcast(&nseg, 1, MPI_INT, 0, world);
   seg.resize(4 * nseg);
@@ -387,10 +390,13 @@ void PairSPHFrac::init_style()
   failbit = group->bitmask[ig];
 
   // internal per-atom state; restored automatically from a restart file
-  if (!SPHFRAC_NS::find_fix(modify, STATE_FIX_ID)) {
-    modify->add_fix(fmt::format("{} all property/atom d_rho d_sxx d_syy d_szz d_sxy d_sxz d_syz "
-                                "i_mode d_tfail ghost yes", STATE_FIX_ID));
-  }
+  Fix *state = SPHFRAC_NS::find_fix(modify, STATE_FIX_ID);
+  if (!state)
+    state = modify->add_fix(fmt::format("{} all property/atom d_rho d_sxx d_syy d_szz d_sxy d_sxz d_syz "
+                                        "i_mode d_tfail ghost yes", STATE_FIX_ID));
+  // write_data keeps kappa through the user's i_kappa property; the internal state
+  // would make the data file unreadable without this fix defined first
+  state->wd_section = 0;
   find_state_fields();
 
   request_half_list(neighbor, this, instance_me);
@@ -977,15 +983,6 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   failure_on = ivals[3];
   dtcheck = ivals[4];
   failgroup = name.data();
-}
-
-/* ---------------------------------------------------------------------- */
-
-void PairSPHFrac::write_data(FILE *fp)
-{
-  for (int i = 1; i <= atom->ntypes; i++)
-    fprintf(fp, "%d %g %g %g %g %g %g%s\n", i, rho0[i], youngs[i], poisson[i], sigt[i], coh[i],
-            phi[i] / DEG2RAD, prefailed[i] ? " prefailed" : "");
 }
 
 /* ---------------------------------------------------------------------- */

@@ -35,6 +35,10 @@ LAMMPS *open_lammps(const std::vector<std::string> &extra, MPI_Comm comm)
   for (auto &a : args) argv.push_back(const_cast<char *>(a.c_str()));
   argv.push_back(nullptr);
   auto lmp = new LAMMPS((int) args.size(), argv.data(), comm);
+  // an instance leaked by a failed test keeps its registrations in LAMMPS' global plugin list
+  for (const char *style : {"pair", "fix", "compute"})
+    for (const char *name : {"sphfrac", "sphfrac/pull", "sphfrac/status"})
+      if (plugin_find(style, name) >= 0) plugin_erase(style, name);
   SPHFRAC_NS::register_styles(lmp, dlopen(nullptr, RTLD_LAZY), &plugin_register);
   return lmp;
 }
@@ -75,7 +79,7 @@ std::string error_of(LAMMPS *lmp, const std::string &cmds)
 double evaluate(LAMMPS *lmp, const std::string &expr)
 {
   run_commands(lmp, "variable sphfrac_test_eval equal " + expr);
-  return lmp->input->variable->compute_equal("sphfrac_test_eval");
+  return lmp->input->variable->compute_equal("v_sphfrac_test_eval");
 }
 
 std::vector<double> gather(LAMMPS *lmp, const std::string &what)
@@ -111,19 +115,19 @@ std::string plate_commands(int nx, int ny, double dx, const std::string &pair_ex
   const double m = 2600.0 * dx * dx;
   std::ostringstream c;
   c.precision(17);
-  c << "units si\ndimension 2\nboundary s s p\natom_style atomic\natom_modify map array\n"
+  c << "units si\ndimension 2\nboundary f f p\natom_style atomic\natom_modify map array\n"
     << "comm_modify vel yes\n"
     << "lattice sq " << dx << " origin 0.5 0.5 0.0\n"
     << "region box block 0 " << nx << " 0 " << ny << " -0.5 0.5\n"
     << "create_box 2 box\ncreate_atoms 1 box\n"
     << "mass * " << m << "\n"
-    << "pair_style sphfrac h " << 1.2 * dx << " " << pair_extra << "\n"
-    << "pair_coeff * * " << coeff << "\n"
-    << "neighbor " << 0.3 * dx << " bin\n"
     << "region rtop block INF INF " << ny - 3 << " INF INF INF\n"
     << "region rbot block INF INF INF 3 INF INF\n"
     << "group top region rtop\ngroup bot region rbot\ngroup grips union top bot\n"
     << "group body subtract all grips\n"
+    << "pair_style sphfrac h " << 1.2 * dx << " " << pair_extra << "\n"
+    << "pair_coeff * * " << coeff << "\n"
+    << "neighbor " << 0.3 * dx << " bin\n"
     << "timestep " << 0.25 * 1.2 * dx / 2661.0 << "\n";
   return c.str();
 }

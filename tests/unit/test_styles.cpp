@@ -52,7 +52,7 @@ State snapshot(LAMMPS *lmp)
 TEST(Smoke, StylesAreRegistered)
 {
   LAMMPS *lmp = open_lammps();
-  run_commands(lmp, plate_commands(6, 6, 0.01) + PULL + "compute st all sphfrac/status\nrun 0\n");
+  run_commands(lmp, plate_commands(6, 6, 0.01) + PULL + "compute st all sphfrac/status\nthermo_style custom step c_st[1] c_st[6] f_top[7]\nrun 0\n");
   EXPECT_DOUBLE_EQ(evaluate(lmp, "c_st[1]"), 36.0);
   EXPECT_GT(evaluate(lmp, "c_st[6]"), 0.0);
   EXPECT_DOUBLE_EQ(evaluate(lmp, "f_top[7]"), 0.06);    // auto area = box width x unit thickness
@@ -99,7 +99,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"contact", "contact -1", "2600 17e9 0.2 1e6 3e6 30", "", "stiffness factor > 0"},
         BadInput{"cfl", "cfl 2", "2600 17e9 0.2 1e6 3e6 30", "", "allowed 0 < cfl <= 1"},
         BadInput{"dtcheck", "dtcheck sometimes", "2600 17e9 0.2 1e6 3e6 30", "", "expected error, warn or no"},
-        BadInput{"fissure_file", "fissures /nonexistent/f.txt", "2600 17e9 0.2 1e6 3e6 30", "", "cannot read fissure file"},
+        BadInput{"fissure_file", "fissures /nonexistent/f.txt", "2600 17e9 0.2 1e6 3e6 30", "", "cannot open fissure file '/nonexistent/f.txt'"},
         BadInput{"unknown_keyword", "color red", "2600 17e9 0.2 1e6 3e6 30", "", "keyword 'color'"},
         BadInput{"coeff_count", "", "2600 17e9 0.2 1e6 3e6", "", "expects 8 or 9 arguments"},
         BadInput{"rho", "", "0 17e9 0.2 1e6 3e6 30", "", "rho0 = 0 must be > 0"},
@@ -216,7 +216,7 @@ TEST(Restart, WriteDataKeepsKappa)
   ASSERT_GT(nfailed, 0);
 
   lmp = open_lammps();
-  run_commands(lmp, "units si\ndimension 2\nboundary s s p\natom_style atomic\natom_modify map array\n"
+  run_commands(lmp, "units si\ndimension 2\nboundary f f p\natom_style atomic\natom_modify map array\n"
                     "comm_modify vel yes\nfix kappa all property/atom i_kappa ghost yes\n"
                     "read_data " + file + " fix kappa NULL kappa\n" +
                     "pair_style sphfrac h 0.006\npair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nrun 0\n");
