@@ -31,7 +31,7 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), speed(0.0), ramp(0.0), area(0.0), step0(0), disp(0.0), force_flag(0)
+    Fix(lmp, narg, arg), speed(0.0), ramp(0.0), area(0.0), step0(0), disp(0.0), peak(0.0)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix sphfrac/pull command: expected 'fix ID group sphfrac/pull vx vy vz "
@@ -75,11 +75,22 @@ FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
 
   speed = sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
   for (int k = 0; k < 3; k++) nvec[k] = (speed > 0.0) ? vel[k] / speed : 0.0;
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "fix sphfrac/pull: group '{}' has no atoms", group->names[igroup]);
   if (speed == 0.0) {
-    // a fixed grip: measure along the first constrained axis
+    // a held grip: measure along the first constrained axis, pointing from the box
+    // centre towards the grip, so that tension is positive at both ends
+    double sum[3] = {0.0, 0.0, 0.0}, all[3];
+    double **x = atom->x;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit)
+        for (int k = 0; k < 3; k++) sum[k] += x[i][k];
+    MPI_Allreduce(sum, all, 3, MPI_DOUBLE, MPI_SUM, world);
+    const double n = group->count(igroup);
     for (int k = 0; k < 3; k++)
       if (vset[k]) {
-        nvec[k] = 1.0;
+        const double centre = 0.5 * (domain->boxlo[k] + domain->boxhi[k]);
+        nvec[k] = (all[k] / n >= centre) ? 1.0 : -1.0;
         break;
       }
   }
@@ -91,8 +102,6 @@ FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
                  "give 'area A' for an oblique pull");
   }
 
-  if (group->count(igroup) == 0)
-    error->all(FLERR, "fix sphfrac/pull: group '{}' has no atoms", group->names[igroup]);
   // 'area auto': the box cross-section perpendicular to the pull, when the fix is defined
   if (area == 0.0) area = cross_section();
 
@@ -101,7 +110,7 @@ FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
   fall[0] = fall[1] = fall[2] = 0.0;
 
   vector_flag = 1;
-  size_vector = 7;
+  size_vector = 8;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -167,7 +176,10 @@ void FixSPHFracPull::post_force(int /*vflag*/)
       }
     }
   }
-  force_flag = 0;
+  // reaction and running peak of the nominal stress (every step, so no peak is missed)
+  MPI_Allreduce(fsum, fall, 3, MPI_DOUBLE, MPI_SUM, world);
+  const double stress = -(fall[0] * nvec[0] + fall[1] * nvec[1] + fall[2] * nvec[2]) / area;
+  if (stress > peak) peak = stress;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -186,15 +198,11 @@ double FixSPHFracPull::cross_section() const
 
 /* ----------------------------------------------------------------------
    1-3 reaction force, 4 reaction along n, 5 nominal stress,
-   6 grip displacement along n, 7 cross-section area
+   6 grip displacement along n, 7 cross-section area, 8 peak nominal stress so far
 ------------------------------------------------------------------------- */
 
 double FixSPHFracPull::compute_vector(int n)
 {
-  if (force_flag == 0) {
-    MPI_Allreduce(fsum, fall, 3, MPI_DOUBLE, MPI_SUM, world);
-    force_flag = 1;
-  }
   const double rn = -(fall[0] * nvec[0] + fall[1] * nvec[1] + fall[2] * nvec[2]);
   switch (n) {
     case 0:
@@ -209,6 +217,8 @@ double FixSPHFracPull::compute_vector(int n)
       return disp;
     case 6:
       return area;
+    case 7:
+      return peak;
     default:
       return 0.0;
   }
@@ -218,11 +228,11 @@ double FixSPHFracPull::compute_vector(int n)
 
 void FixSPHFracPull::write_restart(FILE *fp)
 {
-  double list[3] = {(double) step0, disp, area};
-  int size = 3 * sizeof(double);
+  double list[4] = {(double) step0, disp, area, peak};
+  int size = 4 * sizeof(double);
   if (comm->me == 0) {
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 3, fp);
+    fwrite(list, sizeof(double), 4, fp);
   }
 }
 
@@ -232,4 +242,5 @@ void FixSPHFracPull::restart(char *buf)
   step0 = (bigint) list[0];
   disp = list[1];
   area = list[2];
+  peak = list[3];
 }

@@ -37,8 +37,8 @@ class FixSPHFracPull : public Fix {
   double area;         // loaded cross-section (<= 0: auto from the box)
   bigint step0;        // time step at which the pull started
   double disp;         // displacement of the grip along nvec
-  double fsum[3], fall[3];
-  int force_flag;
+  double peak;         // largest nominal stress seen so far
+  double fsum[3], fall[3];    // internal force on the group: local, all ranks
 
   double ramp_factor(bigint) const;
   double cross_section() const;

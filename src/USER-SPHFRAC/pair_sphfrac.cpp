@@ -236,6 +236,7 @@ void PairSPHFrac::settings(int narg, char **arg)
   if (!have_h) error->all(FLERR, "Illegal pair_style sphfrac command: the smoothing length 'h <value>' is required");
   if (plane_strain && domain->dimension == 3)
     error->all(FLERR, "Illegal pair_style sphfrac plane strain: plane stress/strain apply to dimension 2 only");
+  create_state_fix();
 }
 
 /* ----------------------------------------------------------------------
@@ -390,13 +391,7 @@ void PairSPHFrac::init_style()
   failbit = group->bitmask[ig];
 
   // internal per-atom state; restored automatically from a restart file
-  Fix *state = SPHFRAC_NS::find_fix(modify, STATE_FIX_ID);
-  if (!state)
-    state = modify->add_fix(fmt::format("{} all property/atom d_rho d_sxx d_syy d_szz d_sxy d_sxz d_syz "
-                                        "i_mode d_tfail ghost yes", STATE_FIX_ID));
-  // write_data keeps kappa through the user's i_kappa property; the internal state
-  // would make the data file unreadable without this fix defined first
-  state->wd_section = 0;
+  create_state_fix();
   find_state_fields();
 
   request_half_list(neighbor, this, instance_me);
@@ -418,6 +413,23 @@ void PairSPHFrac::init_style()
     if (dtcheck == 2) error->all(FLERR, msg + " or use 'dtcheck warn'");
     else if (comm->me == 0) error->warning(FLERR, msg);
   }
+}
+
+/* ----------------------------------------------------------------------
+   internal per-atom state (fix property/atom): created by pair_style, so
+   dump custom can use its fields before the first run; after read_restart
+   it is created at the first run and then restored from the restart file
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::create_state_fix()
+{
+  Fix *state = SPHFRAC_NS::find_fix(modify, STATE_FIX_ID);
+  if (!state)
+    state = modify->add_fix(fmt::format("{} all property/atom d_rho d_sxx d_syy d_szz d_sxy d_sxz d_syz "
+                                        "i_mode d_tfail ghost yes", STATE_FIX_ID));
+  // write_data keeps kappa through the user's i_kappa property; the internal state
+  // would make the data file unreadable without this fix defined first
+  state->wd_section = 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -782,7 +794,9 @@ template <int DIM> void PairSPHFrac::force_loop(int /*eflag*/, int /*vflag*/)
         const double *si = sr[i], *sj = sr[j];
         double A[6];
         for (int k = 0; k < 6; k++) A[k] = si[k] + sj[k];
-        if (use_as) {
+        if (use_as && w > wdp[itype][jtype]) {
+          // only pairs closer than the initial spacing: the clumping signal; a stretched
+          // lattice keeps its exact elastic response
           const double fw = pow(w / wdp[itype][jtype], npow);
           for (int k = 0; k < 6; k++) A[k] += fw * (Ras[i][k] + Ras[j][k]);
         }

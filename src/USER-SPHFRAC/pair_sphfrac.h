@@ -88,6 +88,7 @@ class PairSPHFrac : public Pair {
 
   void allocate();
   void grow_work();
+  void create_state_fix();
   void find_state_fields();
   void init_new_atoms();
   void build_pair_cuts();

@@ -37,6 +37,9 @@ int main(int argc, char **argv)
     delete lammps;
 #if defined(LAMMPS_EXCEPTIONS)
   } catch (LAMMPSAbortException &ae) {
+    // the message is already in the screen buffer: flush it before the abort discards it
+    fflush(stdout);
+    fflush(stderr);
     MPI_Abort(ae.universe, 1);
   } catch (LAMMPSException &e) {
     rc = 1;
