@@ -8,8 +8,9 @@
    components is zeroed, after the internal force on the group has been
    summed.  Use together with fix nve on all atoms.  The reaction force
    is the force the grip applies to the specimen, R = -sum(f_internal);
-   the nominal stress is R.n / A, tension positive when the grip pulls
-   outwards (n = direction of the imposed velocity).
+   the nominal stress is R.n / A with n the outward direction of the grip
+   (from the box centre towards the grip, along the imposed velocity):
+   tension positive, compression negative.  The displacement is along n.
 ------------------------------------------------------------------------- */
 
 #include "fix_sphfrac_pull.h"
@@ -31,7 +32,7 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), speed(0.0), ramp(0.0), area(0.0), step0(0), disp(0.0), peak(0.0)
+    Fix(lmp, narg, arg), speed(0.0), vn(0.0), ramp(0.0), area(0.0), step0(0), disp(0.0), peak(0.0)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix sphfrac/pull command: expected 'fix ID group sphfrac/pull vx vy vz "
@@ -74,26 +75,32 @@ FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
   }
 
   speed = sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
-  for (int k = 0; k < 3; k++) nvec[k] = (speed > 0.0) ? vel[k] / speed : 0.0;
   if (group->count(igroup) == 0)
     error->all(FLERR, "fix sphfrac/pull: group '{}' has no atoms", group->names[igroup]);
+
+  // n: unit vector along the imposed velocity (along the first imposed axis for a held grip),
+  // oriented outwards, from the box centre towards the grip, so that tension is positive at
+  // both ends whether the grip pulls or pushes
+  for (int k = 0; k < 3; k++) nvec[k] = (speed > 0.0) ? vel[k] / speed : 0.0;
   if (speed == 0.0) {
-    // a held grip: measure along the first constrained axis, pointing from the box
-    // centre towards the grip, so that tension is positive at both ends
-    double sum[3] = {0.0, 0.0, 0.0}, all[3];
-    double **x = atom->x;
-    for (int i = 0; i < atom->nlocal; i++)
-      if (atom->mask[i] & groupbit)
-        for (int k = 0; k < 3; k++) sum[k] += x[i][k];
-    MPI_Allreduce(sum, all, 3, MPI_DOUBLE, MPI_SUM, world);
-    const double n = group->count(igroup);
     for (int k = 0; k < 3; k++)
       if (vset[k]) {
-        const double centre = 0.5 * (domain->boxlo[k] + domain->boxhi[k]);
-        nvec[k] = (all[k] / n >= centre) ? 1.0 : -1.0;
+        nvec[k] = 1.0;
         break;
       }
   }
+  double sum[3] = {0.0, 0.0, 0.0}, all[3];
+  double **x = atom->x;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit)
+      for (int k = 0; k < 3; k++) sum[k] += x[i][k];
+  MPI_Allreduce(sum, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  const double natoms = group->count(igroup);
+  double outward = 0.0;
+  for (int k = 0; k < 3; k++) outward += nvec[k] * (all[k] / natoms - 0.5 * (domain->boxlo[k] + domain->boxhi[k]));
+  if (outward < 0.0)
+    for (int k = 0; k < 3; k++) nvec[k] = -nvec[k];
+  vn = vel[0] * nvec[0] + vel[1] * nvec[1] + vel[2] * nvec[2];
   if (area == 0.0) {
     int naxes = 0;
     for (int k = 0; k < 3; k++) naxes += (fabs(nvec[k]) > 0.0);
@@ -159,7 +166,7 @@ void FixSPHFracPull::post_force(int /*vflag*/)
   const int nlocal = atom->nlocal;
 
   // the grip moved during this step with the speed imposed at the previous one
-  if (!update->setupflag) disp += update->dt * speed * ramp_factor(update->ntimestep - 1);
+  if (!update->setupflag) disp += update->dt * vn * ramp_factor(update->ntimestep - 1);
 
   const double fac = ramp_factor(update->ntimestep);
   double vnow[3];

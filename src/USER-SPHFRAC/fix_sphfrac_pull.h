@@ -31,8 +31,9 @@ class FixSPHFracPull : public Fix {
  protected:
   double vel[3];       // target velocity
   int vset[3];         // 1 if the component is imposed
-  double nvec[3];      // unit vector along the imposed velocity
+  double nvec[3];      // outward unit vector along the imposed velocity
   double speed;        // |imposed velocity|
+  double vn;           // imposed velocity along nvec (> 0 pulling, < 0 pushing)
   double ramp;         // ramp time (0 = step)
   double area;         // loaded cross-section (<= 0: auto from the box)
   bigint step0;        // time step at which the pull started

@@ -110,7 +110,8 @@ std::vector<double> gather(LAMMPS *lmp, const std::string &what)
   return all;
 }
 
-std::string plate_commands(int nx, int ny, double dx, const std::string &pair_extra, const std::string &coeff)
+std::string plate_commands(int nx, int ny, double dx, const std::string &pair_extra, const std::string &coeff,
+                           const std::string &pre_pair)
 {
   const double m = 2600.0 * dx * dx;
   std::ostringstream c;
@@ -125,6 +126,7 @@ std::string plate_commands(int nx, int ny, double dx, const std::string &pair_ex
     << "region rbot block INF INF INF 3 INF INF\n"
     << "group top region rtop\ngroup bot region rbot\ngroup grips union top bot\n"
     << "group body subtract all grips\n"
+    << pre_pair
     << "pair_style sphfrac h " << 1.2 * dx << " " << pair_extra << "\n"
     << "pair_coeff * * " << coeff << "\n"
     << "neighbor " << 0.3 * dx << " bin\n"

@@ -24,9 +24,11 @@ double evaluate(LAMMPS_NS::LAMMPS *, const std::string &expr);
 std::vector<double> gather(LAMMPS_NS::LAMMPS *, const std::string &what);
 std::string test_dir();
 // commands that set up an nx x ny 2D plate of spacing dx (E = 17 GPa, nu = 0.2, rho = 2600)
-// with groups top/bot (3 rows each) and body; pair_extra is appended to the pair_style line
+// with groups top/bot (3 rows each) and body; pair_extra is appended to the pair_style line,
+// pre_pair commands come just before it (lattice units)
 std::string plate_commands(int nx, int ny, double dx, const std::string &pair_extra = "",
-                           const std::string &coeff = "2600 17e9 0.2 1e6 3e6 30");
+                           const std::string &coeff = "2600 17e9 0.2 1e6 3e6 30",
+                           const std::string &pre_pair = "");
 std::string tmp_path(const std::string &name);
 
 }    // namespace sphfrac_test

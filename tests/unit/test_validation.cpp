@@ -1,7 +1,309 @@
-// Validation against analytic answers at reduced resolution (filled in below).
+// Validation of pair sphfrac against analytic answers, at reduced resolution.
+// Method notes: ../shared/notes/method.md section 4.
 #include "lmp_fixture.h"
+
+#include "input.h"
+#include "lammps.h"
+
 #include <gtest/gtest.h>
 #include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+using namespace sphfrac_test;
+using LAMMPS_NS::LAMMPS;
+
+namespace {
+
+const double E = 17e9, NU = 0.2, RHO = 2600.0;
+
+double cp_plane_stress()
+{
+  return std::sqrt(E / (RHO * (1 - NU * NU)));
+}
+double cp_plane_strain()
+{
+  return std::sqrt(E * (1 - NU) / (RHO * (1 + NU) * (1 - 2 * NU)));
+}
+
+// least-squares slope of y against x
+double slope(const std::vector<double> &x, const std::vector<double> &y)
+{
+  const double n = x.size();
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (size_t i = 0; i < x.size(); i++) {
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// square plate of n x n particles with marker rows/columns for strain measurement
+std::string marked_plate(int n, const std::string &pair_extra, const std::string &coeff = "2600 17e9 0.2 1e6 3e6 30")
+{
+  std::ostringstream c;
+  const int q1 = n / 4, q3 = (3 * n) / 4;
+  c << plate_commands(n, n, 0.6 / n, pair_extra, coeff);
+  c << "region m1 block INF INF " << q1 << " " << q1 + 1 << " INF INF\n"
+    << "region m2 block INF INF " << q3 << " " << q3 + 1 << " INF INF\n"
+    << "region mx1 block " << q1 << " " << q1 + 1 << " " << q1 << " " << q3 << " INF INF\n"
+    << "region mx2 block " << q3 << " " << q3 + 1 << " " << q1 << " " << q3 << " INF INF\n"
+    << "group m1 region m1\ngroup m2 region m2\ngroup mx1 region mx1\ngroup mx2 region mx2\n"
+    << "variable L0 equal $(xcm(m2,y)-xcm(m1,y))\nvariable W0 equal $(xcm(mx2,x)-xcm(mx1,x))\n"
+    << "variable ey equal (xcm(m2,y)-xcm(m1,y))/v_L0-1\n"
+    << "variable ex equal (xcm(mx2,x)-xcm(mx1,x))/v_W0-1\n"
+    << "variable s equal 0.5*(f_top[5]+f_bot[5])\n";
+  return c.str();
+}
+
+struct Slopes {
+  double E, nu;
+};
+
+// quasi-static uniaxial tension with failure off; grips free laterally
+Slopes tension_slopes(int n, const std::string &extra)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, marked_plate(n, "failure no " + extra) +
+                        "fix nve all nve\n"
+                        "fix top top sphfrac/pull NULL 0.05 0 ramp 2e-4\n"
+                        "fix bot bot sphfrac/pull NULL -0.05 0 ramp 2e-4\n"
+                        "thermo_style custom step v_s v_ey v_ex\n");
+  // skip the ramp and the first transits, then sample
+  run_commands(lmp, "run 600\n");
+  std::vector<double> ey, ex, s;
+  for (int k = 0; k < 24; k++) {
+    run_commands(lmp, "run 100\n");
+    ey.push_back(evaluate(lmp, "v_ey"));
+    ex.push_back(evaluate(lmp, "v_ex"));
+    s.push_back(evaluate(lmp, "v_s"));
+  }
+  close_lammps(lmp);
+  return {slope(ey, s), -slope(ey, ex)};
+}
+
+}    // namespace
+
+TEST(Validation, PWaveSpeedPlaneStressAndStrain)
+{
+  for (int strain = 0; strain < 2; strain++) {
+    const int nx = 8, ny = 240;
+    const double dx = 0.0025;
+    LAMMPS *lmp = open_lammps();
+    std::ostringstream c;
+    c << "units si\ndimension 2\nboundary p f p\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
+      << "lattice sq " << dx << " origin 0.5 0.5 0\nregion box block 0 " << nx << " 0 " << ny << " -0.5 0.5\n"
+      << "create_box 1 box\ncreate_atoms 1 box\nmass 1 " << RHO * dx * dx << "\n"
+      << "pair_style sphfrac h " << 1.2 * dx << " failure no visc 0.5 0" << (strain ? " plane strain" : "") << "\n"
+      << "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nneighbor " << 0.3 * dx << " bin\n"
+      << "region rbot block INF INF INF 3 INF INF\ngroup bot region rbot\n"
+      << "region s1 block INF INF 60 61 INF INF\nregion s2 block INF INF 180 181 INF INF\n"
+      << "group s1 region s1\ngroup s2 region s2\n"
+      << "timestep " << 0.2 * 1.2 * dx / 2800.0 << "\nfix nve all nve\n"
+      << "fix push bot sphfrac/pull NULL 0.1 0 ramp 2e-6\n"
+      << "variable v1 equal vcm(s1,y)\nvariable v2 equal vcm(s2,y)\nthermo_style custom step v_v1 v_v2\n";
+    run_commands(lmp, c.str());
+    // time at which each station reaches half the grip speed (linear interpolation)
+    double t1 = -1, t2 = -1, prev1 = 0, prev2 = 0, tprev = 0;
+    const double half = 0.05;
+    for (int k = 0; k < 2000 && t2 < 0; k++) {
+      run_commands(lmp, "run 2\n");
+      const double t = evaluate(lmp, "time");
+      const double a = evaluate(lmp, "v_v1"), b = evaluate(lmp, "v_v2");
+      if (t1 < 0 && a >= half) t1 = tprev + (t - tprev) * (half - prev1) / (a - prev1);
+      if (t2 < 0 && b >= half) t2 = tprev + (t - tprev) * (half - prev2) / (b - prev2);
+      prev1 = a;
+      prev2 = b;
+      tprev = t;
+    }
+    close_lammps(lmp);
+    ASSERT_GT(t1, 0.0);
+    ASSERT_GT(t2, t1);
+    const double c_meas = 120 * dx / (t2 - t1);
+    const double c_ref = strain ? cp_plane_strain() : cp_plane_stress();
+    RecordProperty(strain ? "cp_plane_strain_error" : "cp_plane_stress_error", std::to_string(c_meas / c_ref - 1));
+    printf("[ measured ] P-wave speed (%s): %.1f m/s, analytic %.1f m/s, error %+.2f %%\n",
+           strain ? "plane strain" : "plane stress", c_meas, c_ref, 100 * (c_meas / c_ref - 1));
+    EXPECT_NEAR(c_meas / c_ref, 1.0, 0.03);
+  }
+}
+
+TEST(Validation, UniaxialTensionPlaneStress)
+{
+  const Slopes r = tension_slopes(64, "");
+  printf("[ measured ] plane stress: E %.4g (error %+.2f %%), nu %.4f (error %+.2f %%)\n", r.E,
+         100 * (r.E / E - 1), r.nu, 100 * (r.nu / NU - 1));
+  EXPECT_NEAR(r.E / E, 1.0, 0.03);
+  EXPECT_NEAR(r.nu / NU, 1.0, 0.05);
+}
+
+TEST(Validation, UniaxialTensionPlaneStrain)
+{
+  const Slopes r = tension_slopes(64, "plane strain");
+  const double Eref = E / (1 - NU * NU), nuref = NU / (1 - NU);
+  printf("[ measured ] plane strain: slope %.4g (error %+.2f %%), ratio %.4f (error %+.2f %%)\n", r.E,
+         100 * (r.E / Eref - 1), r.nu, 100 * (r.nu / nuref - 1));
+  EXPECT_NEAR(r.E / Eref, 1.0, 0.03);
+  EXPECT_NEAR(r.nu / nuref, 1.0, 0.05);
+}
+
+TEST(Validation, IntactPlatePeakIsTensileStrength)
+{
+  // the example deck itself, intact 40 x 40 plate
+  char cwd[4096];
+  ASSERT_NE(getcwd(cwd, sizeof(cwd)), nullptr);
+  const std::string dir = tmp_path("intact");
+  ASSERT_EQ(system(("mkdir -p " + dir).c_str()), 0);
+  ASSERT_EQ(chdir(dir.c_str()), 0);
+  LAMMPS *lmp = open_lammps({"-var", "nx", "40", "-var", "dumpevery", "0", "-var", "thermoevery", "100000"});
+  lmp->input->file((test_dir() + "/../examples/tension/in.tension").c_str());
+  const double peak = evaluate(lmp, "v_peak");
+  const double nt = evaluate(lmp, "v_nt"), ns = evaluate(lmp, "v_ns");
+  const auto mode = gather(lmp, "mode");
+  const auto x = gather(lmp, "x0");
+  const auto y = gather(lmp, "x1");
+  close_lammps(lmp);
+  ASSERT_EQ(chdir(cwd), 0);
+  printf("[ measured ] intact peak %.4g Pa (error %+.2f %% of sigma_t), tensile %g, shear %g\n", peak,
+         100 * (peak / 1e6 - 1), nt, ns);
+  EXPECT_NEAR(peak / 1e6, 1.0, 0.10);
+  EXPECT_GT(nt, 20);
+  EXPECT_LT(ns, 0.05 * nt);
+  // a crack across the plate, perpendicular to the load: a band of +-2 rows holds most of the
+  // tensile failures, and they cover most of the width
+  const double dx = 0.015;
+  std::vector<int> rows(40, 0);
+  for (size_t i = 0; i < mode.size(); i++)
+    if (mode[i] == 3) rows[std::min(39, std::max(0, (int) (y[i] / dx)))]++;
+  const int best = std::max_element(rows.begin(), rows.end()) - rows.begin();
+  int band = 0;
+  for (int r = std::max(0, best - 2); r <= std::min(39, best + 2); r++) band += rows[r];
+  std::vector<int> cols(40, 0);
+  for (size_t i = 0; i < mode.size(); i++)
+    if (mode[i] == 3 && std::abs((int) (y[i] / dx) - best) <= 2) cols[std::min(39, (int) (x[i] / dx))] = 1;
+  int covered = 0;
+  for (int c : cols) covered += c;
+  printf("[ measured ] crack band at y = %.3f m holds %d of %g tensile failures and covers %d of 40 columns\n",
+         (best + 0.5) * dx, band, nt, covered);
+  EXPECT_GE(band, 36);
+  EXPECT_GE(covered, 36);
+}
+
+TEST(Validation, CompressionFailsInShearAtUCS)
+{
+  // large tensile strength: only Mohr-Coulomb shear can fail; UCS = 2c cos(phi)/(1-sin(phi))
+  const double c = 3e6, phi = 30.0 * M_PI / 180.0;
+  const double ucs = 2 * c * std::cos(phi) / (1 - std::sin(phi));
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(40, 40, 0.015, "failgroup core", "2600 17e9 0.2 1e9 3e6 30",
+                                   "region rcore block INF INF 6 34 INF INF\ngroup core region rcore\n") +
+                        "compute st all sphfrac/status\n"
+                        "variable s equal 0.5*(f_top[5]+f_bot[5])\n"
+                        "thermo_style custom step v_s c_st[3] c_st[4]\n"
+                        "fix nve all nve\n"
+                        "fix top top sphfrac/pull NULL -0.1 0 ramp 2e-4\n"
+                        "fix bot bot sphfrac/pull NULL 0.1 0 ramp 2e-4\n");
+  double peak = 0.0;
+  for (int k = 0; k < 120; k++) {
+    run_commands(lmp, "run 50\n");
+    const double s = -evaluate(lmp, "v_s");
+    peak = std::max(peak, s);
+    if (s < 0.5 * peak && evaluate(lmp, "c_st[4]") > 0) break;
+  }
+  const double nt = evaluate(lmp, "c_st[3]"), ns = evaluate(lmp, "c_st[4]");
+  close_lammps(lmp);
+  printf("[ measured ] compression peak %.4g Pa, UCS %.4g Pa (error %+.2f %%), shear %g, tensile %g\n", peak, ucs,
+         100 * (peak / ucs - 1), ns, nt);
+  EXPECT_NEAR(peak / ucs, 1.0, 0.15);
+  EXPECT_GT(ns, 10);
+  EXPECT_EQ(nt, 0);
+}
+
+// nearest-neighbour distances: pairs closer than 0.99 dx, and pairs within 1.01 dx
+static void neighbour_counts(LAMMPS *lmp, double dx, double &close, double &within)
+{
+  close = evaluate(lmp, "c_close");
+  within = evaluate(lmp, "c_within");
+  (void) dx;
+}
+
+static std::string hold_deck(int n, double strain, const std::string &extra)
+{
+  const double dx = 0.6 / n;
+  std::ostringstream c;
+  c.precision(10);
+  // ramp the grips to the target strain, then hold them
+  const double v = 0.05, tr = 2 * strain * (n - 5) * dx / (2 * v);
+  c << plate_commands(n, n, dx, "failure no " + extra)
+    << "fix nve all nve\n"
+    << "fix top top sphfrac/pull NULL " << v << " 0 ramp " << tr << "\n"
+    << "fix bot bot sphfrac/pull NULL -" << v << " 0 ramp " << tr << "\n"
+    << "compute cl all coord/atom cutoff " << 0.99 * dx << "\ncompute wi all coord/atom cutoff " << 1.01 * dx << "\n"
+    << "compute close all reduce sum c_cl\ncompute within all reduce sum c_wi\n"
+    << "thermo_style custom step c_close c_within\n"
+    << "run 0\nvariable within0 equal $(c_within)\n"
+    << "run " << (int) std::lround(tr / (0.25 * 1.2 * dx / 2661.0)) << "\n"
+    << "unfix top\nunfix bot\nfix top top sphfrac/pull NULL 0 0\nfix bot bot sphfrac/pull NULL 0 0\n"
+    << "variable s equal 0.5*(f_top[5]+f_bot[5])\n";
+  return c.str();
+}
+
+TEST(Validation, NoClumpingHeldAtEightyPercentOfStrength)
+{
+  const int n = 40;
+  const double dx = 0.6 / n;
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, hold_deck(n, 0.8e6 / E, ""));
+  const double within0 = evaluate(lmp, "v_within0");
+  double s_held = 0.0;
+  // 20 wave transits of the plate
+  const int steps = (int) std::lround(20 * 0.6 / cp_plane_stress() / (0.25 * 1.2 * dx / 2661.0));
+  double close = 0, within = 0, worst_close = 0, worst_within = within0;
+  for (int k = 0; k < 10; k++) {
+    run_commands(lmp, "run " + std::to_string(steps / 10) + "\n");
+    neighbour_counts(lmp, dx, close, within);
+    s_held += evaluate(lmp, "v_s") / 10;    // mean over the hold (the plate rings a little)
+    worst_close = std::max(worst_close, close);
+    worst_within = std::min(worst_within, within);
+  }
+  close_lammps(lmp);
+  printf("[ measured ] held at a mean %.3g Pa for 20 transits: pairs < 0.99 dx: %g, pairs < 1.01 dx: %g of %g\n", s_held,
+         worst_close, worst_within, within0);
+  EXPECT_NEAR(s_held, 0.8e6, 0.1e6);
+  EXPECT_EQ(worst_close, 0.0);
+  EXPECT_EQ(worst_within, within0);
+}
+
+TEST(Validation, ArtificialStressPreventsTensileInstability)
+{
+  // far beyond rock strength (0.5 % strain, 85 MPa) the tensile instability is real: it clumps
+  // particles without artificial stress and is suppressed with it
+  const int n = 24;
+  const double dx = 0.6 / n;
+  double close[2];
+  for (int as = 0; as < 2; as++) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, hold_deck(n, 5e-3, as ? "astress 0.3 4" : "astress 0 4"));
+    const int steps = (int) std::lround(30 * 0.6 / cp_plane_stress() / (0.25 * 1.2 * dx / 2661.0));
+    run_commands(lmp, "run " + std::to_string(steps) + "\n");
+    close[as] = evaluate(lmp, "c_close");
+    close_lammps(lmp);
+  }
+  printf("[ measured ] pairs closer than 0.99 dx after 30 transits at 0.5 %% strain: %g without, %g with "
+         "artificial stress\n", close[0], close[1]);
+  EXPECT_GT(close[0], 20.0);
+  EXPECT_EQ(close[1], 0.0);
+}
+
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
