@@ -15,6 +15,12 @@
 #include "modify.h"
 #include "neighbor.h"
 
+// the make build (Install.sh) writes sphfrac_version.h into LAMMPS' src/
+#if !defined(LAMMPS_VERSION_NUMBER) && defined(__has_include)
+#if __has_include("sphfrac_version.h")
+#include "sphfrac_version.h"
+#endif
+#endif
 #ifndef LAMMPS_VERSION_NUMBER
 #define LAMMPS_VERSION_NUMBER 20210929
 #endif

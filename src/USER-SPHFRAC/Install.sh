@@ -1,0 +1,34 @@
+# Install/uninstall USER-SPHFRAC into a LAMMPS source tree for the traditional make build:
+#   cp -r src/USER-SPHFRAC /path/to/lammps/src/ && cd /path/to/lammps/src && make yes-user-sphfrac && make mpi
+# (called by LAMMPS' make as: sh Install.sh 1|0|2 from inside src/)
+
+mode=$1
+files="pair_sphfrac.cpp pair_sphfrac.h fix_sphfrac_pull.cpp fix_sphfrac_pull.h
+       compute_sphfrac_status.cpp compute_sphfrac_status.h
+       sphfrac_compat.h sphfrac_kernels.h sphfrac_physics.h"
+
+action () {
+  if [ "$mode" = "0" ]; then
+    rm -f ../$1
+  elif ! cmp -s $1 ../$1; then
+    if [ "$mode" = "2" ]; then
+      if [ -e ../$1 ]; then cp $1 ..; fi
+    else
+      cp $1 ..
+    fi
+  fi
+}
+
+for f in $files; do action $f; done
+
+# numeric LAMMPS version for sphfrac_compat.h, from version.h (e.g. "29 Sep 2021" -> 20210929)
+if [ "$mode" = "0" ]; then
+  rm -f ../sphfrac_version.h
+else
+  v=$(sed -n 's/^#define LAMMPS_VERSION "\(.*\)"/\1/p' ../version.h)
+  set -- $v
+  m=$(echo "JanFebMarAprMayJunJulAugSepOctNovDec" | awk -v m="$2" '{print (index($0,m)+2)/3}')
+  printf '#define LAMMPS_VERSION_NUMBER %04d%02d%02d\n' "$3" "$m" "$1" > ../sphfrac_version.h.new
+  cmp -s ../sphfrac_version.h.new ../sphfrac_version.h || mv ../sphfrac_version.h.new ../sphfrac_version.h
+  rm -f ../sphfrac_version.h.new
+fi
