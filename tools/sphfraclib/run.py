@@ -1,0 +1,590 @@
+"""``sphfrac run`` (one tension case) and ``sphfrac plot`` (re-draw a case's images).
+
+``run`` generates the specimen with the fissure generator (in-process), runs
+examples/tension/in.tension with the project's LAMMPS (serial or under
+mpirun), shows progress with an ETA parsed from the thermo output and writes
+into the case directory::
+
+    specimen, specimen.fissures, specimen.csv   the data file (sphfrac fissures)
+    log.lammps, lammps.screen                    LAMMPS log and screen output
+    stress_strain.csv                            written by the deck
+    dump.tension.final.gz (+ dump.tension.N.gz)  OVITO-readable dumps
+    stress_strain.png                            MPa vs strain, peak and E-fit range
+    pattern_<stage>.png, patterns.png            damage patterns at the load stages
+    summary.json                                 results and every parameter (written last)
+
+The data file is called ``specimen`` (no dot, no directory) and LAMMPS runs in
+the case directory, because the deck's ``if "${data} == none"`` cannot parse
+a file name containing '.' or '/'.
+"""
+
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import threading
+import time
+
+from . import __version__
+from . import analysis as an
+from . import presets as presets_mod
+
+TOOLS_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REPO = os.path.dirname(TOOLS_DIR)
+DECK = os.path.join(REPO, "examples", "tension", "in.tension")
+DEFAULT_LMP = os.path.join(REPO, "build", "lmp")
+BUILD_HINT = ("build first with the README command: cmake -S . -B build && cmake --build build "
+              "(run from the repository root; scripts/install-deps.sh fetches LAMMPS once)")
+SPECIMEN = "specimen"
+NX_MIN = 16
+NX_MAX = 4000
+
+
+class UsageError(Exception):
+    """Bad command-line input (exit code 2)."""
+
+
+class RunError(Exception):
+    """The run could not be carried out (exit code 1)."""
+
+
+# ---------------------------------------------------------------- helpers
+
+def deck_defaults(deck=DECK):
+    """{name: default} of the deck's 'variable NAME index VALUE' lines."""
+    out = {}
+    try:
+        with open(deck) as fh:
+            for line in fh:
+                m = re.match(r"\s*variable\s+(\S+)\s+index\s+(\S+)", line)
+                if m:
+                    out[m.group(1)] = m.group(2)
+    except OSError:
+        pass
+    return out
+
+
+def machine_info():
+    model = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.lower().startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"nproc": os.cpu_count() or 1, "cpu_model": model, "hostname": platform.node()}
+
+
+def default_every(nx):
+    """stress_strain.csv interval: about 500 samples up to the peak at any nx."""
+    return max(1, int(round(nx / 20.0)))
+
+
+def check_scheme(name):
+    if name not in presets_mod.NAMES:
+        raise UsageError("unknown scheme %r (choose from %s)" % (name, ", ".join(presets_mod.NAMES)))
+    return name
+
+
+def check_nx(nx):
+    if not (NX_MIN <= nx <= NX_MAX):
+        raise UsageError("--nx must be between %d and %d (the deck needs %d grip + buffer rows per "
+                         "end), got %d" % (NX_MIN, NX_MAX, 6, nx))
+    return nx
+
+
+def find_lmp(path):
+    if not path:
+        path = DEFAULT_LMP
+    if os.sep not in path:
+        found = shutil.which(path)
+        if found:
+            return found
+    if not (os.path.isfile(path) and os.access(path, os.X_OK)):
+        raise RunError("LAMMPS executable %s not found or not executable; %s" % (path, BUILD_HINT))
+    return os.path.abspath(path)
+
+
+def mpi_prefix(np_, mpirun="mpirun"):
+    if np_ <= 1:
+        return []
+    exe = shutil.which(mpirun)
+    if exe is None:
+        raise RunError("--np %d needs %s on PATH (or --mpirun PATH)" % (np_, mpirun))
+    cmd = [exe, "--oversubscribe"]
+    if hasattr(os, "geteuid") and os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    return cmd + ["-np", str(np_)]
+
+
+def last_error(*paths):
+    """Last 'ERROR' line (with the next line if it is 'Last command:') of the files."""
+    for p in paths:
+        try:
+            with open(p, errors="replace") as fh:
+                lines = fh.read().splitlines()
+        except OSError:
+            continue
+        for k in range(len(lines) - 1, -1, -1):
+            if "ERROR" in lines[k]:
+                msg = lines[k].strip()
+                if k + 1 < len(lines) and lines[k + 1].startswith("Last command:"):
+                    msg += " | " + lines[k + 1].strip()
+                return msg
+    return None
+
+
+def _json_clean(obj):
+    """NaN/inf -> None so that summary.json is strict JSON."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _json_clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_clean(v) for v in obj]
+    return obj
+
+
+def write_json(path, obj):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as fh:
+        json.dump(_json_clean(obj), fh, indent=2, sort_keys=False)
+        fh.write("\n")
+    os.replace(tmp, path)
+
+
+def read_json(path):
+    with open(path) as fh:
+        return json.load(fh)
+
+
+# ---------------------------------------------------------------- specimen
+
+def make_specimen(out_dir, scheme, seed, nx, generator=None):
+    """Write out_dir/specimen(.fissures,.csv) with the fissure generator; returns its parameters."""
+    from . import fissures
+    p = argparse.ArgumentParser(add_help=False)
+    sub = p.add_subparsers(dest="command")
+    fissures.add_parser(sub)
+    path = os.path.join(out_dir, SPECIMEN)
+    argv = ["fissures", "--preset", scheme, "--seed", str(seed), "--nx", str(nx), "-o", path]
+    if generator:
+        argv += ["--generator", generator]
+    args = p.parse_args(argv)
+    try:
+        cfg = fissures.resolve(args)
+    except fissures.UsageError as e:
+        raise UsageError(str(e)) from None
+    try:
+        result, texts = fissures.build(cfg)
+        fissures.write_atomically([(path + suf, fissures._text_writer(text))
+                                   for suf, text in texts.items()])
+    except fissures.GenerationError as e:
+        raise RunError("specimen generation failed: %s" % e) from None
+    keep = ("preset", "generator", "a", "c", "M", "seed", "paper_eq11", "nx", "ny", "dx",
+            "width", "height", "rho", "fissure_width", "number", "length_mean", "length_sigma",
+            "length_min", "length_max", "angle_dist", "angle_mean", "angle_sigma", "min_dist",
+            "edge_dist", "gen_margin", "center_dist")
+    info = {k: cfg[k] for k in keep if k in cfg}
+    info.update(natoms=result["natoms"], nfissures=result["nfissures"],
+                nfissure_particles=result["nfissure_particles"], dropped=result["dropped"],
+                tool="sphfrac fissures %s" % __version__, argv=argv[1:])
+    return info
+
+
+def copy_specimen(src, out_dir):
+    """Copy a user data file (and FILE.fissures / FILE.csv) to out_dir/specimen."""
+    if not os.path.isfile(src):
+        raise UsageError("--data %s: no such file" % src)
+    dst = os.path.join(out_dir, SPECIMEN)
+    for suf in ("", ".fissures", ".csv"):
+        s = src + suf
+        if os.path.isfile(s) and os.path.abspath(s) != os.path.abspath(dst + suf):
+            shutil.copyfile(s, dst + suf)
+        elif suf and not os.path.isfile(s) and os.path.isfile(dst + suf) \
+                and os.path.abspath(src) != os.path.abspath(dst):
+            os.unlink(dst + suf)        # stale segment file of an earlier specimen
+    header = {}
+    with open(dst, errors="replace") as fh:
+        first = True
+        for line in fh:
+            if first:
+                first = False
+                continue
+            if not line.startswith("#"):
+                break
+            for tok in line[1:].split():
+                if "=" in tok:
+                    k, v = tok.split("=", 1)
+                    header[k] = v
+    info = {"source": os.path.abspath(src), "header": header}
+    for k in ("nx", "ny", "seed", "natoms", "nfissures", "nfissure_particles"):
+        if k in header:
+            try:
+                info[k] = int(header[k])
+            except ValueError:
+                pass
+    for k in ("preset", "generator"):
+        if k in header:
+            info[k] = header[k]
+    return info
+
+
+# ---------------------------------------------------------------- progress
+
+class Progress:
+    """Parses thermo lines (Step Time v_strain v_stress v_peak v_nt v_ns CPULeft) and shows
+    one updating status line on stderr: strain vs the expected peak strain sigma_t/E before
+    the failure, stress drop towards the stop criterion after it."""
+
+    def __init__(self, label, eps_peak, stopfrac, stream=None, enabled=True):
+        self.label = label
+        self.eps_peak = eps_peak
+        self.stopfrac = stopfrac
+        self.stream = stream or sys.stderr
+        self.enabled = enabled
+        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.cols = None
+        self.t0 = time.time()
+        self.last_decile = -1
+        self.width = 0
+        self.shown = False
+
+    def fraction(self, strain, stress, peak, nfail):
+        pre = 0.85 * min(max(strain / self.eps_peak, 0.0), 1.0) if self.eps_peak > 0 else 0.0
+        if nfail > 0 and peak > 0 and stress < 0.9 * peak:
+            drop = (peak - stress) / max((1.0 - self.stopfrac) * peak, 1e-300)
+            return max(pre, 0.85 + 0.15 * min(max(drop, 0.0), 1.0))
+        return pre
+
+    def feed(self, line):
+        tok = line.split()
+        if not tok:
+            return
+        if tok[0] == "Step" and "v_strain" in tok:
+            self.cols = tok
+            return
+        if self.cols is None or len(tok) != len(self.cols):
+            return
+        try:
+            vals = dict(zip(self.cols, (float(t) for t in tok)))
+        except ValueError:
+            return
+        strain, stress = vals.get("v_strain", 0.0), vals.get("v_stress", 0.0)
+        peak = vals.get("v_peak", stress)
+        nfail = vals.get("v_nt", 0.0) + vals.get("v_ns", 0.0)
+        f = self.fraction(strain, stress, peak, nfail)
+        el = time.time() - self.t0
+        eta = "ETA %s" % fmt_seconds(el * (1.0 - f) / f) if f > 0.02 else "ETA ?"
+        msg = ("%s: step %d  strain %.3e  stress %.3f MPa  peak %.3f MPa  failed %d  %3.0f%%  %s"
+               % (self.label, int(vals.get("Step", 0)), strain, stress * 1e-6, peak * 1e-6,
+                  int(nfail), 100 * f, eta))
+        self.show(msg, f)
+
+    def show(self, msg, f):
+        if not self.enabled:
+            return
+        if self.tty:
+            pad = max(self.width - len(msg), 0)
+            self.stream.write("\r" + msg + " " * pad)
+            self.width = len(msg)
+            self.stream.flush()
+            self.shown = True
+        else:
+            dec = int(10 * f)
+            if dec > self.last_decile:
+                self.last_decile = dec
+                self.stream.write(msg + "\n")
+                self.stream.flush()
+
+    def done(self, msg=None):
+        if not self.enabled:
+            return
+        if self.tty and self.shown:
+            self.stream.write("\r" + " " * self.width + "\r")
+        if msg:
+            self.stream.write(msg + "\n")
+        self.stream.flush()
+
+
+def fmt_seconds(s):
+    if not math.isfinite(s):
+        return "?"
+    s = int(round(s))
+    if s < 60:
+        return "%ds" % s
+    if s < 3600:
+        return "%dm%02ds" % (s // 60, s % 60)
+    return "%dh%02dm" % (s // 3600, (s % 3600) // 60)
+
+
+# ---------------------------------------------------------------- one case
+
+def case_name(scheme, seed, nx):
+    return "%s_s%d_nx%d" % (scheme, seed, nx)
+
+
+def run_case(cfg, progress=True, stream=None):
+    """Run one case.  cfg keys: out, scheme | data, seed, nx, np, lmp, mpirun, vars (list of
+    (name, value)), dumpevery, generator, deck, command (argv of the tool, for the record).
+    Returns the summary dict (also written to out/summary.json)."""
+    t_start = time.time()
+    stream = stream or sys.stderr
+    out = os.path.abspath(cfg["out"])
+    deck = os.path.abspath(cfg.get("deck") or DECK)
+    if not os.path.isfile(deck):
+        raise RunError("deck %s not found" % deck)
+    lmp = find_lmp(cfg.get("lmp"))
+    np_ = int(cfg.get("np") or 1)
+    if np_ < 1:
+        raise UsageError("--np must be >= 1, got %d" % np_)
+    prefix = mpi_prefix(np_, cfg.get("mpirun") or "mpirun")
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        raise RunError("cannot create output directory %s: %s" % (out, e.strerror or e)) from None
+    # stale results of an earlier attempt
+    for f in os.listdir(out):
+        if f in ("summary.json", "stress_strain.csv", "log.lammps", "lammps.screen") or \
+                (f.startswith("dump.tension.") and f.endswith(".gz")) or \
+                (f.startswith("pattern") and f.endswith(".png")):
+            os.unlink(os.path.join(out, f))
+
+    scheme = cfg.get("scheme")
+    if cfg.get("data"):
+        spec = copy_specimen(cfg["data"], out)
+        nx = spec.get("nx", cfg.get("nx") or 200)
+        seed = spec.get("seed")
+    else:
+        check_scheme(scheme)
+        nx = check_nx(int(cfg["nx"]))
+        seed = int(cfg["seed"])
+        spec = make_specimen(out, scheme, seed, nx, cfg.get("generator"))
+
+    defaults = deck_defaults(deck)
+    dumpevery = int(cfg.get("dumpevery") or 0)
+    every = default_every(nx)
+    dvars = {"data": SPECIMEN, "nx": str(nx), "dumpevery": str(dumpevery), "every": str(every),
+             "thermoevery": str(10 * every)}
+    user_vars = [(str(k), str(v)) for k, v in (cfg.get("vars") or [])]
+    for k, v in user_vars:
+        dvars[k] = v
+    if dvars["data"] != SPECIMEN:
+        raise UsageError("--var data is set by sphfrac run (use --data FILE)")
+    allvars = dict(defaults)
+    allvars.update(dvars)
+
+    cmd = prefix + [lmp, "-in", deck]
+    for k, v in dvars.items():
+        cmd += ["-var", k, v]
+    cmd += ["-log", "log.lammps"]
+    cmd_str = " ".join(_quote(c) for c in cmd)
+
+    def _num(name, fallback):
+        try:
+            return float(allvars.get(name, fallback))
+        except ValueError:
+            return fallback
+    eps_peak = _num("sigt", 1e6) / _num("E", 17e9)
+    label = case_name(scheme, seed, nx) if not cfg.get("data") else os.path.basename(cfg["data"])
+    prog = Progress(label, eps_peak, _num("stopfrac", 0.05), stream=stream, enabled=progress)
+
+    env = dict(os.environ)
+    env.setdefault("OMP_NUM_THREADS", "1")
+    screen_path = os.path.join(out, "lammps.screen")
+    done_line = None
+    t_lmp = time.time()
+    try:
+        proc = subprocess.Popen(cmd, cwd=out, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL, env=env, universal_newlines=True,
+                                bufsize=1, errors="replace")
+    except OSError as e:
+        raise RunError("cannot start %s: %s" % (cmd[0], e.strerror or e)) from None
+    try:
+        with open(screen_path, "w") as scr:
+            for line in proc.stdout:
+                scr.write(line)
+                prog.feed(line)
+                if line.startswith("SPHFRAC DONE"):
+                    done_line = line.strip()
+        rc = proc.wait()
+    except KeyboardInterrupt:
+        proc.terminate()
+        proc.wait()
+        prog.done()
+        raise RunError("interrupted; LAMMPS stopped")
+    lmp_wall = time.time() - t_lmp
+    if rc != 0 or done_line is None:
+        prog.done()
+        err = last_error(os.path.join(out, "log.lammps"), screen_path)
+        raise RunError("LAMMPS failed (exit code %d) in %s: %s\n  command: %s"
+                       % (rc, out, err or "no ERROR line; see %s" % screen_path, cmd_str))
+    prog.done()
+
+    done = {}
+    for tok in done_line.split()[2:]:
+        if "=" in tok:
+            k, v = tok.split("=", 1)
+            try:
+                done[k] = float(v)
+            except ValueError:
+                done[k] = v
+    ss = an.read_stress_strain(os.path.join(out, "stress_strain.csv"))
+    res = an.analyze_curve(ss)
+
+    summ = {
+        "tool": "sphfrac run %s" % __version__,
+        "status": "ok",
+        "scheme": scheme if not cfg.get("data") else spec.get("preset"),
+        "scheme_description": presets_mod.DESCRIPTIONS.get(scheme) if not cfg.get("data") else None,
+        "seed": seed,
+        "nx": nx,
+        "np": np_,
+        "generator": spec.get("generator"),
+        "data_file": os.path.join(out, SPECIMEN),
+        "specimen": spec,
+    }
+    summ.update({k: res[k] for k in ("E_Pa", "E_GPa", "E_fit_range", "peak_stress_Pa",
+                                     "peak_stress_MPa", "strain_at_peak", "time_at_peak_s",
+                                     "final_strain", "final_time_s", "nsamples")})
+    summ["n_tensile"] = res.get("n_tensile", int(done.get("tensile", 0)))
+    summ["n_shear"] = res.get("n_shear", int(done.get("shear", 0)))
+    summ["n_failed"] = res.get("n_failed")
+    summ["n_fissure_particles"] = res.get("n_fissure")
+    summ["stages"] = res["stages"]
+    summ["lammps_done"] = done
+    summ["lammps"] = {"executable": lmp, "deck": deck, "command": cmd, "command_line": cmd_str,
+                      "cwd": out, "var_overrides": dict(user_vars), "variables": allvars,
+                      "wall_time_s": lmp_wall}
+    summ["command"] = cfg.get("command")
+    summ["machine"] = machine_info()
+    summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
+    from . import plotting
+    summ["images"] = [os.path.basename(p) for p in plotting.plot_case(out, res, summ)]
+    summ["wall_time_s"] = time.time() - t_start
+    write_json(os.path.join(out, "summary.json"), summ)
+    return summ
+
+
+def _quote(s):
+    if re.match(r"^[\w@%+=:,./-]+$", s):
+        return s
+    return "'" + s.replace("'", "'\"'\"'") + "'"
+
+
+# ---------------------------------------------------------------- command line
+
+def add_common_run_options(p):
+    p.add_argument("--nx", type=int, default=200,
+                   help="particles across the 0.6 m plate (default 200 = paper resolution)")
+    p.add_argument("--np", type=int, default=1, metavar="P",
+                   help="MPI ranks per run (default 1 = serial, no mpirun)")
+    p.add_argument("--lmp", default=DEFAULT_LMP,
+                   help="LAMMPS executable (default <repo>/build/lmp)")
+    p.add_argument("--mpirun", default="mpirun", help="MPI launcher for --np > 1 (default mpirun)")
+    p.add_argument("--deck", default=DECK, help="LAMMPS input (default examples/tension/in.tension)")
+    p.add_argument("--generator", help="LCG constant set for the fissure generator "
+                                       "(default: the generator's default)")
+    p.add_argument("--dumpevery", type=int, default=0, metavar="N",
+                   help="also dump every N steps (default 0: only dump.tension.final.gz, from "
+                        "which the patterns at all load stages are drawn)")
+    p.add_argument("--var", nargs=2, action="append", metavar=("NAME", "VALUE"), default=[],
+                   help="forward '-var NAME VALUE' to the deck (repeatable), e.g. --var sigt 2e6")
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "run", prog="sphfrac run",
+        help="generate a specimen, run the tension deck, write curves, patterns, summary.json",
+        description="Generate a specimen (fissure scheme + seed, or --data FILE), run "
+                    "examples/tension/in.tension with the project's LAMMPS and write into "
+                    "--out DIR: specimen, stress_strain.csv, dumps, stress_strain.png, "
+                    "pattern_*.png, patterns.png and summary.json.")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--scheme", help="fissure scheme: %s" % ", ".join(presets_mod.NAMES))
+    src.add_argument("--data", metavar="FILE",
+                     help="use this data file (from 'sphfrac fissures') instead of a scheme")
+    p.add_argument("--seed", type=int, default=1, help="generator seed (default 1)")
+    add_common_run_options(p)
+    p.add_argument("--out", metavar="DIR", help="case directory (required)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress line")
+    p.set_defaults(handler=handle, subparser=p)
+
+    q = subparsers.add_parser(
+        "plot", prog="sphfrac plot", help="re-draw the images of one case directory",
+        description="Re-draw stress_strain.png, pattern_*.png and patterns.png of a case "
+                    "directory from its stress_strain.csv and dump.tension.final.gz.")
+    q.add_argument("case_dir", metavar="CASE_DIR")
+    q.set_defaults(handler=handle_plot, subparser=q)
+
+
+def validate_common(args):
+    if args.np < 1:
+        raise UsageError("--np must be >= 1, got %d" % args.np)
+    if args.dumpevery < 0:
+        raise UsageError("--dumpevery must be >= 0, got %d" % args.dumpevery)
+    for name, _ in args.var:
+        if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
+            raise UsageError("--var: bad variable name %r" % name)
+        if name == "data":
+            raise UsageError("--var data is set by sphfrac run (use --data FILE)")
+
+
+def handle(args, parser):
+    try:
+        if not args.out:
+            raise UsageError("--out DIR is required")
+        if not args.scheme and not args.data:
+            raise UsageError("give --scheme NAME (%s) or --data FILE" % ", ".join(presets_mod.NAMES))
+        if args.scheme:
+            check_scheme(args.scheme)
+            check_nx(args.nx)
+        validate_common(args)
+    except UsageError as e:
+        parser.error(str(e))
+    cfg = {"out": args.out, "scheme": args.scheme, "data": args.data, "seed": args.seed,
+           "nx": args.nx, "np": args.np, "lmp": args.lmp, "mpirun": args.mpirun,
+           "deck": args.deck, "generator": args.generator, "dumpevery": args.dumpevery,
+           "vars": args.var, "command": ["sphfrac"] + sys.argv[1:]}
+    try:
+        s = run_case(cfg, progress=not args.quiet)
+    except UsageError as e:
+        parser.error(str(e))
+    except (RunError, an.AnalysisError) as e:
+        sys.stderr.write("sphfrac run: error: %s\n" % e)
+        return 1
+    sys.stdout.write("sphfrac run: %s done in %.1f s: E = %.3f GPa (fit %d samples), peak %.4f MPa "
+                     "at strain %.4g, %d tensile / %d shear failures -> %s\n"
+                     % (os.path.basename(os.path.abspath(args.out)), s["wall_time_s"],
+                        s["E_GPa"] if s["E_GPa"] is not None else float("nan"),
+                        s["E_fit_range"]["npoints"], s["peak_stress_MPa"], s["strain_at_peak"],
+                        s["n_tensile"], s["n_shear"], os.path.join(args.out, "summary.json")))
+    return 0
+
+
+def handle_plot(args, parser):
+    from . import plotting
+    d = args.case_dir
+    if not os.path.isdir(d):
+        parser.error("%s is not a directory" % d)
+    summ = {}
+    if os.path.isfile(os.path.join(d, "summary.json")):
+        try:
+            summ = read_json(os.path.join(d, "summary.json"))
+        except (OSError, ValueError):
+            summ = {}
+    try:
+        files = plotting.plot_case(d, None, summ)
+    except an.AnalysisError as e:
+        sys.stderr.write("sphfrac plot: error: %s\n" % e)
+        return 1
+    sys.stdout.write("sphfrac plot: wrote %s\n" % ", ".join(os.path.basename(f) for f in files))
+    return 0

@@ -1,0 +1,411 @@
+"""``sphfrac sweep`` (schemes x seeds) and ``sphfrac analyze`` (re-build its tables and figures).
+
+Each case runs in DIR/<scheme>_s<seed>_nx<nx>/ through :func:`run.run_case`
+(the code of ``sphfrac run``); a case whose summary.json exists is skipped, so
+an interrupted sweep is resumed by running the same command again.  Up to
+--jobs cases run side by side.  ``analyze`` (also called at the end of a sweep)
+writes DIR/summary.csv, DIR/summary.md and the figures::
+
+    fig_curves_{A,B,C}.png     stress-strain curves per family, intact as reference
+    fig_trend_length.png       E and peak strength vs fissure length  (N 18, 45 deg)
+    fig_trend_angle.png        ... vs fissure angle                   (N 18, 0.04 m)
+    fig_trend_number.png       ... vs number of fissures               (0.04 m, 45 deg; intact = 0)
+    fig_patterns_{A,B,C}.png   damage patterns of the first seed of each scheme at the load stages
+"""
+
+import concurrent.futures
+import csv
+import datetime
+import math
+import os
+import sys
+import threading
+import time
+
+from . import analysis as an
+from . import presets as presets_mod
+from . import run as runmod
+
+FAMILIES = ("A", "B", "C")
+DEFAULT_SCHEMES = ["intact"] + [n for n in presets_mod.NAMES if n != "intact"]
+
+#: trend name -> (varied preset key, axis label, preset values the other two keys must have)
+TRENDS = {
+    "length": ("length_mean", "mean fissure length [m]", {"number": 18, "angle_mean": 45.0}, "A"),
+    "angle": ("angle_mean", "mean fissure angle [deg]", {"number": 18, "length_mean": 0.04}, "B"),
+    "number": ("number", "number of fissures N", {"length_mean": 0.04, "angle_mean": 45.0}, "C"),
+}
+
+CSV_FIELDS = ["scheme", "seed", "nx", "np", "E_GPa", "peak_MPa", "strain_at_peak",
+              "E_fit_npoints", "n_tensile", "n_shear", "n_fissure_particles", "nfissures",
+              "final_strain", "wall_time_s", "case"]
+
+
+# ---------------------------------------------------------------- helpers
+
+def parse_list(text, what):
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    if not items:
+        raise runmod.UsageError("%s: empty list" % what)
+    return items
+
+
+def parse_seeds(args):
+    if args.seeds is not None and args.nseeds is not None:
+        raise runmod.UsageError("give either --seeds or --nseeds, not both")
+    if args.seeds is not None:
+        try:
+            seeds = [int(s) for s in parse_list(args.seeds, "--seeds")]
+        except ValueError:
+            raise runmod.UsageError("--seeds must be a comma-separated list of integers, got %r"
+                                    % args.seeds) from None
+    else:
+        n = 5 if args.nseeds is None else args.nseeds
+        if n < 1:
+            raise runmod.UsageError("--nseeds must be >= 1, got %d" % n)
+        seeds = list(range(1, n + 1))
+    if len(set(seeds)) != len(seeds):
+        raise runmod.UsageError("--seeds has duplicates: %s" % args.seeds)
+    return seeds
+
+
+def find_cases(root):
+    """Case directories (sub-directories of root with a summary.json), sorted by name."""
+    out = []
+    try:
+        names = sorted(os.listdir(root))
+    except OSError as e:
+        raise an.AnalysisError("cannot list %s: %s" % (root, e.strerror or e)) from None
+    for n in names:
+        d = os.path.join(root, n)
+        if os.path.isfile(os.path.join(d, "summary.json")):
+            out.append(d)
+    return out
+
+
+def _order_key(scheme):
+    return (presets_mod.NAMES.index(scheme) if scheme in presets_mod.NAMES else len(presets_mod.NAMES),
+            str(scheme))
+
+
+def load_case(d):
+    """(row for summary.csv, curve dict, analysis result, summary.json dict) of one case;
+    E, peak and strain at peak are recomputed from stress_strain.csv."""
+    summ = runmod.read_json(os.path.join(d, "summary.json"))
+    ss = None
+    res = None
+    csv_path = os.path.join(d, "stress_strain.csv")
+    if os.path.isfile(csv_path):
+        ss = an.read_stress_strain(csv_path)
+        res = an.analyze_curve(ss)
+    src = res if res is not None else summ
+
+    def g(key):
+        v = src.get(key)
+        return float("nan") if v is None else v
+    E_Pa = g("E_Pa")
+    row = {
+        "scheme": summ.get("scheme") or os.path.basename(d),
+        "seed": summ.get("seed"),
+        "nx": summ.get("nx"),
+        "np": summ.get("np"),
+        "E_GPa": E_Pa * 1e-9,
+        "peak_MPa": g("peak_stress_Pa") * 1e-6,
+        "strain_at_peak": g("strain_at_peak"),
+        "E_fit_npoints": (src.get("E_fit_range") or {}).get("npoints"),
+        "n_tensile": src.get("n_tensile", summ.get("n_tensile")),
+        "n_shear": src.get("n_shear", summ.get("n_shear")),
+        "n_fissure_particles": summ.get("n_fissure_particles", src.get("n_fissure")),
+        "nfissures": (summ.get("specimen") or {}).get("nfissures"),
+        "final_strain": g("final_strain"),
+        "wall_time_s": summ.get("wall_time_s"),
+        "case": os.path.basename(d),
+    }
+    return row, ss, res, summ
+
+
+def _cell(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if not math.isfinite(v) else "%.6g" % v
+    return str(v)
+
+
+# ---------------------------------------------------------------- analyze
+
+def analyze(root, out_stream=None, figures=True):
+    """Re-build DIR/summary.csv, DIR/summary.md and the figures.  Returns (rows, table)."""
+    out_stream = out_stream or sys.stdout
+    cases = find_cases(root)
+    if not cases:
+        raise an.AnalysisError("no case directories with summary.json in %s" % root)
+    loaded = []
+    for d in cases:
+        try:
+            loaded.append(load_case(d))
+        except (an.AnalysisError, ValueError, OSError) as e:
+            sys.stderr.write("sphfrac analyze: warning: skipping %s: %s\n" % (d, e))
+    if not loaded:
+        raise an.AnalysisError("no usable case in %s" % root)
+    loaded.sort(key=lambda t: (_order_key(t[0]["scheme"]), t[0]["nx"] or 0, t[0]["seed"] or 0))
+    nxs = sorted({t[0]["nx"] for t in loaded if t[0]["nx"] is not None})
+    if len(nxs) > 1:        # several resolutions in one directory: keep them apart
+        for t in loaded:
+            t[0]["scheme"] = "%s@nx%s" % (t[0]["scheme"], t[0]["nx"])
+    rows = [t[0] for t in loaded]
+
+    with open(os.path.join(root, "summary.csv"), "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(CSV_FIELDS)
+        for r in rows:
+            w.writerow([_cell(r[k]) for k in CSV_FIELDS])
+
+    order = []
+    for r in rows:
+        if r["scheme"] not in order:
+            order.append(r["scheme"])
+    table = an.scheme_table(rows, order)
+    write_markdown(root, rows, table)
+    if figures:
+        write_figures(root, loaded)
+    out_stream.write("sphfrac analyze: %d cases, %d schemes -> %s, %s and figures\n"
+                     % (len(rows), len(table), os.path.join(root, "summary.csv"),
+                        os.path.join(root, "summary.md")))
+    return rows, table
+
+
+def write_markdown(root, rows, table):
+    meta = {}
+    mp = os.path.join(root, "sweep.json")
+    if os.path.isfile(mp):
+        try:
+            meta = runmod.read_json(mp)
+        except (OSError, ValueError):
+            meta = {}
+    mach = meta.get("machine") or runmod.machine_info()
+    case_wall = sum(r["wall_time_s"] or 0.0 for r in rows)
+    L = ["# USER-SPHFRAC tension sweep: %s" % os.path.abspath(root), ""]
+    L.append("- command: `%s`" % (" ".join(meta["command"]) if meta.get("command")
+                                  else "sphfrac analyze %s" % root))
+    L.append("- machine: %s, nproc %s, CPU %s" % (mach.get("hostname", "?"), mach.get("nproc"),
+                                                 mach.get("cpu_model")))
+    if meta.get("elapsed_s") is not None:
+        total = meta["elapsed_s"] + (meta.get("previous_elapsed_s") or 0.0)
+        L.append("- total wall time: %.1f s (sweep, all calls, jobs %s, np %s); sum over the "
+                 "cases %.1f s" % (total, meta.get("jobs"), meta.get("np"), case_wall))
+    else:
+        L.append("- total wall time: sum over the cases %.1f s" % case_wall)
+    L.append("- %d cases; nx %s; written %s" % (len(rows), ", ".join(sorted({str(r["nx"]) for r in rows})),
+                                               datetime.datetime.now().isoformat(timespec="seconds")))
+    L.append("- E: least-squares slope of the pre-peak curve between 20 % and 60 % of the peak "
+             "stress; mean ± sample standard deviation over the seeds")
+    L.append("")
+    L.append("| scheme | description | n | seeds | E [GPa] | peak strength [MPa] | strain at peak [1e-6] |")
+    L.append("|---|---|---|---|---|---|---|")
+    for t in table:
+        base = t["scheme"].split("@")[0]
+        L.append("| %s | %s | %d | %s | %s | %s | %s |" % (
+            t["scheme"], presets_mod.DESCRIPTIONS.get(base, ""), t["n"],
+            ",".join(str(s) for s in t["seeds"]),
+            an.fmt_pm(*t["E_GPa"], digits=4), an.fmt_pm(*t["peak_MPa"], digits=4),
+            an.fmt_pm(t["strain_at_peak"][0] * 1e6, t["strain_at_peak"][1] * 1e6, digits=4)))
+    L.append("")
+    with open(os.path.join(root, "summary.md"), "w") as fh:
+        fh.write("\n".join(L) + "\n")
+
+
+def write_figures(root, loaded):
+    from . import plotting
+    by = {}
+    for row, ss, res, summ in loaded:
+        by.setdefault(row["scheme"], []).append((row, ss, res, summ))
+    labels = {s: presets_mod.DESCRIPTIONS.get(s.split("@")[0], "") for s in by}
+
+    for fam in FAMILIES:
+        curves = {}
+        for s in ["intact"] + [n for n in presets_mod.NAMES if n.startswith(fam)]:
+            if s in by:
+                curves[s] = [(r["seed"], ss["strain"], ss["stress"]) for r, ss, _, _ in by[s]
+                             if ss is not None]
+        plotting.curves_png(os.path.join(root, "fig_curves_%s.png" % fam), fam, curves, labels)
+
+    table = {t["scheme"]: t for t in an.scheme_table([t[0] for t in loaded])}
+    intact = None
+    if "intact" in table:
+        t = table["intact"]
+        intact = (0, "intact", t["E_GPa"], t["peak_MPa"])
+    for name, (key, xlabel, fixed, fam) in TRENDS.items():
+        pts = {}
+        cands = [n for n in presets_mod.NAMES if n in table and
+                 all(presets_mod.PRESETS[n][k] == v for k, v in fixed.items())]
+        # identical parameter sets (A2 = C2): prefer the trend's own family
+        cands.sort(key=lambda n: (not n.startswith(fam), presets_mod.NAMES.index(n)))
+        for n in cands:
+            x = presets_mod.PRESETS[n][key]
+            if x not in pts:
+                t = table[n]
+                pts[x] = (x, n, t["E_GPa"], t["peak_MPa"])
+        points = [pts[x] for x in sorted(pts)]
+        plotting.trend_png(os.path.join(root, "fig_trend_%s.png" % name), xlabel, points,
+                           None if name == "number" else intact,
+                           "E and peak strength vs %s" % name)
+
+    for fam in FAMILIES:
+        entries = []
+        for s in [n for n in presets_mod.NAMES if n.startswith(fam)]:
+            if s not in by:
+                continue
+            row, ss, res, summ = by[s][0]           # first seed
+            dp = os.path.join(root, row["case"], "dump.tension.final.gz")
+            if res is None or not os.path.isfile(dp):
+                continue
+            entries.append(("%s (seed %s)" % (s, row["seed"]), an.read_dump(dp), res["stages"]))
+        plotting.patterns_grid_png(os.path.join(root, "fig_patterns_%s.png" % fam), fam, entries)
+
+
+# ---------------------------------------------------------------- sweep
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "sweep", prog="sphfrac sweep", help="run schemes x seeds (resumable) and analyze them",
+        description="Run every scheme x seed as DIR/<scheme>_s<seed>_nx<nx>/ with the code of "
+                    "'sphfrac run' (cases with a summary.json are skipped), then write "
+                    "DIR/summary.csv, DIR/summary.md and the figures (see 'sphfrac analyze').")
+    p.add_argument("--schemes", default=",".join(DEFAULT_SCHEMES),
+                   help="comma-separated schemes (default: %s)" % ",".join(DEFAULT_SCHEMES))
+    p.add_argument("--seeds", help="comma-separated seeds, e.g. 1,2,3,4,5")
+    p.add_argument("--nseeds", type=int, help="seeds 1..N (default 5)")
+    runmod.add_common_run_options(p)
+    p.add_argument("--jobs", type=int, help="cases side by side (default: cores // np)")
+    p.add_argument("--out", metavar="DIR", help="sweep directory (required)")
+    p.add_argument("--intact-all-seeds", action="store_true",
+                   help="run the intact plate for every seed (default: only the first seed, "
+                        "since its specimen does not depend on the seed)")
+    p.add_argument("--no-figures", action="store_true", help="only summary.csv and summary.md")
+    p.set_defaults(handler=handle, subparser=p)
+
+    q = subparsers.add_parser(
+        "analyze", prog="sphfrac analyze",
+        help="re-build summary.csv/md and figures of a sweep directory (runs nothing)",
+        description="Re-build DIR/summary.csv, DIR/summary.md and the fig_*.png figures from "
+                    "the case directories of a sweep (each with summary.json, "
+                    "stress_strain.csv and dump.tension.final.gz); runs nothing.")
+    q.add_argument("dir", metavar="DIR")
+    q.add_argument("--no-figures", action="store_true", help="only summary.csv and summary.md")
+    q.set_defaults(handler=handle_analyze, subparser=q)
+
+
+def handle_analyze(args, parser):
+    if not os.path.isdir(args.dir):
+        parser.error("%s is not a directory" % args.dir)
+    try:
+        analyze(args.dir, figures=not args.no_figures)
+    except an.AnalysisError as e:
+        sys.stderr.write("sphfrac analyze: error: %s\n" % e)
+        return 1
+    return 0
+
+
+def handle(args, parser):
+    try:
+        if not args.out:
+            raise runmod.UsageError("--out DIR is required")
+        schemes = [runmod.check_scheme(s) for s in parse_list(args.schemes, "--schemes")]
+        seeds = parse_seeds(args)
+        runmod.check_nx(args.nx)
+        runmod.validate_common(args)
+        jobs = args.jobs if args.jobs is not None else max(1, (os.cpu_count() or 1) // args.np)
+        if jobs < 1:
+            raise runmod.UsageError("--jobs must be >= 1, got %d" % jobs)
+    except runmod.UsageError as e:
+        parser.error(str(e))
+    try:
+        runmod.find_lmp(args.lmp)
+        runmod.mpi_prefix(args.np, args.mpirun)
+        os.makedirs(args.out, exist_ok=True)
+    except runmod.RunError as e:
+        sys.stderr.write("sphfrac sweep: error: %s\n" % e)
+        return 1
+    except OSError as e:
+        sys.stderr.write("sphfrac sweep: error: cannot create %s: %s\n" % (args.out, e))
+        return 1
+
+    command = ["sphfrac"] + sys.argv[1:]
+    todo, skipped = [], []
+    for s in schemes:
+        # the intact plate does not depend on the seed: one run (the first seed) is enough
+        for seed in (seeds[:1] if s == "intact" and not args.intact_all_seeds else seeds):
+            d = os.path.join(args.out, runmod.case_name(s, seed, args.nx))
+            if os.path.isfile(os.path.join(d, "summary.json")):
+                skipped.append(d)
+            else:
+                todo.append((s, seed, d))
+    meta_path = os.path.join(args.out, "sweep.json")
+    prev = {}
+    if os.path.isfile(meta_path):
+        try:
+            prev = runmod.read_json(meta_path)
+        except (OSError, ValueError):
+            prev = {}
+    meta = {"command": command, "schemes": schemes, "seeds": seeds, "nx": args.nx, "np": args.np,
+            "jobs": jobs, "vars": args.var, "lmp": args.lmp, "machine": runmod.machine_info(),
+            "started": datetime.datetime.now().isoformat(timespec="seconds"),
+            "previous_elapsed_s": (prev.get("elapsed_s") or 0.0) + (prev.get("previous_elapsed_s") or 0.0)}
+    runmod.write_json(meta_path, meta)
+    sys.stderr.write("sphfrac sweep: %d cases (%d schemes x %d seeds, nx %d), %d done already, "
+                     "%d to run, %d at a time x %d MPI rank(s)\n"
+                     % (len(todo) + len(skipped), len(schemes), len(seeds), args.nx,
+                        len(skipped), len(todo), jobs, args.np))
+    t0 = time.time()
+    lock = threading.Lock()
+    failed = []
+    ndone = [0]
+
+    def one(item):
+        s, seed, d = item
+        cfg = {"out": d, "scheme": s, "seed": seed, "nx": args.nx, "np": args.np,
+               "lmp": args.lmp, "mpirun": args.mpirun, "deck": args.deck,
+               "generator": args.generator, "dumpevery": args.dumpevery, "vars": args.var,
+               "command": command}
+        try:
+            summ = runmod.run_case(cfg, progress=False)
+            msg = ("%s: %.1f s, E %.3f GPa, peak %.4f MPa"
+                   % (os.path.basename(d), summ["wall_time_s"],
+                      (summ["E_GPa"] if summ["E_GPa"] is not None else float("nan")),
+                      summ["peak_stress_MPa"]))
+        except (runmod.RunError, runmod.UsageError, an.AnalysisError) as e:
+            msg = "%s: FAILED: %s" % (os.path.basename(d), e)
+            with lock:
+                failed.append((d, str(e)))
+        with lock:
+            ndone[0] += 1
+            el = time.time() - t0
+            left = len(todo) - ndone[0]
+            eta = runmod.fmt_seconds(el / ndone[0] * left) if left else "0s"
+            sys.stderr.write("[%d/%d] %s  (elapsed %s, ETA %s)\n"
+                             % (ndone[0], len(todo), msg, runmod.fmt_seconds(el), eta))
+            sys.stderr.flush()
+
+    try:
+        with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as ex:
+            list(ex.map(one, todo))
+    except KeyboardInterrupt:
+        sys.stderr.write("sphfrac sweep: interrupted; run the same command again to resume\n")
+        return 130
+    meta["elapsed_s"] = time.time() - t0
+    meta["finished"] = datetime.datetime.now().isoformat(timespec="seconds")
+    meta["failed"] = [d for d, _ in failed]
+    runmod.write_json(meta_path, meta)
+    try:
+        analyze(args.out, figures=not args.no_figures)
+    except an.AnalysisError as e:
+        sys.stderr.write("sphfrac sweep: error: %s\n" % e)
+        return 1
+    if failed:
+        sys.stderr.write("sphfrac sweep: %d case(s) failed:\n" % len(failed))
+        for d, e in failed:
+            sys.stderr.write("  %s: %s\n" % (d, e.splitlines()[0]))
+        return 1
+    sys.stderr.write("sphfrac sweep: done in %s\n" % runmod.fmt_seconds(meta["elapsed_s"]))
+    return 0
