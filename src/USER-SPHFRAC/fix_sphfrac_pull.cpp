@@ -32,7 +32,7 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), speed(0.0), vn(0.0), ramp(0.0), area(0.0), step0(0), disp(0.0), peak(0.0)
+    Fix(lmp, narg, arg), speed(0.0), vn(0.0), ramp(0.0), area(0.0), step0(0), disp(0.0), peak(0.0), elapsed(0.0)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix sphfrac/pull command: expected 'fix ID group sphfrac/pull vx vy vz "
@@ -117,7 +117,7 @@ FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
   fall[0] = fall[1] = fall[2] = 0.0;
 
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = 9;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -166,7 +166,10 @@ void FixSPHFracPull::post_force(int /*vflag*/)
   const int nlocal = atom->nlocal;
 
   // the grip moved during this step with the speed imposed at the previous one
-  if (!update->setupflag) disp += update->dt * vn * ramp_factor(update->ntimestep - 1);
+  if (!update->setupflag) {
+    disp += update->dt * vn * ramp_factor(update->ntimestep - 1);
+    elapsed += update->dt;
+  }
 
   const double fac = ramp_factor(update->ntimestep);
   double vnow[3];
@@ -205,7 +208,8 @@ double FixSPHFracPull::cross_section() const
 
 /* ----------------------------------------------------------------------
    1-3 reaction force, 4 reaction along n, 5 nominal stress,
-   6 grip displacement along n, 7 cross-section area, 8 peak nominal stress so far
+   6 grip displacement along n, 7 cross-section area, 8 peak nominal stress so far,
+   9 time since the fix was defined (kept across restarts)
 ------------------------------------------------------------------------- */
 
 double FixSPHFracPull::compute_vector(int n)
@@ -226,6 +230,8 @@ double FixSPHFracPull::compute_vector(int n)
       return area;
     case 7:
       return peak;
+    case 8:
+      return elapsed;
     default:
       return 0.0;
   }
@@ -235,11 +241,11 @@ double FixSPHFracPull::compute_vector(int n)
 
 void FixSPHFracPull::write_restart(FILE *fp)
 {
-  double list[4] = {(double) step0, disp, area, peak};
-  int size = 4 * sizeof(double);
+  double list[5] = {(double) step0, disp, area, peak, elapsed};
+  int size = 5 * sizeof(double);
   if (comm->me == 0) {
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 4, fp);
+    fwrite(list, sizeof(double), 5, fp);
   }
 }
 
@@ -250,4 +256,5 @@ void FixSPHFracPull::restart(char *buf)
   disp = list[1];
   area = list[2];
   peak = list[3];
+  elapsed = list[4];
 }

@@ -39,6 +39,7 @@ class FixSPHFracPull : public Fix {
   bigint step0;        // time step at which the pull started
   double disp;         // displacement of the grip along nvec
   double peak;         // largest nominal stress seen so far
+  double elapsed;      // time since the fix was defined
   double fsum[3], fall[3];    // internal force on the group: local, all ranks
 
   double ramp_factor(bigint) const;

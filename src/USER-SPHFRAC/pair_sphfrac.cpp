@@ -47,10 +47,10 @@ static constexpr double DEG2RAD = SPHFRAC_PI / 180.0;
 PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane_strain(0), alpha(1.0),
     beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), contact(0.0), cfl(0.3),
-    dtcheck(2), failgroup("all"), failbit(1), rho0(nullptr), youngs(nullptr), poisson(nullptr),
+    dtcheck(2), time_offset(0.0), failgroup("all"), failbit(1), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     sigt(nullptr), coh(nullptr), phi(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
-    nmax(0), Lg(nullptr), Mg(nullptr), drho(nullptr), Ras(nullptr), idx_rho(-1),
+    nmax(0), Lg(nullptr), Mg(nullptr), drho(nullptr), Ras(nullptr), vsetup(nullptr), comm_vh(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1)
 {
   single_enable = 0;
@@ -59,7 +59,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   one_coeff = 0;
   manybody_flag = 0;
   no_virial_fdotr_compute = 1;
-  comm_forward = 8;
+  comm_forward = 11;
   comm_reverse = 19;
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
 }
@@ -89,6 +89,7 @@ PairSPHFrac::~PairSPHFrac()
   memory->destroy(Mg);
   memory->destroy(drho);
   memory->destroy(Ras);
+  memory->destroy(vsetup);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -426,7 +427,7 @@ void PairSPHFrac::create_state_fix()
   Fix *state = SPHFRAC_NS::find_fix(modify, STATE_FIX_ID);
   if (!state)
     state = modify->add_fix(fmt::format("{} all property/atom d_rho d_sxx d_syy d_szz d_sxy d_sxz d_syz "
-                                        "i_mode d_tfail ghost yes", STATE_FIX_ID));
+                                        "i_mode d_tfail d_vhx d_vhy d_vhz ghost yes", STATE_FIX_ID));
   // write_data keeps kappa through the user's i_kappa property; the internal state
   // would make the data file unreadable without this fix defined first
   state->wd_section = 0;
@@ -448,6 +449,11 @@ void PairSPHFrac::find_state_fields()
   if (idx_mode < 0 || flag != 0) error->all(FLERR, "pair sphfrac: per-atom field i_mode is missing");
   idx_tfail = atom->find_custom("tfail", flag, cols);
   if (idx_tfail < 0 || flag != 1) error->all(FLERR, "pair sphfrac: per-atom field d_tfail is missing");
+  static const char *vnames[3] = {"vhx", "vhy", "vhz"};
+  for (int k = 0; k < 3; k++) {
+    idx_vh[k] = atom->find_custom(vnames[k], flag, cols);
+    if (idx_vh[k] < 0 || flag != 1) error->all(FLERR, "pair sphfrac: per-atom field d_{} is missing", vnames[k]);
+  }
   idx_kappa = atom->find_custom("kappa", flag, cols);
   if (idx_kappa >= 0 && flag != 0)
     error->all(FLERR, "pair sphfrac: per-atom property 'kappa' must be an integer (i_kappa)");
@@ -470,6 +476,7 @@ void PairSPHFrac::init_new_atoms()
     rho[i] = rho0[t];
     for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = 0.0;
     atom->dvector[idx_tfail][i] = -1.0;
+    for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = atom->v[i][k];
     const int pre = prefailed[t] || (kappa && kappa[i] == 0);
     mode[i] = pre ? MODE_FISSURE : MODE_INTACT;
     if (kappa) kappa[i] = pre ? 0 : 1;
@@ -554,8 +561,13 @@ void PairSPHFrac::compute(int eflag, int vflag)
     if (neighbor->ago == 0 || (int) pairoff.size() != list->inum + 1) build_pair_cuts();
   }
 
-  // at setup the state is as stored (no update), so a restarted run continues exactly
-  if (!update->setupflag) {
+  // at setup the state is as stored (no update), and the viscous forces use the half-step
+  // velocities of the last step (d_vh*), so a restarted run continues exactly
+  const int setup = update->setupflag;
+  if (!setup) {
+    double **v = atom->v;
+    for (int i = 0; i < atom->nlocal; i++)
+      for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = v[i][k];
     if (dim == 2) {
       rate_loop<2>();
       update_state<2>();
@@ -565,10 +577,25 @@ void PairSPHFrac::compute(int eflag, int vflag)
     }
   }
 
+  comm_vh = setup;
   forward_comm_pair(comm, this);
+  comm_vh = 0;
 
-  if (dim == 2) force_loop<2>(eflag, vflag);
-  else force_loop<3>(eflag, vflag);
+  double **vel = atom->v;
+  if (setup) {
+    const int nall = atom->nlocal + atom->nghost;
+    memory->destroy(vsetup);
+    memory->create(vsetup, nall > 0 ? nall : 1, 3, "pair:vsetup");
+    for (int i = 0; i < nall; i++)
+      for (int k = 0; k < 3; k++) vsetup[i][k] = atom->dvector[idx_vh[k]][i];
+    vel = vsetup;
+  }
+  if (dim == 2) force_loop<2>(vel);
+  else force_loop<3>(vel);
+  if (setup) {
+    memory->destroy(vsetup);
+    vsetup = nullptr;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -669,7 +696,7 @@ template <int DIM> void PairSPHFrac::update_state()
   double *sp[6];
   for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
   const double dt = update->dt;
-  const double time = update->atime + (update->ntimestep - update->atimestep) * dt;
+  const double time = elapsed_time();
 
   for (int i = 0; i < nlocal; i++) {
     if (mode[i] != MODE_INTACT) continue;
@@ -724,10 +751,9 @@ template <int DIM> void PairSPHFrac::update_state()
    loop 2: momentum equation with artificial viscosity and artificial stress
 ------------------------------------------------------------------------- */
 
-template <int DIM> void PairSPHFrac::force_loop(int /*eflag*/, int /*vflag*/)
+template <int DIM> void PairSPHFrac::force_loop(double **v)
 {
   double **x = atom->x;
-  double **v = atom->v;
   double **f = atom->f;
   const int *type = atom->type;
   const double *mass = atom->mass;
@@ -864,6 +890,8 @@ int PairSPHFrac::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_fla
     buf[m++] = mode[j];
     buf[m++] = rho[j];
     for (int k = 0; k < 6; k++) buf[m++] = atom->dvector[idx_s[k]][j];
+    if (comm_vh)
+      for (int k = 0; k < 3; k++) buf[m++] = atom->dvector[idx_vh[k]][j];
   }
   return m;
 }
@@ -878,6 +906,8 @@ void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
     mode[i] = (int) buf[m++];
     rho[i] = buf[m++];
     for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = buf[m++];
+    if (comm_vh)
+      for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = buf[m++];
   }
 }
 
@@ -947,9 +977,15 @@ void PairSPHFrac::read_restart(FILE *fp)
     for (int j = i + 1; j <= atom->ntypes; j++) setflag[i][j] = setflag[i][i] && setflag[j][j];
 }
 
+double PairSPHFrac::elapsed_time() const
+{
+  return update->atime + (update->ntimestep - update->atimestep) * update->dt + time_offset;
+}
+
 void PairSPHFrac::write_restart_settings(FILE *fp)
 {
-  double dvals[8] = {h, alpha, beta, eps_as, npow, contact, cfl, 0.0};
+  // the simulated time is kept here: this LAMMPS version restarts 'time' from 0
+  double dvals[8] = {h, alpha, beta, eps_as, npow, contact, cfl, elapsed_time()};
   int ivals[5] = {kernel, plane_strain, correct, failure_on, dtcheck};
   fwrite(dvals, sizeof(double), 8, fp);
   fwrite(ivals, sizeof(int), 5, fp);
@@ -991,6 +1027,8 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   npow = dvals[4];
   contact = dvals[5];
   cfl = dvals[6];
+  time_offset = 0.0;
+  time_offset = dvals[7] - elapsed_time();
   kernel = ivals[0];
   plane_strain = ivals[1];
   correct = ivals[2];

@@ -58,6 +58,7 @@ class PairSPHFrac : public Pair {
   double contact;       // compression-only contact stiffness factor (0 = off)
   double cfl;           // Courant number for the stable time step
   int dtcheck;          // 0 none, 1 warn, 2 error
+  double time_offset;   // simulated time before the restart this run started from
   std::string failgroup;
   int failbit;
   std::vector<double> seg;    // fissure segments, 4 per segment (x1 y1 x2 y2)
@@ -78,14 +79,17 @@ class PairSPHFrac : public Pair {
   double **Mg;    // correction-matrix accumulators, 9 per atom
   double *drho;
   double **Ras;   // artificial stress, 6 per atom
+  double **vsetup;    // half-step velocities of the last step, used at setup
+  int comm_vh;        // forward comm includes the half-step velocities
 
   // per-pair fissure cuts, aligned with the half neighbor list
   std::vector<int> pairoff;
   std::vector<unsigned char> paircut;
 
   // indices of custom per-atom fields
-  int idx_rho, idx_s[6], idx_mode, idx_tfail, idx_kappa;
+  int idx_rho, idx_s[6], idx_mode, idx_tfail, idx_kappa, idx_vh[3];
 
+  double elapsed_time() const;
   void allocate();
   void grow_work();
   void create_state_fix();
@@ -95,7 +99,7 @@ class PairSPHFrac : public Pair {
   void read_fissure_file(const std::string &);
   template <int DIM> void rate_loop();
   template <int DIM> void update_state();
-  template <int DIM> void force_loop(int, int);
+  template <int DIM> void force_loop(double **);
 };
 
 }    // namespace LAMMPS_NS

@@ -308,3 +308,14 @@ def test_run_lammps_error_is_reported(tmp_path):
     assert r.returncode == 1
     assert "LAMMPS failed" in r.stderr and "ERROR" in r.stderr
     assert not (out / "summary.json").exists()
+
+
+def test_resumed_csv_rows_replace_the_rows_after_the_restart(tmp_path):
+    """rows of a resumed run (appended from the restart step on) win over the first run's"""
+    from sphfraclib.analysis import read_stress_strain
+    p = tmp_path / "stress_strain.csv"
+    p.write_text("step,time,strain,stress\n0,0,0,0\n100,1,1,10\n200,2,2,20\n300,3,3,30\n"
+                 "200,2,2,21\n300,3,3,31\n400,4,4,41\n")
+    d = read_stress_strain(str(p))
+    assert list(d["step"]) == [0, 100, 200, 300, 400]
+    assert list(d["stress"]) == [0, 10, 21, 31, 41]

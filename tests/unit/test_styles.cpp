@@ -176,6 +176,7 @@ static std::string failing_plate()
 TEST(Restart, SplitRunMatchesUnsplitRun)
 {
   const std::string file = tmp_path("split.restart");
+  // one continuous run of 400 steps against 200 + write_restart / read_restart + 200
   LAMMPS *lmp = open_lammps();
   run_commands(lmp, failing_plate() + "run 400\n");
   const State ref = snapshot(lmp);
@@ -197,9 +198,10 @@ TEST(Restart, SplitRunMatchesUnsplitRun)
   for (double m : ref.mode) nfailed += (m >= 3);
   EXPECT_GT(nfailed, 0) << "the reference run should contain failures";
   EXPECT_EQ(ref.mode, got.mode);
-  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-13);
-  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-6 * max_abs(ref.syy) + 1e-6);
-  EXPECT_LT(max_abs_diff(ref.rho, got.rho), 1e-9);
+  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
+  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
+  EXPECT_LT(max_abs_diff(ref.rho, got.rho), 1e-12);
+  EXPECT_LT(max_abs_diff(ref.vy, got.vy), 1e-12 * max_abs(ref.vy));
   EXPECT_NEAR(disp, disp_ref, 1e-15);
 }
 

@@ -76,6 +76,15 @@ def read_stress_strain(path):
     if not data:
         raise AnalysisError("%s has no data rows" % path)
     arr = np.array(data, dtype=float)
+    if "step" in head:
+        # a run resumed from a restart file appends rows from the restart step on: where a step
+        # appears twice, the later (resumed) row wins
+        step = arr[:, head.index("step")]
+        last = {}
+        for k, st in enumerate(step):
+            last[st] = k
+        keep = np.array(sorted(last.values(), key=lambda k: step[k]), dtype=int)
+        arr = arr[keep]
     return {h: arr[:, k] for k, h in enumerate(head)}
 
 
