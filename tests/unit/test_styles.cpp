@@ -4,6 +4,7 @@
 #include "lmp_fixture.h"
 
 #include "comm.h"
+#include "input.h"
 #include "lammps.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <unistd.h>
 #include <fstream>
 #include <string>
 
@@ -230,6 +234,62 @@ TEST(Restart, WriteDataKeepsKappa)
     EXPECT_EQ(kappa[i], mode[i] == 1 ? 1.0 : 0.0) << "atom " << i + 1;
     EXPECT_EQ(mode2[i], mode[i] == 1 ? 1.0 : 2.0) << "atom " << i + 1;
   }
+}
+
+
+// the example deck, resumed from a restart file, continues the stress-strain curve exactly
+static std::vector<std::string> read_lines(const std::string &file)
+{
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+static void run_deck(const std::string &dir, const std::vector<std::string> &vars)
+{
+  char cwd[4096];
+  ASSERT_NE(getcwd(cwd, sizeof(cwd)), nullptr);
+  ASSERT_EQ(chdir(dir.c_str()), 0);
+  std::vector<std::string> args;
+  for (size_t k = 0; k + 1 < vars.size(); k += 2) args.insert(args.end(), {"-var", vars[k], vars[k + 1]});
+  LAMMPS *lmp = open_lammps(args);
+  lmp->input->file((test_dir() + "/../examples/tension/in.tension").c_str());
+  close_lammps(lmp);
+  ASSERT_EQ(chdir(cwd), 0);
+}
+
+TEST(Restart, ExampleDeckResumesExactly)
+{
+  const std::string dir = tmp_path("resume");
+  ASSERT_EQ(system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  const std::vector<std::string> common = {"nx", "30", "dumpevery", "0", "every", "50", "thermoevery", "100000"};
+  run_deck(dir, common);
+  const auto full = read_lines(dir + "/stress_strain.csv");
+  auto first = common;
+  first.insert(first.end(), {"restartevery", "400", "maxstrain", "1.5e-5"});
+  run_deck(dir, first);
+  auto resume = common;
+  resume.insert(resume.end(), {"resume", "restart.tension.400"});
+  run_deck(dir, resume);
+  const auto split = read_lines(dir + "/stress_strain.csv");
+  ASSERT_EQ(system(("rm -rf " + dir).c_str()), 0);
+  ASSERT_GT(full.size(), 10u);
+  // resumed rows are appended from the restart step on: the last row of each step must match
+  std::map<std::string, std::string> last;
+  for (size_t k = 1; k < split.size(); k++) last[split[k].substr(0, split[k].find(','))] = split[k];
+  int compared = 0, failed_rows = 0;
+  for (size_t k = 1; k < full.size(); k++) {
+    const std::string step = full[k].substr(0, full[k].find(','));
+    ASSERT_TRUE(last.count(step)) << "step " << step << " missing in the resumed run";
+    EXPECT_EQ(last[step], full[k]);
+    compared++;
+    failed_rows += (full[k].find(",0,0,0,") == std::string::npos);
+  }
+  EXPECT_GT(failed_rows, 0) << "the run should reach failure";
+  printf("[ measured ] resumed example deck: %d CSV rows identical to the unsplit run (%d after failure began)\n",
+         compared, failed_rows);
 }
 
 // ---- 1 vs 2 MPI ranks (run under mpirun -np 2) ---------------------------------------------
