@@ -304,6 +304,89 @@ TEST(Validation, ArtificialStressPreventsTensileInstability)
   EXPECT_EQ(close[1], 0.0);
 }
 
+
+TEST(Validation, ThreeDimensionalPWaveAndTension)
+{
+  // P-wave along y in a column periodic in x and z: modulus lambda + 2G
+  {
+    const int nx = 6, ny = 160;
+    const double dx = 0.004;
+    LAMMPS *lmp = open_lammps();
+    std::ostringstream c;
+    c << "units si\ndimension 3\nboundary p f p\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
+      << "lattice sc " << dx << " origin 0.5 0.5 0.5\nregion box block 0 " << nx << " 0 " << ny << " 0 " << nx << "\n"
+      << "create_box 1 box\ncreate_atoms 1 box\nmass 1 " << RHO * dx * dx * dx << "\n"
+      << "pair_style sphfrac h " << 1.2 * dx << " failure no visc 0.5 0\n"
+      << "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nneighbor " << 0.3 * dx << " bin\n"
+      << "region rbot block INF INF INF 3 INF INF\ngroup bot region rbot\n"
+      << "region s1 block INF INF 40 41 INF INF\nregion s2 block INF INF 120 121 INF INF\n"
+      << "group s1 region s1\ngroup s2 region s2\n"
+      << "timestep " << 0.2 * 1.2 * dx / 3200.0 << "\nfix nve all nve\n"
+      << "fix push bot sphfrac/pull NULL 0.1 NULL ramp 2e-6\n"
+      << "variable v1 equal vcm(s1,y)\nvariable v2 equal vcm(s2,y)\nthermo_style custom step v_v1 v_v2\n";
+    run_commands(lmp, c.str());
+    double t1 = -1, t2 = -1, prev1 = 0, prev2 = 0, tprev = 0;
+    for (int k = 0; k < 2000 && t2 < 0; k++) {
+      run_commands(lmp, "run 2\n");
+      const double t = evaluate(lmp, "time");
+      const double a = evaluate(lmp, "v_v1"), b = evaluate(lmp, "v_v2");
+      if (t1 < 0 && a >= 0.05) t1 = tprev + (t - tprev) * (0.05 - prev1) / (a - prev1);
+      if (t2 < 0 && b >= 0.05) t2 = tprev + (t - tprev) * (0.05 - prev2) / (b - prev2);
+      prev1 = a;
+      prev2 = b;
+      tprev = t;
+    }
+    close_lammps(lmp);
+    ASSERT_GT(t2, t1);
+    ASSERT_GT(t1, 0.0);
+    const double c_meas = 80 * dx / (t2 - t1), c_ref = cp_plane_strain();    // 3D P wave = plane-strain P wave
+    printf("[ measured ] 3D P-wave speed: %.1f m/s, analytic %.1f m/s, error %+.2f %%\n", c_meas, c_ref,
+           100 * (c_meas / c_ref - 1));
+    EXPECT_NEAR(c_meas / c_ref, 1.0, 0.03);
+  }
+  // uniaxial tension of a 16^3 cube (coarse: 16 particles across)
+  {
+    const int n = 16;
+    const double dx = 0.6 / n;
+    const int q1 = n / 4, q3 = (3 * n) / 4;
+    std::ostringstream c;
+    c << "units si\ndimension 3\nboundary f f f\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
+      << "lattice sc " << dx << " origin 0.5 0.5 0.5\nregion box block 0 " << n << " 0 " << n << " 0 " << n << "\n"
+      << "create_box 1 box\ncreate_atoms 1 box\nmass 1 " << RHO * dx * dx * dx << "\n"
+      << "pair_style sphfrac h " << 1.2 * dx << " failure no\npair_coeff * * 2600 17e9 0.2 1e6 3e6 30\n"
+      << "neighbor " << 0.3 * dx << " bin\ntimestep " << 0.25 * 1.2 * dx / 3000.0 << "\n"
+      << "region rtop block INF INF " << n - 3 << " INF INF INF\nregion rbot block INF INF INF 3 INF INF\n"
+      << "group top region rtop\ngroup bot region rbot\n"
+      << "region m1 block INF INF " << q1 << " " << q1 + 1 << " INF INF\n"
+      << "region m2 block INF INF " << q3 << " " << q3 + 1 << " INF INF\n"
+      << "region mx1 block " << q1 << " " << q1 + 1 << " " << q1 << " " << q3 << " INF INF\n"
+      << "region mx2 block " << q3 << " " << q3 + 1 << " " << q1 << " " << q3 << " INF INF\n"
+      << "group m1 region m1\ngroup m2 region m2\ngroup mx1 region mx1\ngroup mx2 region mx2\n"
+      << "variable L0 equal $(xcm(m2,y)-xcm(m1,y))\nvariable W0 equal $(xcm(mx2,x)-xcm(mx1,x))\n"
+      << "variable ey equal (xcm(m2,y)-xcm(m1,y))/v_L0-1\nvariable ex equal (xcm(mx2,x)-xcm(mx1,x))/v_W0-1\n"
+      << "variable s equal 0.5*(f_top[5]+f_bot[5])\nfix nve all nve\n"
+      << "fix top top sphfrac/pull NULL 0.05 NULL ramp 2e-4\nfix bot bot sphfrac/pull NULL -0.05 NULL ramp 2e-4\n"
+      << "thermo_style custom step v_s v_ey v_ex\nrun 400\n";
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, c.str());
+    std::vector<double> ey, ex, s;
+    for (int k = 0; k < 8; k++) {
+      run_commands(lmp, "run 100\n");
+      ey.push_back(evaluate(lmp, "v_ey"));
+      ex.push_back(evaluate(lmp, "v_ex"));
+      s.push_back(evaluate(lmp, "v_s"));
+    }
+    close_lammps(lmp);
+    const double Em = slope(ey, s), num = -slope(ey, ex);
+    printf("[ measured ] 3D tension (16^3): E %.4g (error %+.2f %%), nu %.4f (error %+.2f %%)\n", Em,
+           100 * (Em / E - 1), num, 100 * (num / NU - 1));
+    // at 16 particles across the boundary layer is a quarter of the cube; 2D shows the same errors
+    // at 20 across and converges to < 2 % at 80
+    EXPECT_NEAR(Em / E, 1.0, 0.08);
+    EXPECT_NEAR(num / NU, 1.0, 0.15);
+  }
+}
+
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
