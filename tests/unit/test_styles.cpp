@@ -292,6 +292,88 @@ TEST(Restart, ExampleDeckResumesExactly)
          compared, failed_rows);
 }
 
+
+// ---- compression-only contact of failed particles ----------------------------------------
+
+TEST(Contact, FailedParticleCannotPassThrough)
+{
+  // an intact and a pre-failed particle fly at each other: without contact they pass through,
+  // with contact they bounce off at about the initial spacing
+  double closest[2];
+  for (int on = 0; on < 2; on++) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, std::string("units si\ndimension 2\nboundary f f p\natom_style atomic\natom_modify map array\n"
+                                  "comm_modify vel yes\nregion box block 0 0.1 0 0.1 -0.005 0.005\ncreate_box 2 box\n"
+                                  "create_atoms 1 single 0.03 0.05 0\ncreate_atoms 2 single 0.05 0.05 0\n"
+                                  "mass * 0.26\n") +
+                          "pair_style sphfrac h 0.012 contact " + (on ? "0.5" : "no") + "\n"
+                          "pair_coeff 1 1 2600 17e9 0.2 1e6 3e6 30\npair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30 prefailed\n"
+                          "neighbor 0.003 bin\ntimestep 1e-7\nfix nve all nve\n"
+                          "velocity all set 0 0 0\n"
+                          "group a id 1\ngroup b id 2\nvelocity a set 20 0 0\nvelocity b set -20 0 0\n");
+    closest[on] = 1.0;
+    for (int k = 0; k < 100; k++) {
+      run_commands(lmp, "run 100\n");
+      const auto x = gather(lmp, "x0");
+      closest[on] = std::min(closest[on], std::fabs(x[1] - x[0]));
+    }
+    const auto mode = gather(lmp, "mode");
+    EXPECT_EQ(mode[0], 1.0);
+    EXPECT_EQ(mode[1], 2.0);
+    close_lammps(lmp);
+  }
+  printf("[ measured ] closest approach of an intact and a failed particle (spacing 0.01 m): %.4g m without "
+         "contact, %.4g m with\n", closest[0], closest[1]);
+  EXPECT_LT(closest[0], 0.001);
+  EXPECT_GT(closest[1], 0.008);
+}
+
+
+// ---- fissure segments cut pairs ------------------------------------------------------------
+
+TEST(Fissures, SegmentAcrossThePlateCarriesNoLoad)
+{
+  // a fissure across the whole width at mid-height: the halves no longer interact, the grips feel
+  // no load; a fissure along the load direction barely changes it
+  const std::string across = tmp_path("across.fissures"), along = tmp_path("along.fissures");
+  {
+    std::ofstream f(across);
+    f << "# x1 y1 x2 y2\n-0.01 0.04 0.07 0.04\n";
+    std::ofstream g(along);
+    g << "0.03 0.01 0.03 0.07   # along y, inside the plate\n";
+  }
+  double stress[3];
+  const std::string files[3] = {"", across, along};
+  for (int k = 0; k < 3; k++) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate_commands(12, 16, 0.005, "failure no" + (files[k].empty() ? "" : " fissures " + files[k])) +
+                          PULL + "variable s equal 0.5*(f_top[5]+f_bot[5])\nthermo_style custom step v_s\nrun 300\n");
+    stress[k] = evaluate(lmp, "v_s");
+    close_lammps(lmp);
+  }
+  std::remove(across.c_str());
+  std::remove(along.c_str());
+  printf("[ measured ] grip stress after 300 steps: intact %.4g Pa, cut across %.4g Pa, cut along %.4g Pa\n",
+         stress[0], stress[1], stress[2]);
+  EXPECT_GT(stress[0], 1e4);
+  EXPECT_LT(std::fabs(stress[1]), 0.05 * stress[0]);    // what is left is the ringing of the free halves
+  EXPECT_GT(stress[2], 0.7 * stress[0]);
+}
+
+TEST(Fissures, BadFissureFileLine)
+{
+  const std::string file = tmp_path("bad.fissures");
+  {
+    std::ofstream f(file);
+    f << "0 0 1\n";
+  }
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, plate_commands(6, 6, 0.01, "fissures " + file));
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  EXPECT_NE(msg.find("line 1: expected 4 numbers"), std::string::npos) << msg;
+}
+
 // ---- 1 vs 2 MPI ranks (run under mpirun -np 2) ---------------------------------------------
 
 TEST(Mpi, OneAndTwoRanksAgreeBeforeFailure)
