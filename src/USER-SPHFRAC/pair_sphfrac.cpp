@@ -41,6 +41,8 @@ using namespace LAMMPS_NS;
 using namespace SPHFRAC_NS;
 
 static constexpr double DEG2RAD = SPHFRAC_PI / 180.0;
+// smallest eigenvalue of the correction matrix for which the correction is applied
+static constexpr double CORRECTION_MIN_EIGEN = 0.2;
 
 /* ---------------------------------------------------------------------- */
 
@@ -708,7 +710,7 @@ template <int DIM> void PairSPHFrac::update_state()
       double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, Minv[3][3];
       for (int a = 0; a < DIM; a++)
         for (int b = 0; b < DIM; b++) M[a][b] = Mg[i][3 * a + b];
-      if (invert(DIM, M, Minv)) {
+      if (correction_usable(DIM, M, CORRECTION_MIN_EIGEN) && invert(DIM, M, Minv)) {
         double Lc[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
         for (int a = 0; a < DIM; a++)
           for (int b = 0; b < DIM; b++) {
@@ -720,6 +722,15 @@ template <int DIM> void PairSPHFrac::update_state()
           for (int b = 0; b < DIM; b++) L[a][b] = Lc[a][b];
       }
     }
+    // a strain increment of 1 % in one step is no physics but a blow-up: stop with a clear message
+    double lmax = 0.0;
+    for (int a = 0; a < DIM; a++)
+      for (int b = 0; b < DIM; b++) lmax = MAX(lmax, fabs(L[a][b]));
+    if (!(lmax * dt < 0.01))
+      error->one(FLERR, "pair sphfrac: velocity gradient {:.4g} 1/s at atom {} (step {}, position {} {} {}) "
+                 "gives a strain increment of {:.3g} per step: the run is unstable; reduce the timestep or "
+                 "increase artificial viscosity", lmax, atom->tag[i], update->ntimestep, atom->x[i][0],
+                 atom->x[i][1], atom->x[i][2], lmax * dt);
     double s[6], ds[6];
     for (int k = 0; k < 6; k++) s[k] = sp[k][i];
     Elastic el;

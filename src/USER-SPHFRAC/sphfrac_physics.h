@@ -239,6 +239,25 @@ inline bool invert(int dim, const double M[3][3], double Minv[3][3])
   return true;
 }
 
+// The kernel-gradient correction B = M^-1 is only safe where the neighbourhood spans all
+// directions: M (~identity inside a body, eigenvalues ~0.5 at a free face, ~0.25 at a corner)
+// becomes near-singular for a particle left with few bonded neighbours (between cracks and
+// fissures), and its inverse would blow the velocity gradient up.  True if the smallest
+// eigenvalue of the symmetric part of M is at least tol.
+inline bool correction_usable(int dim, const double M[3][3], double tol)
+{
+  if (dim == 2) {
+    const double a = M[0][0], d = M[1][1], b = 0.5 * (M[0][1] + M[1][0]);
+    const double lmin = 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+    return lmin >= tol;
+  }
+  double S[3][3], ev[3], V[3][3];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) S[i][j] = 0.5 * (M[i][j] + M[j][i]);
+  jacobi_sym3(S, ev, V);
+  return ev[0] >= tol && ev[1] >= tol && ev[2] >= tol;
+}
+
 // true if segments p1-p2 and q1-q2 (2D, xy) properly cross or touch
 inline bool segments_cross(double p1x, double p1y, double p2x, double p2y, double q1x, double q1y,
                            double q2x, double q2y)

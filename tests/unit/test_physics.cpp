@@ -239,3 +239,20 @@ TEST(Geometry, SegmentCrossingAndDistance)
   EXPECT_NEAR(point_segment_dist2(0.5, 1.0, 0, 0, 1, 0), 1.0, 1e-15);
   EXPECT_NEAR(point_segment_dist2(2.0, 0.0, 0, 0, 1, 0), 1.0, 1e-15);
 }
+
+TEST(Correction, UsableOnlyForWellSpreadNeighbourhoods)
+{
+  const double I[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const double face[3][3] = {{0.5, 0, 0}, {0, 1.0, 0}, {0, 0, 1}};
+  const double line[3][3] = {{1.0, 0, 0}, {0, 0.01, 0}, {0, 0, 1}};    // neighbours along x only
+  EXPECT_TRUE(correction_usable(2, I, 0.2));
+  EXPECT_TRUE(correction_usable(2, face, 0.2));
+  EXPECT_FALSE(correction_usable(2, line, 0.2));
+  EXPECT_TRUE(correction_usable(3, I, 0.2));
+  EXPECT_FALSE(correction_usable(3, line, 0.2));
+  const double rotated[3][3] = {{0.505, 0.495, 0}, {0.495, 0.505, 0}, {0, 0, 1}};    // a line at 45 degrees
+  EXPECT_FALSE(correction_usable(2, rotated, 0.2));
+  // still invertible: the check, not invert(), keeps it out
+  double Minv[3][3];
+  EXPECT_TRUE(invert(2, rotated, Minv));
+}
