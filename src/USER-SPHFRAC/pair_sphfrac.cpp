@@ -52,7 +52,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     dtcheck(2), time_offset(0.0), failgroup("all"), failbit(1), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     sigt(nullptr), coh(nullptr), phi(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
-    nmax(0), Lg(nullptr), Mg(nullptr), drho(nullptr), Ras(nullptr), vsetup(nullptr), comm_vh(0), idx_rho(-1),
+    nmax(0), Lg(nullptr), Mg(nullptr), drho(nullptr), Ras(nullptr), vsetup(nullptr), comm_vh(0), cache_valid(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1)
 {
   single_enable = 0;
@@ -529,8 +529,6 @@ void PairSPHFrac::build_pair_cuts()
       }
     }
 
-  pairoff.assign(inum + 1, 0);
-  for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + numneigh[ilist[ii]];
   paircut.assign(pairoff[inum], 0);
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -559,9 +557,16 @@ void PairSPHFrac::compute(int eflag, int vflag)
   find_state_fields();
   init_new_atoms();
 
-  if (!seg.empty()) {
-    if (neighbor->ago == 0 || (int) pairoff.size() != list->inum + 1) build_pair_cuts();
+  // per-pair arrays aligned with the neighbor list: offsets, fissure cuts, cached kernel values
+  if (neighbor->ago == 0 || (int) pairoff.size() != list->inum + 1) {
+    const int inum = list->inum;
+    pairoff.assign(inum + 1, 0);
+    for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + list->numneigh[list->ilist[ii]];
+    pw.resize(pairoff[inum]);
+    pfr.resize(pairoff[inum]);
+    if (!seg.empty()) build_pair_cuts();
   }
+  cache_valid = 0;
 
   // at setup the state is as stored (no update), and the viscous forces use the half-step
   // velocities of the last step (d_vh*), so a restarted run continues exactly
@@ -618,7 +623,8 @@ template <int DIM> void PairSPHFrac::rate_loop()
   const int ntotal = newton_pair ? nall : nlocal;
 
   for (int i = 0; i < ntotal; i++) {
-    for (int k = 0; k < 9; k++) Lg[i][k] = Mg[i][k] = 0.0;
+    for (int a = 0; a < DIM; a++)
+      for (int b = 0; b < DIM; b++) Lg[i][3 * a + b] = Mg[i][3 * a + b] = 0.0;
     drho[i] = 0.0;
   }
 
@@ -631,17 +637,23 @@ template <int DIM> void PairSPHFrac::rate_loop()
   int **firstneigh = list->firstneigh;
   const bool cuts = !seg.empty();
 
+  double *cw = pw.data(), *cfr = pfr.data();
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    if (mode[i] != MODE_INTACT) continue;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    double *pwi = cw + pairoff[ii], *pfri = cfr + pairoff[ii];
+    if (mode[i] != MODE_INTACT) {
+      for (int jj = 0; jj < jnum; jj++) pwi[jj] = 0.0;
+      continue;
+    }
     const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
     const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
     const double Vi = mass[type[i]] / rho[i];
     const double mi = mass[type[i]];
     double *Li = Lg[i], *Mi = Mg[i];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
+      pwi[jj] = 0.0;    // no kernel interaction unless set below
       const int j = jlist[jj] & NEIGHMASK;
       if (mode[j] != MODE_INTACT) continue;
       const double dx = xi0 - x[j][0], dy = xi1 - x[j][1];
@@ -653,6 +665,8 @@ template <int DIM> void PairSPHFrac::rate_loop()
       double w, dw;
       kernel_eval(kernel, r * hinv, norm, hinv, w, dw);
       const double fr = dw / r;
+      pwi[jj] = w;
+      pfri[jj] = fr;
       const double g[3] = {fr * dx, fr * dy, fr * dz};    // grad_i W_ij
       const double vji[3] = {v[j][0] - vi0, v[j][1] - vi1, (DIM == 3) ? v[j][2] - vi2 : 0.0};
       const double xij[3] = {dx, dy, dz};
@@ -680,6 +694,7 @@ template <int DIM> void PairSPHFrac::rate_loop()
   if (newton_pair) {
     reverse_comm_pair(comm, this);
   }
+  cache_valid = 1;
 }
 
 /* ----------------------------------------------------------------------
@@ -800,6 +815,7 @@ template <int DIM> void PairSPHFrac::force_loop(double **v)
   const bool cuts = !seg.empty();
   const bool use_as = eps_as > 0.0;
   const bool use_contact = contact > 0.0;
+  const bool cached = cache_valid;
   int nonfinite = 0;
 
   for (int ii = 0; ii < inum; ii++) {
@@ -820,13 +836,26 @@ template <int DIM> void PairSPHFrac::force_loop(double **v)
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (r2 >= cut2) continue;
       const int jtype = type[j];
-      const bool bonded = intact_i && intact_j && !(cuts && paircut[pairoff[ii] + jj]);
+      // kernel values of this step's rate loop; a pair bonded there is bonded here unless one
+      // of the two failed in between
+      double w = 0.0, fr = 0.0;
+      bool bonded;
+      if (cached) {
+        const int p = pairoff[ii] + jj;
+        w = pw[p];
+        bonded = (w > 0.0) && intact_i && intact_j;
+        if (bonded) fr = pfr[p];
+      } else {
+        bonded = intact_i && intact_j && !(cuts && paircut[pairoff[ii] + jj]);
+        if (bonded) {
+          const double r = sqrt(r2);
+          double dw;
+          kernel_eval(kernel, r * hinv, norm, hinv, w, dw);
+          fr = dw / r;
+        }
+      }
       double fx, fy, fz;
       if (bonded) {
-        const double r = sqrt(r2);
-        double w, dw;
-        kernel_eval(kernel, r * hinv, norm, hinv, w, dw);
-        const double fr = dw / r;
         const double g0 = fr * dx, g1 = fr * dy, g2 = fr * dz;
         const double *si = sr[i], *sj = sr[j];
         double A[6];
@@ -834,7 +863,8 @@ template <int DIM> void PairSPHFrac::force_loop(double **v)
         if (use_as && w > wdp[itype][jtype]) {
           // only pairs closer than the initial spacing: the clumping signal; a stretched
           // lattice keeps its exact elastic response
-          const double fw = pow(w / wdp[itype][jtype], npow);
+          const double wr = w / wdp[itype][jtype];
+          const double fw = (npow == 4.0) ? (wr * wr) * (wr * wr) : pow(wr, npow);
           for (int k = 0; k < 6; k++) A[k] += fw * (Ras[i][k] + Ras[j][k]);
         }
         const double dvx = v[i][0] - v[j][0], dvy = v[i][1] - v[j][1];
@@ -922,13 +952,21 @@ void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
   }
 }
 
+// entries of the 3x3 accumulators in use: xx xy yx yy in 2D, all 9 in 3D
+static constexpr int ENTRIES_2D[4] = {0, 1, 3, 4};
+
 int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   const int last = first + n;
   for (int i = first; i < last; i++) {
-    for (int k = 0; k < 9; k++) buf[m++] = Lg[i][k];
-    for (int k = 0; k < 9; k++) buf[m++] = Mg[i][k];
+    if (dim == 2) {
+      for (int k : ENTRIES_2D) buf[m++] = Lg[i][k];
+      for (int k : ENTRIES_2D) buf[m++] = Mg[i][k];
+    } else {
+      for (int k = 0; k < 9; k++) buf[m++] = Lg[i][k];
+      for (int k = 0; k < 9; k++) buf[m++] = Mg[i][k];
+    }
     buf[m++] = drho[i];
   }
   return m;
@@ -939,8 +977,13 @@ void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
   int m = 0;
   for (int ii = 0; ii < n; ii++) {
     const int j = list_[ii];
-    for (int k = 0; k < 9; k++) Lg[j][k] += buf[m++];
-    for (int k = 0; k < 9; k++) Mg[j][k] += buf[m++];
+    if (dim == 2) {
+      for (int k : ENTRIES_2D) Lg[j][k] += buf[m++];
+      for (int k : ENTRIES_2D) Mg[j][k] += buf[m++];
+    } else {
+      for (int k = 0; k < 9; k++) Lg[j][k] += buf[m++];
+      for (int k = 0; k < 9; k++) Mg[j][k] += buf[m++];
+    }
     drho[j] += buf[m++];
   }
 }

@@ -85,6 +85,8 @@ class PairSPHFrac : public Pair {
   // per-pair fissure cuts, aligned with the half neighbor list
   std::vector<int> pairoff;
   std::vector<unsigned char> paircut;
+  std::vector<double> pw, pfr;    // W and (dW/dr)/r of the rate loop, 0 = no kernel interaction
+  int cache_valid;                // pw/pfr hold this step's values
 
   // indices of custom per-atom fields
   int idx_rho, idx_s[6], idx_mode, idx_tfail, idx_kappa, idx_vh[3];

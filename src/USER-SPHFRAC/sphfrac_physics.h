@@ -177,15 +177,24 @@ inline void artificial_stress(const double s[6], double rho, double eps, int pla
 {
   const double f = -eps / (rho * rho);
   if (planar != SOLID_3D) {
-    double s1, s2, th;
-    principal_2d(s[0], s[1], s[3], s1, s2, th);
-    const double r1 = (s1 > 0.0) ? f * s1 : 0.0;
-    const double r2 = (s2 > 0.0) ? f * s2 : 0.0;
-    const double c = std::cos(th), sn = std::sin(th);
-    r[0] = r1 * c * c + r2 * sn * sn;
-    r[1] = r1 * sn * sn + r2 * c * c;
-    r[3] = (r1 - r2) * c * sn;
+    // positive part of the in-plane stress without trigonometry: with both principal values
+    // positive it is s itself, with one, s1 n1 n1^T = s1 (s - s2 1) / (s1 - s2)
+    const double c = 0.5 * (s[0] + s[1]);
+    const double rad = std::sqrt(0.25 * (s[0] - s[1]) * (s[0] - s[1]) + s[3] * s[3]);
+    const double s1 = c + rad, s2 = c - rad;
     r[2] = r[4] = r[5] = 0.0;
+    if (s2 > 0.0) {
+      r[0] = f * s[0];
+      r[1] = f * s[1];
+      r[3] = f * s[3];
+    } else if (s1 > 0.0) {
+      const double k = f * s1 / (s1 - s2);
+      r[0] = k * (s[0] - s2);
+      r[1] = k * (s[1] - s2);
+      r[3] = k * s[3];
+    } else {
+      r[0] = r[1] = r[3] = 0.0;
+    }
     return;
   }
   double A[3][3] = {{s[0], s[3], s[4]}, {s[3], s[1], s[5]}, {s[4], s[5], s[2]}};
