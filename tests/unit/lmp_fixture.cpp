@@ -134,6 +134,33 @@ std::string plate_commands(int nx, int ny, double dx, const std::string &pair_ex
   return c.str();
 }
 
+LAMMPS *run_example_deck(const std::string &dir, const std::vector<std::string> &vars, bool close)
+{
+  char cwd[4096];
+  if (!getcwd(cwd, sizeof(cwd))) throw std::runtime_error("getcwd failed");
+  if (chdir(dir.c_str()) != 0) throw std::runtime_error("cannot enter " + dir);
+  std::vector<std::string> args;
+  for (size_t k = 0; k + 1 < vars.size(); k += 2) args.insert(args.end(), {"-var", vars[k], vars[k + 1]});
+  LAMMPS *lmp = open_lammps(args);
+  std::string error;
+  try {
+    lmp->input->file((test_dir() + "/../examples/tension/in.tension").c_str());
+#if defined(LAMMPS_EXCEPTIONS)
+  } catch (LAMMPSException &e) {
+    error = e.what();
+#endif
+  } catch (std::exception &e) {
+    error = e.what();
+  }
+  if (chdir(cwd) != 0) throw std::runtime_error("cannot return to " + std::string(cwd));
+  if (!error.empty()) throw std::runtime_error(error);
+  if (close) {
+    close_lammps(lmp);
+    return nullptr;
+  }
+  return lmp;
+}
+
 std::string test_dir()
 {
   return SPHFRAC_TEST_DIR;

@@ -23,6 +23,10 @@ double evaluate(LAMMPS_NS::LAMMPS *, const std::string &expr);
 // gather a per-atom double field (custom d_NAME, or x/v/f component "x0".."f2") sorted by atom ID on all ranks
 std::vector<double> gather(LAMMPS_NS::LAMMPS *, const std::string &what);
 std::string test_dir();
+// run examples/tension/in.tension in directory dir with -var NAME VALUE pairs; closes the instance
+// unless close is false, then returns it (with the working directory restored either way)
+LAMMPS_NS::LAMMPS *run_example_deck(const std::string &dir, const std::vector<std::string> &vars,
+                                    bool close = true);
 // commands that set up an nx x ny 2D plate of spacing dx (E = 17 GPa, nu = 0.2, rho = 2600)
 // with groups top/bot (3 rows each) and body; pair_extra is appended to the pair_style line,
 // pre_pair commands come just before it (lattice units)

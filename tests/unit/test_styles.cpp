@@ -247,32 +247,19 @@ static std::vector<std::string> read_lines(const std::string &file)
   return lines;
 }
 
-static void run_deck(const std::string &dir, const std::vector<std::string> &vars)
-{
-  char cwd[4096];
-  ASSERT_NE(getcwd(cwd, sizeof(cwd)), nullptr);
-  ASSERT_EQ(chdir(dir.c_str()), 0);
-  std::vector<std::string> args;
-  for (size_t k = 0; k + 1 < vars.size(); k += 2) args.insert(args.end(), {"-var", vars[k], vars[k + 1]});
-  LAMMPS *lmp = open_lammps(args);
-  lmp->input->file((test_dir() + "/../examples/tension/in.tension").c_str());
-  close_lammps(lmp);
-  ASSERT_EQ(chdir(cwd), 0);
-}
-
 TEST(Restart, ExampleDeckResumesExactly)
 {
   const std::string dir = tmp_path("resume");
   ASSERT_EQ(system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
   const std::vector<std::string> common = {"nx", "30", "dumpevery", "0", "every", "50", "thermoevery", "100000"};
-  run_deck(dir, common);
+  run_example_deck(dir, common);
   const auto full = read_lines(dir + "/stress_strain.csv");
   auto first = common;
   first.insert(first.end(), {"restartevery", "400", "maxstrain", "1.5e-5"});
-  run_deck(dir, first);
+  run_example_deck(dir, first);
   auto resume = common;
   resume.insert(resume.end(), {"resume", "restart.tension.400"});
-  run_deck(dir, resume);
+  run_example_deck(dir, resume);
   const auto split = read_lines(dir + "/stress_strain.csv");
   ASSERT_EQ(system(("rm -rf " + dir).c_str()), 0);
   ASSERT_GT(full.size(), 10u);

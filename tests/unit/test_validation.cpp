@@ -47,6 +47,24 @@ double slope(const std::vector<double> &x, const std::vector<double> &y)
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// speed of a wave front between two stations 'distance' apart, from the times at which the mean
+// velocities v_v1, v_v2 of the stations reach 'half' (linear interpolation); -1 if it never arrives
+double front_speed(LAMMPS *lmp, double distance, double half)
+{
+  double t1 = -1, t2 = -1, prev1 = 0, prev2 = 0, tprev = 0;
+  for (int k = 0; k < 2000 && t2 < 0; k++) {
+    run_commands(lmp, "run 2\n");
+    const double t = evaluate(lmp, "time");
+    const double a = evaluate(lmp, "v_v1"), b = evaluate(lmp, "v_v2");
+    if (t1 < 0 && a >= half) t1 = tprev + (t - tprev) * (half - prev1) / (a - prev1);
+    if (t2 < 0 && b >= half) t2 = tprev + (t - tprev) * (half - prev2) / (b - prev2);
+    prev1 = a;
+    prev2 = b;
+    tprev = t;
+  }
+  return (t1 > 0 && t2 > t1) ? distance / (t2 - t1) : -1.0;
+}
+
 // square plate of n x n particles with marker rows/columns for strain measurement
 std::string marked_plate(int n, const std::string &pair_extra, const std::string &coeff = "2600 17e9 0.2 1e6 3e6 30")
 {
@@ -112,23 +130,9 @@ TEST(Validation, PWaveSpeedPlaneStressAndStrain)
       << "fix push bot sphfrac/pull NULL 0.1 0 ramp 2e-6\n"
       << "variable v1 equal vcm(s1,y)\nvariable v2 equal vcm(s2,y)\nthermo_style custom step v_v1 v_v2\n";
     run_commands(lmp, c.str());
-    // time at which each station reaches half the grip speed (linear interpolation)
-    double t1 = -1, t2 = -1, prev1 = 0, prev2 = 0, tprev = 0;
-    const double half = 0.05;
-    for (int k = 0; k < 2000 && t2 < 0; k++) {
-      run_commands(lmp, "run 2\n");
-      const double t = evaluate(lmp, "time");
-      const double a = evaluate(lmp, "v_v1"), b = evaluate(lmp, "v_v2");
-      if (t1 < 0 && a >= half) t1 = tprev + (t - tprev) * (half - prev1) / (a - prev1);
-      if (t2 < 0 && b >= half) t2 = tprev + (t - tprev) * (half - prev2) / (b - prev2);
-      prev1 = a;
-      prev2 = b;
-      tprev = t;
-    }
+    const double c_meas = front_speed(lmp, 120 * dx, 0.05);
     close_lammps(lmp);
-    ASSERT_GT(t1, 0.0);
-    ASSERT_GT(t2, t1);
-    const double c_meas = 120 * dx / (t2 - t1);
+    ASSERT_GT(c_meas, 0.0);
     const double c_ref = strain ? cp_plane_strain() : cp_plane_stress();
     RecordProperty(strain ? "cp_plane_strain_error" : "cp_plane_stress_error", std::to_string(c_meas / c_ref - 1));
     printf("[ measured ] P-wave speed (%s): %.1f m/s, analytic %.1f m/s, error %+.2f %%\n",
@@ -159,20 +163,15 @@ TEST(Validation, UniaxialTensionPlaneStrain)
 TEST(Validation, IntactPlatePeakIsTensileStrength)
 {
   // the example deck itself, intact 40 x 40 plate
-  char cwd[4096];
-  ASSERT_NE(getcwd(cwd, sizeof(cwd)), nullptr);
   const std::string dir = tmp_path("intact");
   ASSERT_EQ(system(("mkdir -p " + dir).c_str()), 0);
-  ASSERT_EQ(chdir(dir.c_str()), 0);
-  LAMMPS *lmp = open_lammps({"-var", "nx", "40", "-var", "dumpevery", "0", "-var", "thermoevery", "100000"});
-  lmp->input->file((test_dir() + "/../examples/tension/in.tension").c_str());
+  LAMMPS *lmp = run_example_deck(dir, {"nx", "40", "dumpevery", "0", "thermoevery", "100000"}, false);
   const double peak = evaluate(lmp, "v_peak");
   const double nt = evaluate(lmp, "v_nt"), ns = evaluate(lmp, "v_ns");
   const auto mode = gather(lmp, "mode");
   const auto x = gather(lmp, "x0");
   const auto y = gather(lmp, "x1");
   close_lammps(lmp);
-  ASSERT_EQ(chdir(cwd), 0);
   printf("[ measured ] intact peak %.4g Pa (error %+.2f %% of sigma_t), tensile %g, shear %g\n", peak,
          100 * (peak / 1e6 - 1), nt, ns);
   EXPECT_NEAR(peak / 1e6, 1.0, 0.10);
@@ -325,21 +324,10 @@ TEST(Validation, ThreeDimensionalPWaveAndTension)
       << "fix push bot sphfrac/pull NULL 0.1 NULL ramp 2e-6\n"
       << "variable v1 equal vcm(s1,y)\nvariable v2 equal vcm(s2,y)\nthermo_style custom step v_v1 v_v2\n";
     run_commands(lmp, c.str());
-    double t1 = -1, t2 = -1, prev1 = 0, prev2 = 0, tprev = 0;
-    for (int k = 0; k < 2000 && t2 < 0; k++) {
-      run_commands(lmp, "run 2\n");
-      const double t = evaluate(lmp, "time");
-      const double a = evaluate(lmp, "v_v1"), b = evaluate(lmp, "v_v2");
-      if (t1 < 0 && a >= 0.05) t1 = tprev + (t - tprev) * (0.05 - prev1) / (a - prev1);
-      if (t2 < 0 && b >= 0.05) t2 = tprev + (t - tprev) * (0.05 - prev2) / (b - prev2);
-      prev1 = a;
-      prev2 = b;
-      tprev = t;
-    }
+    const double c_meas = front_speed(lmp, 80 * dx, 0.05);
+    const double c_ref = cp_plane_strain();    // 3D P wave = plane-strain P wave
     close_lammps(lmp);
-    ASSERT_GT(t2, t1);
-    ASSERT_GT(t1, 0.0);
-    const double c_meas = 80 * dx / (t2 - t1), c_ref = cp_plane_strain();    // 3D P wave = plane-strain P wave
+    ASSERT_GT(c_meas, 0.0);
     printf("[ measured ] 3D P-wave speed: %.1f m/s, analytic %.1f m/s, error %+.2f %%\n", c_meas, c_ref,
            100 * (c_meas / c_ref - 1));
     EXPECT_NEAR(c_meas / c_ref, 1.0, 0.03);
