@@ -57,15 +57,8 @@ message(STATUS "LAMMPS source: ${LAMMPS_SOURCE_DIR}")
 message(STATUS "LAMMPS library: ${LAMMPS_LIBRARY}")
 
 # numeric version YYYYMMDD from version.h, for sphfrac_compat.h
-file(STRINGS "${LAMMPS_SOURCE_DIR}/src/version.h" _verline REGEX "LAMMPS_VERSION ")
-string(REGEX REPLACE ".*\"([0-9]+) ([A-Za-z]+) ([0-9]+)\".*" "\\1;\\2;\\3" _vl "${_verline}")
-list(GET _vl 0 _day)
-list(GET _vl 1 _mon)
-list(GET _vl 2 _year)
-set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
-list(FIND _months "${_mon}" _mi)
-math(EXPR _mi "${_mi} + 1")
-math(EXPR LAMMPS_VERSION_NUMBER "${_year} * 10000 + ${_mi} * 100 + ${_day}")
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/LAMMPSVersionNumber.cmake)
+sphfrac_lammps_version_number("${LAMMPS_SOURCE_DIR}/src/version.h" LAMMPS_VERSION_NUMBER)
 message(STATUS "LAMMPS version number: ${LAMMPS_VERSION_NUMBER}")
 
 find_package(MPI REQUIRED COMPONENTS CXX)

@@ -13,14 +13,8 @@ target_sources(lammps PRIVATE
 target_include_directories(lammps PRIVATE ${SPHFRAC_PKG_DIR})
 
 # numeric LAMMPS version for sphfrac_compat.h
-file(STRINGS "${LAMMPS_SOURCE_DIR}/version.h" _sphfrac_ver REGEX "LAMMPS_VERSION ")
-string(REGEX REPLACE ".*\"([0-9]+) ([A-Za-z]+) ([0-9]+)\".*" "\\1;\\2;\\3" _sphfrac_vl "${_sphfrac_ver}")
-list(GET _sphfrac_vl 0 _d)
-list(GET _sphfrac_vl 1 _m)
-list(GET _sphfrac_vl 2 _y)
-set(_sphfrac_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
-list(FIND _sphfrac_months "${_m}" _mi)
-math(EXPR _sphfrac_num "${_y} * 10000 + (${_mi} + 1) * 100 + ${_d}")
+include(${CMAKE_CURRENT_LIST_DIR}/LAMMPSVersionNumber.cmake)
+sphfrac_lammps_version_number("${LAMMPS_SOURCE_DIR}/version.h" _sphfrac_num)
 set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/fix_sphfrac_pull.cpp
   ${SPHFRAC_PKG_DIR}/compute_sphfrac_status.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   LAMMPS_VERSION_NUMBER=${_sphfrac_num})

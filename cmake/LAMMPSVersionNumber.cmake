@@ -1,0 +1,17 @@
+# sphfrac_lammps_version_number(<path to LAMMPS src/version.h> <out var>)
+# sets <out var> to the LAMMPS version as YYYYMMDD (e.g. "29 Sep 2021" -> 20210929), the number
+# sphfrac_compat.h selects the API generation with.
+function(sphfrac_lammps_version_number version_h out)
+  file(STRINGS "${version_h}" _line REGEX "LAMMPS_VERSION ")
+  string(REGEX REPLACE ".*\"([0-9]+) ([A-Za-z]+) ([0-9]+)\".*" "\\1;\\2;\\3" _parts "${_line}")
+  list(GET _parts 0 _day)
+  list(GET _parts 1 _mon)
+  list(GET _parts 2 _year)
+  set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
+  list(FIND _months "${_mon}" _mi)
+  if(_mi LESS 0)
+    message(FATAL_ERROR "cannot read the LAMMPS version from ${version_h}")
+  endif()
+  math(EXPR _num "${_year} * 10000 + (${_mi} + 1) * 100 + ${_day}")
+  set(${out} ${_num} PARENT_SCOPE)
+endfunction()
