@@ -65,10 +65,11 @@ template <class PairT> inline void reverse_comm_pair(LAMMPS_NS::Comm *comm, Pair
 #define SPHFRAC_MINIMUM_IMAGE(domain, dx, dy, dz) (domain)->minimum_image(dx, dy, dz)
 #endif
 
-// fix lookup by ID: returns nullptr if absent
+// fix lookup by ID: returns nullptr if absent (get_fix_by_id() from the 2022 Modify API on;
+// find_fix() is deprecated and later removed)
 inline LAMMPS_NS::Fix *find_fix(LAMMPS_NS::Modify *modify, const std::string &id)
 {
-#if LAMMPS_VERSION_NUMBER >= 20220324
+#if LAMMPS_VERSION_NUMBER >= 20220623
   return modify->get_fix_by_id(id);
 #else
   const int ifix = modify->find_fix(id);

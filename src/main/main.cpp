@@ -40,7 +40,8 @@ int main(int argc, char **argv)
     // the message is already in the screen buffer: flush it before the abort discards it
     fflush(stdout);
     fflush(stderr);
-    MPI_Abort(ae.universe, 1);
+    (void) ae;    // its universe is MPI_COMM_WORLD here (the accessor differs between versions)
+    MPI_Abort(comm, 1);
   } catch (LAMMPSException &e) {
     rc = 1;
   } catch (std::exception &e) {
