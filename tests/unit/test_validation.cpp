@@ -375,6 +375,26 @@ TEST(Validation, ThreeDimensionalPWaveAndTension)
   }
 }
 
+TEST(Validation, ThreeDimensionalExampleDeckFailsInTension)
+{
+  // the example deck with dim 3: an intact 20 x 20 x 4 slab (coarse) pulled to failure
+  const std::string dir = tmp_path("slab3d");
+  ASSERT_EQ(system(("mkdir -p " + dir).c_str()), 0);
+  LAMMPS *lmp = run_example_deck(
+      dir, {"dim", "3", "nx", "20", "nz", "4", "dumpevery", "0", "thermoevery", "100000"}, false);
+  const double peak = evaluate(lmp, "v_peak");
+  const double nt = evaluate(lmp, "v_nt"), ns = evaluate(lmp, "v_ns");
+  const double area = evaluate(lmp, "f_top[7]");
+  close_lammps(lmp);
+  ASSERT_EQ(system(("rm -rf " + dir).c_str()), 0);
+  printf("[ measured ] 3D slab 20x20x4: peak %.4g Pa (error %+.2f %% of sigma_t), tensile %g, shear %g\n", peak,
+         100 * (peak / 1e6 - 1), nt, ns);
+  EXPECT_NEAR(area, 0.6 * 0.12, 1e-12);    // x-z cross-section of the slab
+  EXPECT_NEAR(peak / 1e6, 1.0, 0.20);
+  EXPECT_GT(nt, 20);
+  EXPECT_EQ(ns, 0);
+}
+
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
