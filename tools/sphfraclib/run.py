@@ -13,9 +13,8 @@ into the case directory::
     pattern_<stage>.png, patterns.png            damage patterns at the load stages
     summary.json                                 results and every parameter (written last)
 
-The data file is called ``specimen`` (no dot, no directory) and LAMMPS runs in
-the case directory, because the deck's ``if "${data} == none"`` cannot parse
-a file name containing '.' or '/'.
+The data file is called ``specimen`` and LAMMPS runs in the case directory, so
+that every case directory has the same layout.
 """
 
 import argparse
