@@ -160,6 +160,17 @@ TEST(Validation, UniaxialTensionPlaneStrain)
   EXPECT_NEAR(r.nu / nuref, 1.0, 0.05);
 }
 
+TEST(Validation, UniaxialTensionWendlandKernel)
+{
+  // Wendland C2 is narrower than the cubic spline for the same h: use h = 1.5 dx
+  const double dx = 0.6 / 64;
+  const Slopes r = tension_slopes(64, "kernel wendland h " + std::to_string(1.5 * dx));
+  printf("[ measured ] plane stress, Wendland C2, h = 1.5 dx: E %.4g (error %+.2f %%), nu %.4f (error %+.2f %%)\n",
+         r.E, 100 * (r.E / E - 1), r.nu, 100 * (r.nu / NU - 1));
+  EXPECT_NEAR(r.E / E, 1.0, 0.03);
+  EXPECT_NEAR(r.nu / NU, 1.0, 0.05);
+}
+
 TEST(Validation, IntactPlatePeakIsTensileStrength)
 {
   // the example deck itself, intact 40 x 40 plate
