@@ -47,6 +47,31 @@ double slope(const std::vector<double> &x, const std::vector<double> &y)
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// a column nx (x nx in 3D) by ny particles, periodic across, whose bottom 3 rows are pushed up at
+// 0.1 m/s; stations s1, s2 (rows) report their mean velocity as v_v1, v_v2
+std::string wave_column(int dim, int nx, int ny, double dx, int s1, int s2, const std::string &pair_extra,
+                        double dt)
+{
+  std::ostringstream c;
+  c << "units si\ndimension " << dim << "\nboundary p f p\natom_style atomic\natom_modify map array\n"
+    << "comm_modify vel yes\n";
+  if (dim == 2)
+    c << "lattice sq " << dx << " origin 0.5 0.5 0\nregion box block 0 " << nx << " 0 " << ny << " -0.5 0.5\n";
+  else
+    c << "lattice sc " << dx << " origin 0.5 0.5 0.5\nregion box block 0 " << nx << " 0 " << ny << " 0 " << nx << "\n";
+  c << "create_box 1 box\ncreate_atoms 1 box\nmass 1 " << RHO * std::pow(dx, dim) << "\n"
+    << "pair_style sphfrac h " << 1.2 * dx << " failure no visc 0.5 0" << pair_extra << "\n"
+    << "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nneighbor " << 0.3 * dx << " bin\n"
+    << "region rbot block INF INF INF 3 INF INF\ngroup bot region rbot\n"
+    << "region s1 block INF INF " << s1 << " " << s1 + 1 << " INF INF\n"
+    << "region s2 block INF INF " << s2 << " " << s2 + 1 << " INF INF\n"
+    << "group s1 region s1\ngroup s2 region s2\n"
+    << "timestep " << dt << "\nfix nve all nve\n"
+    << "fix push bot sphfrac/pull NULL 0.1 NULL ramp 2e-6\n"
+    << "variable v1 equal vcm(s1,y)\nvariable v2 equal vcm(s2,y)\nthermo_style custom step v_v1 v_v2\n";
+  return c.str();
+}
+
 // speed of a wave front between two stations 'distance' apart, from the times at which the mean
 // velocities v_v1, v_v2 of the stations reach 'half' (linear interpolation); -1 if it never arrives
 double front_speed(LAMMPS *lmp, double distance, double half)
@@ -117,19 +142,7 @@ TEST(Validation, PWaveSpeedPlaneStressAndStrain)
     const int nx = 8, ny = 240;
     const double dx = 0.0025;
     LAMMPS *lmp = open_lammps();
-    std::ostringstream c;
-    c << "units si\ndimension 2\nboundary p f p\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
-      << "lattice sq " << dx << " origin 0.5 0.5 0\nregion box block 0 " << nx << " 0 " << ny << " -0.5 0.5\n"
-      << "create_box 1 box\ncreate_atoms 1 box\nmass 1 " << RHO * dx * dx << "\n"
-      << "pair_style sphfrac h " << 1.2 * dx << " failure no visc 0.5 0" << (strain ? " plane strain" : "") << "\n"
-      << "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nneighbor " << 0.3 * dx << " bin\n"
-      << "region rbot block INF INF INF 3 INF INF\ngroup bot region rbot\n"
-      << "region s1 block INF INF 60 61 INF INF\nregion s2 block INF INF 180 181 INF INF\n"
-      << "group s1 region s1\ngroup s2 region s2\n"
-      << "timestep " << 0.2 * 1.2 * dx / 2800.0 << "\nfix nve all nve\n"
-      << "fix push bot sphfrac/pull NULL 0.1 0 ramp 2e-6\n"
-      << "variable v1 equal vcm(s1,y)\nvariable v2 equal vcm(s2,y)\nthermo_style custom step v_v1 v_v2\n";
-    run_commands(lmp, c.str());
+    run_commands(lmp, wave_column(2, nx, ny, dx, 60, 180, strain ? " plane strain" : "", 0.2 * 1.2 * dx / 2800.0));
     const double c_meas = front_speed(lmp, 120 * dx, 0.05);
     close_lammps(lmp);
     ASSERT_GT(c_meas, 0.0);
@@ -238,14 +251,6 @@ TEST(Validation, CompressionFailsInShearAtUCS)
   EXPECT_EQ(nt, 0);
 }
 
-// nearest-neighbour distances: pairs closer than 0.99 dx, and pairs within 1.01 dx
-static void neighbour_counts(LAMMPS *lmp, double dx, double &close, double &within)
-{
-  close = evaluate(lmp, "c_close");
-  within = evaluate(lmp, "c_within");
-  (void) dx;
-}
-
 static std::string hold_deck(int n, double strain, const std::string &extra)
 {
   const double dx = 0.6 / n;
@@ -280,7 +285,9 @@ TEST(Validation, NoClumpingHeldAtEightyPercentOfStrength)
   double close = 0, within = 0, worst_close = 0, worst_within = within0;
   for (int k = 0; k < 10; k++) {
     run_commands(lmp, "run " + std::to_string(steps / 10) + "\n");
-    neighbour_counts(lmp, dx, close, within);
+    // nearest-neighbour distances: pairs closer than 0.99 dx, and pairs within 1.01 dx
+    close = evaluate(lmp, "c_close");
+    within = evaluate(lmp, "c_within");
     s_held += evaluate(lmp, "v_s") / 10;    // mean over the hold (the plate rings a little)
     worst_close = std::max(worst_close, close);
     worst_within = std::min(worst_within, within);
@@ -322,19 +329,7 @@ TEST(Validation, ThreeDimensionalPWaveAndTension)
     const int nx = 6, ny = 160;
     const double dx = 0.004;
     LAMMPS *lmp = open_lammps();
-    std::ostringstream c;
-    c << "units si\ndimension 3\nboundary p f p\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
-      << "lattice sc " << dx << " origin 0.5 0.5 0.5\nregion box block 0 " << nx << " 0 " << ny << " 0 " << nx << "\n"
-      << "create_box 1 box\ncreate_atoms 1 box\nmass 1 " << RHO * dx * dx * dx << "\n"
-      << "pair_style sphfrac h " << 1.2 * dx << " failure no visc 0.5 0\n"
-      << "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30\nneighbor " << 0.3 * dx << " bin\n"
-      << "region rbot block INF INF INF 3 INF INF\ngroup bot region rbot\n"
-      << "region s1 block INF INF 40 41 INF INF\nregion s2 block INF INF 120 121 INF INF\n"
-      << "group s1 region s1\ngroup s2 region s2\n"
-      << "timestep " << 0.2 * 1.2 * dx / 3200.0 << "\nfix nve all nve\n"
-      << "fix push bot sphfrac/pull NULL 0.1 NULL ramp 2e-6\n"
-      << "variable v1 equal vcm(s1,y)\nvariable v2 equal vcm(s2,y)\nthermo_style custom step v_v1 v_v2\n";
-    run_commands(lmp, c.str());
+    run_commands(lmp, wave_column(3, nx, ny, dx, 40, 120, "", 0.2 * 1.2 * dx / 3200.0));
     const double c_meas = front_speed(lmp, 80 * dx, 0.05);
     const double c_ref = cp_plane_strain();    // 3D P wave = plane-strain P wave
     close_lammps(lmp);
