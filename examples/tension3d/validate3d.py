@@ -35,6 +35,7 @@ from sphfraclib import dfn3d  # noqa: E402
 
 TOOL = os.path.join(REPO, "tools", "sphfrac")
 DECK = [None]    # --deck: a frozen copy of the tension deck for long studies
+LMP = [None]     # --lmp: a frozen copy of the LAMMPS executable
 E, SIGT, NU = 17e9, 1e6, 0.2
 
 
@@ -43,6 +44,8 @@ def run_case(d, argv, extra=()):
         cmd = [sys.executable, TOOL, "run", "--out", d, "-q"] + list(argv) + list(extra)
         if DECK[0]:
             cmd += ["--deck", DECK[0]]
+        if LMP[0]:
+            cmd += ["--lmp", LMP[0]]
         subprocess.run(cmd, check=True)
     with open(os.path.join(d, "summary.json")) as fh:
         return json.load(fh)
@@ -106,13 +109,21 @@ def penny(args):
     notes = []
     for ar in args.radii:
         a = ar * dx
-        d = os.path.join(args.out, "penny_nx%d_a%gdx" % (nx, ar))
+        d = os.path.join(args.out, "penny_nx%d_a%gdx%s" % (nx, ar, "" if args.fissure_width is None
+                                                             else "_fw%g" % args.fissure_width))
         os.makedirs(d, exist_ok=True)
         data = os.path.join(d, "penny.data")
         if not os.path.isfile(os.path.join(d, "summary.json")):
-            # the crack plane on a particle layer (y = 15.5 dx): one layer of pre-failed particles
-            yc = (nx // 2 + 0.5) * dx
-            dfn3d.specimen_with_discs(data, [((0.15, yc, 0.15), (0.0, 1.0, 0.0), a)], nx=nx)
+            if args.fissure_width == 0.0:
+                # a pair cut only: the crack plane between two particle layers (y = 15 dx at nx 30),
+                # no particle pre-failed, so the crack is the disc of radius a at every dx
+                yc = (nx // 2) * dx
+            else:
+                # the crack plane on a particle layer (y = 15.5 dx at nx 30): the particles within
+                # --fissure-width (default dx/2) of the disc pre-failed
+                yc = (nx // 2 + 0.5) * dx
+            dfn3d.specimen_with_discs(data, [((0.15, yc, 0.15), (0.0, 1.0, 0.0), a)], nx=nx,
+                                      fissure_width=args.fissure_width)
         s = run_case(os.path.join(d, "run"), ["--data", data], args.extra)
         peak = s["peak_stress_Pa"]
         first = first_failure_stress(os.path.join(d, "run", "stress_strain.csv"))
@@ -156,8 +167,13 @@ def main():
     p.add_argument("--nx", default="30", help="comma-separated resolutions (penny: the first)")
     p.add_argument("--radii", default="2,3,4.5,6", help="penny radii in units of dx")
     p.add_argument("--out", required=True)
+    p.add_argument("--fissure-width", type=float,
+                   help="penny: pre-fail the particles within this distance of the disc [m] (default "
+                        "dx/2, the disc on a particle layer); 0 = a pair cut only, the disc between "
+                        "two layers")
     p.add_argument("--dim", type=int, choices=(2, 3), default=3, help="intact: 3 (cube) or 2 (plate)")
     p.add_argument("--deck", help="tension deck (default: the tool's); use a frozen copy for long studies")
+    p.add_argument("--lmp", help="LAMMPS executable (default: the tool's); a frozen copy for long studies")
     p.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                    help="forwarded to 'sphfrac run --var'")
     args = p.parse_args()
@@ -165,6 +181,7 @@ def main():
     args.radii = [float(v) for v in args.radii.split(",")]
     args.extra = [x for nv in args.var for x in ("--var",) + tuple(nv)]
     DECK[0] = os.path.abspath(args.deck) if args.deck else None
+    LMP[0] = os.path.abspath(args.lmp) if args.lmp else None
     os.makedirs(args.out, exist_ok=True)
     rows = intact(args) if args.study == "intact" else penny(args)
     text = "\n".join(rows) + "\n"

@@ -189,6 +189,13 @@ def test_damage_classification_from_dump(tmp_path):
     (["sweep", "--seeds", "1,2", "--nseeds", "2", "--out", "x"], "either --seeds or --nseeds"),
     (["sweep", "--seeds", "1,a", "--out", "x"], "--seeds must be"),
     (["sweep", "--schemes", "A1"], "--out DIR is required"),
+    (["run", "--scheme", "A1", "--fissure-width", "-0.001", "--out", "x"], "--fissure-width must be"),
+    (["run", "--scheme", "A1", "--fissure-width", "wide", "--out", "x"], "--fissure-width must be"),
+    (["run", "--scheme", "A1", "--fissure-width", "nan", "--out", "x"], "--fissure-width must be"),
+    (["run", "--data", "spec", "--fissure-width", "0", "--out", "x"], "applies to --scheme presets"),
+    (["run", "--test", "ucs", "--fissure-width", "0", "--out", "x"], "applies to --test tension"),
+    (["sweep", "--schemes", "A1", "--fissure-width", "-1", "--out", "x"], "--fissure-width must be"),
+    (["sweep", "--test", "brazilian", "--fissure-width", "0", "--out", "x"], "applies to --test tension"),
 ])
 def test_argument_errors(tmp_path, args, text):
     r = run_tool(*args, cwd=str(tmp_path))
@@ -347,3 +354,41 @@ def test_analyze_curve_without_gauge_column(tmp_path):
     res = an.analyze_curve(an.read_stress_strain(str(p)))
     assert "E_gauge_Pa" not in res
     assert abs(res["E_Pa"] - 17e9) / 17e9 < 1e-6
+
+
+# ---------------------------------------------------------------- --fissure-width of run / sweep
+
+def test_fissure_width_rule():
+    from sphfraclib import run as runmod
+    # auto: dx/2 (None = the generator's default) in the paper mode, 0 in the toughness mode
+    assert runmod.fissure_width_rule("auto", [])[0] is None
+    assert runmod.fissure_width_rule(None, [("KIc", "none")])[0] is None
+    assert runmod.fissure_width_rule("auto", [("sigt", "2e6"), ("KIc", "3e5")])[0] == 0.0
+    # a given width wins in both modes
+    assert runmod.fissure_width_rule("0.002", [("KIc", "3e5")])[0] == 0.002
+    assert runmod.fissure_width_rule("0", [])[0] == 0.0
+    for bad in ("-1", "x", "inf"):
+        with pytest.raises(runmod.UsageError):
+            runmod.fissure_width_rule(bad, [])
+
+
+@pytest.mark.parametrize("extra, width, nfp_zero", [
+    ([], 0.5 * 0.6 / 24, False),                          # paper mode: the band of dx/2
+    (["--var", "KIc", "3e5"], 0.0, True),                  # toughness mode: pair cuts only
+    (["--var", "KIc", "3e5", "--fissure-width", "0.0125"], 0.0125, False),   # given
+])
+def test_run_fissure_width_auto_and_given(tmp_path, extra, width, nfp_zero):
+    need_lmp()
+    out = tmp_path / "case"
+    r = run_tool("run", "--scheme", "A4", "--nx", "24", "--out", str(out), "-q", *extra)
+    assert r.returncode == 0, r.stdout + r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    spec = s["specimen"]
+    assert abs(spec["fissure_width"] - width) < 1e-12
+    assert spec["nfissures"] > 0
+    assert (spec["nfissure_particles"] == 0) == nfp_zero
+    assert s["n_fissure_particles"] == spec["nfissure_particles"]
+    assert spec["fissure_width_rule"].startswith("given" if "--fissure-width" in extra else "auto")
+    # the header of the data file records the width that was drawn
+    head = (out / "specimen").read_text().splitlines()[:4]
+    assert any("fissure_width=" in h for h in head)

@@ -184,8 +184,35 @@ def read_json(path):
 
 # ---------------------------------------------------------------- specimen
 
-def make_specimen(out_dir, scheme, seed, nx, generator=None, dim=2):
-    """Write out_dir/specimen(.fissures,.csv) with the fissure generator; returns its parameters."""
+def toughness_mode(pairs):
+    """True when the deck variables (list of (name, value)) select the toughness mode
+    (-var KIc VALUE, a value other than the deck's default 'none')."""
+    kic = dict((str(k), str(v)) for k, v in (pairs or [])).get("KIc", "none")
+    return kic.strip().lower() != "none"
+
+
+def fissure_width_rule(value, pairs):
+    """The width of the preset fissures' band of pre-failed particles for 'sphfrac run/sweep'
+    --fissure-width VALUE: a number [m] >= 0, or 'auto' (None) = dx/2 in the paper mode (the
+    paper's fissures: particles flagged failed) and 0 in the toughness mode (the fissures are
+    the pair cuts of their segments / discs alone, so the flaw geometry does not change with
+    dx).  Returns (width or None for dx/2, rule text)."""
+    if value is None or str(value).strip().lower() == "auto":
+        if toughness_mode(pairs):
+            return 0.0, "auto: 0 (toughness mode: fissures are pair cuts only)"
+        return None, "auto: dx/2 (paper mode: the particles within dx/2 of a fissure start failed)"
+    try:
+        w = float(value)
+    except ValueError:
+        raise UsageError("--fissure-width must be a length in m (>= 0) or 'auto', got %r" % value) from None
+    if not math.isfinite(w) or w < 0.0:
+        raise UsageError("--fissure-width must be a length in m (>= 0) or 'auto', got %r" % value)
+    return w, "given: %s m" % repr(w)
+
+
+def make_specimen(out_dir, scheme, seed, nx, generator=None, dim=2, fissure_width=None):
+    """Write out_dir/specimen(.fissures,.csv) with the fissure generator; returns its parameters.
+    fissure_width: None = the generator's default dx/2, else the width [m] (0 = pair cuts only)."""
     from . import fissures
     p = argparse.ArgumentParser(add_help=False)
     sub = p.add_subparsers(dest="command")
@@ -196,6 +223,8 @@ def make_specimen(out_dir, scheme, seed, nx, generator=None, dim=2):
         argv[1:1] = ["--dim", "3"]
     if generator:
         argv += ["--generator", generator]
+    if fissure_width is not None:
+        argv += ["--fissure-width", repr(float(fissure_width))]
     args = p.parse_args(argv)
     try:
         cfg = fissures.resolve(args)
@@ -387,7 +416,9 @@ def run_case(cfg, progress=True, stream=None):
         check_scheme(scheme)
         nx = check_nx(int(default_nx(cfg.get("nx"), dim)), dim)
         seed = int(cfg["seed"])
-        spec = make_specimen(out, scheme, seed, nx, cfg.get("generator"), dim)
+        fw, fw_rule = fissure_width_rule(cfg.get("fissure_width"), cfg.get("vars"))
+        spec = make_specimen(out, scheme, seed, nx, cfg.get("generator"), dim, fissure_width=fw)
+        spec["fissure_width_rule"] = fw_rule
 
     # the specimen is checked before LAMMPS reads it (LAMMPS crashes on a cut Kappa section)
     from . import check as checkmod
@@ -764,6 +795,11 @@ def add_common_run_options(p):
                         "which the patterns at all load stages are drawn)")
     p.add_argument("--var", nargs=2, action="append", metavar=("NAME", "VALUE"), default=[],
                    help="forward '-var NAME VALUE' to the deck (repeatable), e.g. --var sigt 2e6")
+    p.add_argument("--fissure-width", metavar="W|auto", default="auto",
+                   help="tension presets: particles within W [m] of a fissure start failed; 0 = "
+                        "the fissures are pair cuts only (default auto: dx/2 in the paper mode, "
+                        "0 in the toughness mode --var KIc VALUE, so that the flaws do not "
+                        "change with dx; see doc/toughness.rst)")
 
 
 def add_parser(subparsers):
@@ -806,6 +842,16 @@ def validate_common(args):
         raise UsageError("--np must be >= 1, got %d" % args.np)
     if args.dumpevery < 0:
         raise UsageError("--dumpevery must be >= 0, got %d" % args.dumpevery)
+    fw = getattr(args, "fissure_width", "auto")
+    fissure_width_rule(fw, args.var)      # refuses a bad value before anything runs
+    if str(fw).strip().lower() != "auto":
+        if getattr(args, "data", None):
+            raise UsageError("--fissure-width applies to --scheme presets; the data file of --data "
+                             "already fixes its fissure particles (give --fissure-width to "
+                             "'sphfrac fissures' instead)")
+        if getattr(args, "test", "tension") != "tension":
+            raise UsageError("--fissure-width applies to --test tension presets, not to --test %s"
+                             % args.test)
     for name, _ in args.var:
         if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
             raise UsageError("--var: bad variable name %r" % name)
@@ -845,7 +891,8 @@ def handle(args, parser):
     cfg = {"out": args.out, "scheme": args.scheme, "data": args.data, "seed": args.seed,
            "nx": args.nx, "np": args.np, "lmp": args.lmp, "mpirun": args.mpirun,
            "deck": args.deck, "generator": args.generator, "dumpevery": args.dumpevery,
-           "vars": args.var, "command": ["sphfrac"] + sys.argv[1:], "dim": args.dim}
+           "vars": args.var, "command": ["sphfrac"] + sys.argv[1:], "dim": args.dim,
+           "fissure_width": args.fissure_width}
     install_signal_handlers()
     try:
         s = run_case(cfg, progress=not args.quiet)

@@ -301,6 +301,9 @@ def handle(args, parser):
         schemes = [runmod.check_scheme(s) for s in parse_list(args.schemes, "--schemes")]
         seeds = parse_seeds(args)
         if args.test != "tension":
+            if str(args.fissure_width).strip().lower() != "auto":
+                raise runmod.UsageError("--fissure-width applies to --test tension presets, not to "
+                                        "--test %s" % args.test)
             os.makedirs(args.out, exist_ok=True)
             runmod.install_signal_handlers()
             return rocktests.sweep(args, schemes, seeds)
@@ -341,6 +344,7 @@ def handle(args, parser):
             prev = {}
     meta = {"command": runmod.portable_argv(command, args.out), "schemes": schemes, "seeds": seeds,
             "nx": args.nx, "dim": args.dim, "np": args.np, "jobs": jobs, "vars": args.var,
+            "fissure_width": runmod.fissure_width_rule(args.fissure_width, args.var)[1],
             "lmp": runmod.rel_path(args.lmp, args.out, keep_bare=True), "machine": runmod.machine_info(),
             "started": datetime.datetime.now().isoformat(timespec="seconds"),
             "previous_elapsed_s": (prev.get("elapsed_s") or 0.0) + (prev.get("previous_elapsed_s") or 0.0)}
@@ -359,7 +363,7 @@ def handle(args, parser):
         cfg = {"out": d, "scheme": s, "seed": seed, "nx": args.nx, "np": args.np,
                "lmp": args.lmp, "mpirun": args.mpirun, "deck": args.deck,
                "generator": args.generator, "dumpevery": args.dumpevery, "vars": args.var,
-               "command": command, "dim": args.dim}
+               "command": command, "dim": args.dim, "fissure_width": args.fissure_width}
         try:
             summ = runmod.run_case(cfg, progress=False)
             msg = ("%s: %.1f s, E %.3f GPa, peak %.4f MPa"
