@@ -62,7 +62,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
-    nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), cache_valid(0), idx_rho(-1),
+    nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), cache_valid(0), list_epoch(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
     spacing_checked(0), energy_ref(0.0), work_ref(0.0)
@@ -660,19 +660,21 @@ void PairSPHFrac::init_new_atoms()
   double *rho = atom->dvector[idx_rho];
   int *kappa = (idx_kappa >= 0) ? atom->ivector[idx_kappa] : nullptr;
   const int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    if (mode[i] != MODE_UNSET) continue;
-    const int t = type[i];
-    rho[i] = rho0[t];
-    for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = 0.0;
-    atom->dvector[idx_tfail][i] = -1.0;
-    for (int k = 0; k < 3; k++) atom->dvector[idx_cn[k]][i] = 0.0;
-    for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = atom->v[i][k];
-    const int pre = prefailed[t] || (kappa && kappa[i] == 0);
-    mode[i] = pre ? MODE_FISSURE : MODE_INTACT;
-    if (kappa) kappa[i] = pre ? 0 : 1;
-  }
+  // per atom (its own state only)
+  for_pieces(atom->nlocal, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      if (mode[i] != MODE_UNSET) continue;
+      const int t = type[i];
+      rho[i] = rho0[t];
+      for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = 0.0;
+      atom->dvector[idx_tfail][i] = -1.0;
+      for (int k = 0; k < 3; k++) atom->dvector[idx_cn[k]][i] = 0.0;
+      for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = atom->v[i][k];
+      const int pre = prefailed[t] || (kappa && kappa[i] == 0);
+      mode[i] = pre ? MODE_FISSURE : MODE_INTACT;
+      if (kappa) kappa[i] = pre ? 0 : 1;
+    }
+  });
 }
 
 /* ---------------------------------------------------------------------- */
@@ -757,8 +759,14 @@ int PairSPHFrac::count_cracked()
 {
   const int nall = atom->nlocal + atom->nghost;
   const int *mode = atom->ivector[idx_mode];
+  std::vector<int> part(work_pieces(), 0);
+  for_pieces(nall, [&](int from, int to, int piece) {
+    int n = 0;
+    for (int i = from; i < to; i++) n += (mode[i] == MODE_TENSILE || mode[i] == MODE_SHEAR);
+    part[piece] = n;
+  });
   int n = 0;
-  for (int i = 0; i < nall; i++) n += (mode[i] == MODE_TENSILE || mode[i] == MODE_SHEAR);
+  for (int c : part) n += c;
   return n;
 }
 
@@ -863,6 +871,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
     for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + list->numneigh[list->ilist[ii]];
     pw.resize(pairoff[inum]);
     pfr.resize(pairoff[inum]);
+    list_epoch++;
     if (!seg.empty()) build_pair_cuts();
     if (crackcut > 0.0) {
       const double t0 = MPI_Wtime();
@@ -878,10 +887,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
   const int setup = update->setupflag;
   if (!setup) {
     sync_clock(update->ntimestep - 1);
-    double **v = atom->v;
-    for (int i = 0; i < atom->nlocal; i++)
-      for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = v[i][k];
-    run_rate();
+    run_rate();    // also keeps this step's half-step velocities (d_vh*)
     run_update();
   }
 
@@ -968,12 +974,29 @@ void PairSPHFrac::run_rate()
 {
   const int nall = atom->nlocal + atom->nghost;
   const int ntotal = force->newton_pair ? nall : atom->nlocal;
+  store_vh_range(0, atom->nlocal);
   rate_prepare();
   rate_pack_range(0, nall);
   rate_zero_range(acc, 0, ntotal);
   rate_range(0, list->inum, acc, true);
   if (force->newton_pair) reverse_comm_pair(comm, this);
   cache_valid = 1;
+}
+
+// the half-step velocities of this step (atoms from .. to-1), used at the setup of a restarted run
+void PairSPHFrac::store_vh_range(int from, int to)
+{
+  double **v = atom->v;
+  double *vh[3] = {atom->dvector[idx_vh[0]], atom->dvector[idx_vh[1]], atom->dvector[idx_vh[2]]};
+  for (int i = from; i < to; i++)
+    for (int k = 0; k < 3; k++) vh[k][i] = v[i][k];
+}
+
+void PairSPHFrac::accumulate_pairs(const std::function<void(int, int, double *)> &pairs)
+{
+  const int ntotal = force->newton_pair ? atom->nlocal + atom->nghost : atom->nlocal;
+  rate_zero_range(acc, 0, ntotal);
+  pairs(0, list->inum, acc);
 }
 
 void PairSPHFrac::rate_prepare()
@@ -1307,12 +1330,30 @@ void PairSPHFrac::bin_atoms(double cut)
   double **x = atom->x;
   const int *mode = atom->ivector[idx_mode];
   const int nall = atom->nlocal + atom->nghost;
+  // bounding box of the local + ghost atoms: per work piece, then over the pieces (min and max
+  // are exact, so any split gives the same box)
+  const int npieces = work_pieces();
+  std::vector<double> plo(3 * (size_t) npieces, 0.0), phi(3 * (size_t) npieces, 0.0);
+  std::vector<int> pn(npieces, 0);
+  for_pieces(nall, [&](int from, int to, int piece) {
+    pn[piece] = to - from;
+    for (int i = from; i < to; i++)
+      for (int d = 0; d < dim; d++) {
+        double &l = plo[3 * piece + d], &u = phi[3 * piece + d];
+        if (i == from || x[i][d] < l) l = x[i][d];
+        if (i == from || x[i][d] > u) u = x[i][d];
+      }
+  });
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  for (int i = 0; i < nall; i++)
+  bool seen = false;
+  for (int piece = 0; piece < npieces; piece++) {
+    if (pn[piece] <= 0) continue;
     for (int d = 0; d < dim; d++) {
-      if (i == 0 || x[i][d] < lo[d]) lo[d] = x[i][d];
-      if (i == 0 || x[i][d] > hi[d]) hi[d] = x[i][d];
+      if (!seen || plo[3 * piece + d] < lo[d]) lo[d] = plo[3 * piece + d];
+      if (!seen || phi[3 * piece + d] > hi[d]) hi[d] = phi[3 * piece + d];
     }
+    seen = true;
+  }
   binsize = cut;
   // at most about 2 bins per atom: coarser bins for a small cut in a sparse domain
   for (;;) {
@@ -1328,40 +1369,49 @@ void PairSPHFrac::bin_atoms(double cut)
     ntot *= nbin[d];
   }
   // intact atoms only, packed bin by bin, in increasing index order within a bin (a fixed
-  // summation order); position, mass, density and stress of each copied for streaming access
-  std::vector<int> binof(nall, -1);
-  binstart.assign(ntot + 1, 0);
-  for (int i = 0; i < nall; i++) {
-    if (mode[i] != MODE_INTACT) continue;
-    int b = 0;
-    for (int d = dim - 1; d >= 0; d--) {
-      int c = (int) ((x[i][d] - binlo[d]) / binsize);
-      c = MAX(0, MIN(nbin[d] - 1, c));
-      b = b * nbin[d] + c;
+  // summation order); position, mass, density and stress of each copied for streaming access.
+  // The bin of each atom and its record are per atom (split over the work pieces); the slots
+  // (counting sort) are assigned in index order on this thread.
+  std::vector<int> slot(nall, -1);
+  for_pieces(nall, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      if (mode[i] != MODE_INTACT) continue;
+      int b = 0;
+      for (int d = dim - 1; d >= 0; d--) {
+        int c = (int) ((x[i][d] - binlo[d]) / binsize);
+        c = MAX(0, MIN(nbin[d] - 1, c));
+        b = b * nbin[d] + c;
+      }
+      slot[i] = b;
     }
-    binof[i] = b;
-    binstart[b + 1]++;
-  }
+  });
+  binstart.assign(ntot + 1, 0);
+  for (int i = 0; i < nall; i++)
+    if (slot[i] >= 0) binstart[slot[i] + 1]++;
   for (int b = 0; b < ntot; b++) binstart[b + 1] += binstart[b];
   packed.resize(binstart[ntot]);
   std::vector<int> fill(binstart.begin(), binstart.end() - 1);
+  for (int i = 0; i < nall; i++)
+    if (slot[i] >= 0) slot[i] = fill[slot[i]]++;
   const double *rho = atom->dvector[idx_rho];
   const int *type = atom->type;
   const int *amask = atom->mask;
-  for (int i = 0; i < nall; i++) {
-    if (binof[i] < 0) continue;
-    PackedAtom &p = packed[fill[binof[i]]++];
-    for (int d = 0; d < 3; d++) p.x[d] = x[i][d];
-    p.m = atom->mass[type[i]];
-    p.rho = rho[i];
-    for (int q = 0; q < 6; q++) p.s[q] = atom->dvector[idx_s[q]][i];
-    // the same function on the same stress for local and ghost atoms: identical on every rank
-    double s3;
-    principal_extremes(p.s, planar, p.s1, s3);
-    p.tag = atom->tag[i];
-    p.elig = (amask[i] & failbit) ? 1 : 0;
-    p.idx = i;
-  }
+  for_pieces(nall, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      if (slot[i] < 0) continue;
+      PackedAtom &p = packed[slot[i]];
+      for (int d = 0; d < 3; d++) p.x[d] = x[i][d];
+      p.m = atom->mass[type[i]];
+      p.rho = rho[i];
+      for (int q = 0; q < 6; q++) p.s[q] = atom->dvector[idx_s[q]][i];
+      // the same function on the same stress for local and ghost atoms: identical on every rank
+      double s3;
+      principal_extremes(p.s, planar, p.s1, s3);
+      p.tag = atom->tag[i];
+      p.elig = (amask[i] & failbit) ? 1 : 0;
+      p.idx = i;
+    }
+  });
 }
 
 /* ----------------------------------------------------------------------
@@ -1386,10 +1436,20 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
   const int *amask = atom->mask;
   int *mode = atom->ivector[idx_mode];
   const double time = elapsed_time();
+  // the per-atom steps below are split over the work pieces (threads of the OpenMP style): each
+  // writes only its own atom, or marks into its piece's own array, merged in piece order, so the
+  // result is the same for any split (no sums are reordered)
+  const int npieces = work_pieces();
 
+  std::vector<int> hot_piece(npieces, 0);
+  for_pieces(nlocal, [&](int from, int to, int piece) {
+    int hot = 0;
+    for (int i = from; i < to && !hot; i++)
+      if (mode[i] == MODE_INTACT && s1loc[i] >= sigt_min) hot = 1;
+    hot_piece[piece] = hot;
+  });
   int hot = 0;
-  for (int i = 0; i < nlocal && !hot; i++)
-    if (mode[i] == MODE_INTACT && s1loc[i] >= sigt_min) hot = 1;
+  for (int h_ : hot_piece) hot |= h_;
   int anyhot = 0;
   MPI_Allreduce(&hot, &anyhot, 1, MPI_INT, MPI_MAX, world);
 
@@ -1403,7 +1463,6 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
     // cells of R/2: a stencil of 5 x 5 (x 5) cells less the corners beyond R
     bin_atoms(0.5 * radius_max);
-    candidate.assign(nlocal, 0);
     const double R2max = radius_max * radius_max;
     int span[3] = {0, 0, 0};
     for (int d = 0; d < DIM; d++) span[d] = (int) ceil(radius_max / binsize);
@@ -1418,87 +1477,110 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         c[d] = MAX(0, MIN(nbin[d] - 1, c[d]));
       }
     };
-    // candidates: intact local atoms of the failgroup within radius_max of a hot atom
-    for (int k = 0; k < nall; k++) {
-      if (mode[k] != MODE_INTACT) continue;
-      double s1;
-      if (k < nlocal) s1 = s1loc[k];
-      else {
-        double sk[6], s3;
-        for (int q = 0; q < 6; q++) sk[q] = sp[q][k];
-        principal_extremes(sk, planar, s1, s3);
-      }
-      if (s1 < sigt_min) continue;
-      int c[3];
-      cell(k, c);
-      for (int cz = MAX(0, c[2] - span[2]); cz <= MIN(nbin[2] - 1, c[2] + span[2]); cz++)
-        for (int cy = MAX(0, c[1] - span[1]); cy <= MIN(nbin[1] - 1, c[1] + span[1]); cy++)
-          for (int cx = MAX(0, c[0] - span[0]); cx <= MIN(nbin[0] - 1, c[0] + span[0]); cx++) {
-            if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2max) continue;
-            const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
-            for (int q = binstart[b]; q < binstart[b + 1]; q++) {
-              const int i = packed[q].idx;
-              if (i >= nlocal || candidate[i] || !(amask[i] & failbit)) continue;
-              const double dx = x[i][0] - x[k][0], dy = x[i][1] - x[k][1];
-              const double dz = (DIM == 3) ? x[i][2] - x[k][2] : 0.0;
-              if (dx * dx + dy * dy + dz * dz < R2max) candidate[i] = 1;
+    // candidates: intact local atoms of the failgroup within radius_max of a hot atom (local or
+    // ghost); each piece of the hot atoms marks into its own array, merged by OR
+    cand_thr.assign((size_t) npieces * nlocal, 0);
+    for_pieces(nall, [&](int from, int to, int piece) {
+      unsigned char *cand = cand_thr.data() + (size_t) piece * nlocal;
+      for (int k = from; k < to; k++) {
+        if (mode[k] != MODE_INTACT) continue;
+        double s1;
+        if (k < nlocal) s1 = s1loc[k];
+        else {
+          double sk[6], s3;
+          for (int q = 0; q < 6; q++) sk[q] = sp[q][k];
+          principal_extremes(sk, planar, s1, s3);
+        }
+        if (s1 < sigt_min) continue;
+        int c[3];
+        cell(k, c);
+        for (int cz = MAX(0, c[2] - span[2]); cz <= MIN(nbin[2] - 1, c[2] + span[2]); cz++)
+          for (int cy = MAX(0, c[1] - span[1]); cy <= MIN(nbin[1] - 1, c[1] + span[1]); cy++)
+            for (int cx = MAX(0, c[0] - span[0]); cx <= MIN(nbin[0] - 1, c[0] + span[0]); cx++) {
+              if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2max) continue;
+              const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
+              for (int q = binstart[b]; q < binstart[b + 1]; q++) {
+                const int i = packed[q].idx;
+                if (i >= nlocal || cand[i] || !(amask[i] & failbit)) continue;
+                const double dx = x[i][0] - x[k][0], dy = x[i][1] - x[k][1];
+                const double dz = (DIM == 3) ? x[i][2] - x[k][2] : 0.0;
+                if (dx * dx + dy * dy + dz * dz < R2max) cand[i] = 1;
+              }
             }
-          }
-    }
+      }
+    });
+    candidate.assign(nlocal, 0);
+    for_pieces(nlocal, [&](int from, int to, int) {
+      for (int i = from; i < to; i++) {
+        int c = 0;
+        for (int piece = 0; piece < npieces; piece++) c |= cand_thr[(size_t) piece * nlocal + i];
+        candidate[i] = c;
+      }
+    });
     savg.assign(6 * (size_t) nlocal, 0.0);
     chosen.assign(nall, 0.0);
-    for (int i = 0; i < nlocal; i++) {
-      if (!candidate[i]) continue;
-      const FailureParams &fp = fpar[type[i]];
-      const double R2 = fp.radius * fp.radius;
-      double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
-      // localisation: the intact particle of the disc that may fail with the largest local s1
-      const PackedAtom *best = nullptr;
-      const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
-      int c[3];
-      cell(i, c);
-      const int sp_i = (int) ceil(fp.radius / binsize);
-      for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
-        for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
-          for (int cx = MAX(0, c[0] - sp_i); cx <= MIN(nbin[0] - 1, c[0] + sp_i); cx++) {
-            if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2) continue;
-            // intact atoms only: failed and fissure particles are no material (see the doc)
-            const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
-            const PackedAtom *pj = packed.data() + binstart[b], *pend = packed.data() + binstart[b + 1];
-            for (; pj < pend; pj++) {
-              const double dx = xi0 - pj->x[0], dy = xi1 - pj->x[1];
-              const double dz = (DIM == 3) ? xi2 - pj->x[2] : 0.0;
-              const double r2 = dx * dx + dy * dy + dz * dz;
-              if (r2 >= R2) continue;
-              const double w = nonlocal_weight(r2, R2);
-              const double wv = w * pj->m / pj->rho;
-              wsum += wv;
-              // 2D: xx yy zz xy only (xz yz stay 0)
-              sum[0] += wv * pj->s[0];
-              sum[1] += wv * pj->s[1];
-              sum[2] += wv * pj->s[2];
-              sum[3] += wv * pj->s[3];
-              if (DIM == 3) {
-                sum[4] += wv * pj->s[4];
-                sum[5] += wv * pj->s[5];
+    chosen_thr.resize(npieces);
+    for (auto &c : chosen_thr) c.clear();
+    // per candidate i: its average (own record, same summation order for any split) and the
+    // particle it chooses (kept in its piece's list)
+    for_pieces(nlocal, [&](int from, int to, int piece) {
+      std::vector<int> &chose = chosen_thr[piece];
+      for (int i = from; i < to; i++) {
+        if (!candidate[i]) continue;
+        const FailureParams &fp = fpar[type[i]];
+        const double R2 = fp.radius * fp.radius;
+        double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
+        // localisation: the intact particle of the disc that may fail with the largest local s1
+        const PackedAtom *best = nullptr;
+        const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+        int c[3];
+        cell(i, c);
+        const int sp_i = (int) ceil(fp.radius / binsize);
+        for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
+          for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
+            for (int cx = MAX(0, c[0] - sp_i); cx <= MIN(nbin[0] - 1, c[0] + sp_i); cx++) {
+              if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2) continue;
+              // intact atoms only: failed and fissure particles are no material (see the doc)
+              const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
+              const PackedAtom *pj = packed.data() + binstart[b], *pend = packed.data() + binstart[b + 1];
+              for (; pj < pend; pj++) {
+                const double dx = xi0 - pj->x[0], dy = xi1 - pj->x[1];
+                const double dz = (DIM == 3) ? xi2 - pj->x[2] : 0.0;
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 >= R2) continue;
+                const double w = nonlocal_weight(r2, R2);
+                const double wv = w * pj->m / pj->rho;
+                wsum += wv;
+                // 2D: xx yy zz xy only (xz yz stay 0)
+                sum[0] += wv * pj->s[0];
+                sum[1] += wv * pj->s[1];
+                sum[2] += wv * pj->s[2];
+                sum[3] += wv * pj->s[3];
+                if (DIM == 3) {
+                  sum[4] += wv * pj->s[4];
+                  sum[5] += wv * pj->s[5];
+                }
+                if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
               }
-              if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
             }
-          }
-      double *a = &savg[6 * (size_t) i];
-      for (int q = 0; q < 6; q++) a[q] = sum[q] / wsum;
-      double s3;
-      FailureInput in;
-      in.s1 = s1loc[i];
-      in.s3 = s3loc[i];
-      principal_extremes(a, planar, in.s1avg, s3);
-      if (fmodel->check(in, fp) == MODE_TENSILE) {
-        // the tension criterion is met in the disc of i: i chooses the particle that fails
-        if (best) chosen[best->idx] = 1.0;
-        in.s1avg = -HUGE_VAL;    // i itself: its local (shear) check only
+        double *a = &savg[6 * (size_t) i];
+        for (int q = 0; q < 6; q++) a[q] = sum[q] / wsum;
+        double s3;
+        FailureInput in;
+        in.s1 = s1loc[i];
+        in.s3 = s3loc[i];
+        principal_extremes(a, planar, in.s1avg, s3);
+        if (fmodel->check(in, fp) == MODE_TENSILE) {
+          // the tension criterion is met in the disc of i: i chooses the particle that fails
+          if (best) chose.push_back(best->idx);
+          in.s1avg = -HUGE_VAL;    // i itself: its local (shear) check only
+        }
+        newmode[i] = fmodel->check(in, fp);
       }
-      newmode[i] = fmodel->check(in, fp);
-    }
+    });
+    // a mark is a mark: the set of chosen atoms does not depend on the order
+    for (const auto &c : chosen_thr)
+      for (int idx : c) chosen[idx] = 1.0;
     // a ghost chosen here is an atom of another rank (or a periodic image): mark its owner
     comm_chosen = 1;
     const int save = comm_reverse;
@@ -1506,34 +1588,32 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     reverse_comm_pair(comm, this);
     comm_reverse = save;
     comm_chosen = 0;
-    for (int i = 0; i < nlocal; i++) {
-      if (!(chosen[i] > 0.0) || !candidate[i]) continue;
-      // the chosen particle fails in tension if its own stress is above the strength (always so when
-      // all particles of the disc may fail: the largest principal value of an average is at most the
-      // largest of the averaged ones)
-      if (nonlocal_chosen_fails(s1loc[i], fpar[type[i]])) newmode[i] = MODE_TENSILE;
+  }
+  // per atom: the chosen candidates fail in tension if their own stress is above the strength
+  // (always so when all particles of the disc may fail: the largest principal value of an average
+  // is at most the largest of the averaged ones); shear (and any criterion's local part) for the
+  // non-candidates, whose average is below sigma_t; then the failures of the step
+  for_pieces(nlocal, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      const bool cand = anyhot && candidate[i];
+      if (cand && chosen[i] > 0.0 && nonlocal_chosen_fails(s1loc[i], fpar[type[i]])) newmode[i] = MODE_TENSILE;
+      if (!cand && mode[i] == MODE_INTACT && (amask[i] & failbit)) {
+        FailureInput in;
+        in.s1 = s1loc[i];
+        in.s3 = s3loc[i];
+        in.s1avg = s1loc[i];
+        newmode[i] = fmodel->check(in, fpar[type[i]]);
+      }
+      if (newmode[i] == MODE_INTACT) continue;
+      double s[6];
+      // crack normal of a tensile failure from the averaged stress, of a shear failure from its own
+      if (newmode[i] == MODE_TENSILE && cand)
+        for (int q = 0; q < 6; q++) s[q] = savg[6 * (size_t) i + q];
+      else
+        for (int q = 0; q < 6; q++) s[q] = atom->dvector[idx_s[q]][i];
+      fail_atom(i, newmode[i], s, time);
     }
-  }
-  // shear (and any criterion's local part) for the non-candidates: the average is below sigma_t
-  for (int i = 0; i < nlocal; i++) {
-    if (mode[i] != MODE_INTACT || !(amask[i] & failbit)) continue;
-    if (anyhot && candidate[i]) continue;
-    FailureInput in;
-    in.s1 = s1loc[i];
-    in.s3 = s3loc[i];
-    in.s1avg = s1loc[i];
-    newmode[i] = fmodel->check(in, fpar[type[i]]);
-  }
-  for (int i = 0; i < nlocal; i++) {
-    if (newmode[i] == MODE_INTACT) continue;
-    double s[6];
-    // crack normal of a tensile failure from the averaged stress, of a shear failure from its own
-    if (newmode[i] == MODE_TENSILE && anyhot && candidate[i])
-      for (int q = 0; q < 6; q++) s[q] = savg[6 * (size_t) i + q];
-    else
-      for (int q = 0; q < 6; q++) s[q] = atom->dvector[idx_s[q]][i];
-    fail_atom(i, newmode[i], s, time);
-  }
+  });
 }
 
 /* ----------------------------------------------------------------------
@@ -1546,29 +1626,51 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
 template <int DIM> void PairSPHFrac::correction_pass()
 {
   using AR = AccRec<DIM>;
+  const int *mode = atom->ivector[idx_mode];
+  const int nlocal = atom->nlocal;
+  ensure_kernel_cache();
+  accumulate_pairs([this](int iifrom, int iito, double *a) { correction_pairs<DIM>(iifrom, iito, a); });
+  comm_corr = 1;
+  if (force->newton_pair) reverse_comm_pair(comm, this);
+
+  // per atom
+  for_pieces(nlocal, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      double M[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, B[3][3];
+      const double *Mi = acc + (size_t) AR::N * i + AR::M;
+      if (mode[i] == MODE_INTACT)
+        for (int a = 0; a < DIM; a++)
+          for (int b = 0; b < DIM; b++) M[a][b] = Mi[DIM * a + b];
+      correction_inverse(DIM, M, CORRECTION_MIN_EIGEN, B);
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) Bg[i][3 * a + b] = B[a][b];
+    }
+  });
+  forward_comm_pair(comm, this);
+  comm_corr = 0;
+}
+
+// the sums of M over list entries iifrom .. iito-1 into the M block of the accumulators a
+template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
+{
+  using AR = AccRec<DIM>;
   double **x = atom->x;
   const int *type = atom->type;
   const double *mass = atom->mass;
   const int *mode = atom->ivector[idx_mode];
   const double *rho = atom->dvector[idx_rho];
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const int ntotal = newton_pair ? nall : nlocal;
-  ensure_kernel_cache();
-  rate_zero_range(acc, 0, ntotal);
-
-  const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   const bool recheck = recheck_cuts;
-  for (int ii = 0; ii < inum; ii++) {
+  for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
     if (mode[i] != MODE_INTACT) continue;
     const double xi[3] = {x[i][0], x[i][1], x[i][2]};
     const double Vi = mass[type[i]] / rho[i];
-    double *Mi = acc + (size_t) AR::N * i + AR::M;
+    double *Mi = a + (size_t) AR::N * i + AR::M;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
@@ -1583,30 +1685,15 @@ template <int DIM> void PairSPHFrac::correction_pass()
         g[k] = fr * xij[k];
       }
       const double Vj = mass[type[j]] / rho[j];
-      for (int a = 0; a < DIM; a++)
-        for (int b = 0; b < DIM; b++) Mi[DIM * a + b] -= Vj * xij[a] * g[b];
+      for (int c = 0; c < DIM; c++)
+        for (int b = 0; b < DIM; b++) Mi[DIM * c + b] -= Vj * xij[c] * g[b];
       if (newton_pair || j < nlocal) {
-        double *Mj = acc + (size_t) AR::N * j + AR::M;
-        for (int a = 0; a < DIM; a++)
-          for (int b = 0; b < DIM; b++) Mj[DIM * a + b] -= Vi * xij[a] * g[b];
+        double *Mj = a + (size_t) AR::N * j + AR::M;
+        for (int c = 0; c < DIM; c++)
+          for (int b = 0; b < DIM; b++) Mj[DIM * c + b] -= Vi * xij[c] * g[b];
       }
     }
   }
-  comm_corr = 1;
-  if (newton_pair) reverse_comm_pair(comm, this);
-
-  for (int i = 0; i < nlocal; i++) {
-    double M[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, B[3][3];
-    const double *Mi = acc + (size_t) AR::N * i + AR::M;
-    if (mode[i] == MODE_INTACT)
-      for (int a = 0; a < DIM; a++)
-        for (int b = 0; b < DIM; b++) M[a][b] = Mi[DIM * a + b];
-    correction_inverse(DIM, M, CORRECTION_MIN_EIGEN, B);
-    for (int a = 0; a < 3; a++)
-      for (int b = 0; b < 3; b++) Bg[i][3 * a + b] = B[a][b];
-  }
-  forward_comm_pair(comm, this);
-  comm_corr = 0;
 }
 
 /* ----------------------------------------------------------------------

@@ -16,6 +16,7 @@ PairStyle(sphfrac,PairSPHFrac);
 
 #include "pair.h"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,7 @@ class PairSPHFrac : public Pair {
   // rate loop x, v, m/rho, m; force loop x, v, rho, m, s/rho^2, artificial stress
   std::vector<double> rpack, fpack;
   int cache_valid;                // pw/pfr hold this step's values
+  int list_epoch;                 // counts the rebuilds of the per-pair arrays (new neighbor list)
 
   // indices of custom per-atom fields
   int idx_rho, idx_s[6], idx_mode, idx_tfail, idx_kappa, idx_vh[3], idx_cn[3];
@@ -121,9 +123,11 @@ class PairSPHFrac : public Pair {
   };
   std::vector<PackedAtom> packed;
   std::vector<int> binstart, candidate;
+  std::vector<unsigned char> cand_thr;    // candidate marks of each work piece (pieces x nlocal)
   // localisation: local + ghost atoms chosen by a triggered particle (ghost marks are summed onto
   // their owners by a reverse comm while comm_chosen is set)
   std::vector<double> chosen;
+  std::vector<std::vector<int>> chosen_thr;    // atoms chosen in each work piece (merged in order)
   int comm_chosen;
   double binlo[3], binsize;
   int nbin[3];
@@ -151,6 +155,8 @@ class PairSPHFrac : public Pair {
   void check_atoms();
   void check_spacing();
   void check_energy();
+  void energy_sums(int from, int to, double loc[3]);
+  virtual void energy_local(double loc[3]);
   double grip_energy(double &work) const;
   void build_pair_cuts();
   void read_fissure_file(const std::string &);
@@ -166,6 +172,16 @@ class PairSPHFrac : public Pair {
   virtual void run_rate();
   virtual void run_update();
   virtual void run_force(double **v);
+  // per-atom work split over threads (the OpenMP style overrides these): f(from, to, piece) on
+  // contiguous pieces of 0 .. n-1, piece 0 first; here one piece, on this thread.  A loop body
+  // that writes only its own atoms gives the same results for any split; sums are kept per
+  // piece and added in piece order.
+  virtual int work_pieces() const { return 1; }
+  virtual void for_pieces(int n, const std::function<void(int, int, int)> &f) { f(0, n, 0); }
+  // the sums pairs(iifrom, iito, a) over the list entries into the accumulators acc (zeroed first,
+  // ntotal atoms); here all entries on this thread, directly into acc
+  virtual void accumulate_pairs(const std::function<void(int, int, double *)> &pairs);
+  void store_vh_range(int from, int to);
   int acc_stride() const;
   void rate_prepare();
   void rate_pack_range(int from, int to);
@@ -178,6 +194,7 @@ class PairSPHFrac : public Pair {
   void force_prepare();
   void ensure_kernel_cache();
   template <int DIM> void correction_pass();
+  template <int DIM> void correction_pairs(int iifrom, int iito, double *a);
   void force_pack_range(int from, int to, double **v);
   int force_range(int iifrom, int iito, double *f, void *thr);
   void nonfinite_error(int i);

@@ -163,26 +163,42 @@ double PairSPHFrac::grip_energy(double &work) const
   return kin;
 }
 
-void PairSPHFrac::check_energy()
+// kinetic energy, elastic energy and mass of the local atoms from .. to-1, added to loc
+void PairSPHFrac::energy_sums(int from, int to, double loc[3])
 {
   double **v = atom->v;
   const double *mass = atom->mass;
   const int *type = atom->type;
   const int *mode = atom->ivector[idx_mode];
-  const int nlocal = atom->nlocal;
-  const int setup = update->setupflag;
-  double loc[3] = {0.0, 0.0, 0.0}, glob[3];    // kinetic energy, elastic energy, mass
-  for (int i = 0; i < nlocal; i++) {
+  double kin = 0.0, el = 0.0, mtot = 0.0;
+  for (int i = from; i < to; i++) {
     const int t = type[i];
     const double m = mass[t];
-    loc[0] += 0.5 * m * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    loc[2] += m;
+    kin += 0.5 * m * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    mtot += m;
     if (mode[i] == MODE_INTACT) {
       double s[6];
       for (int k = 0; k < 6; k++) s[k] = atom->dvector[idx_s[k]][i];
-      loc[1] += m / atom->dvector[idx_rho][i] * strain_energy_density(s, youngs[t], poisson[t]);
+      el += m / atom->dvector[idx_rho][i] * strain_energy_density(s, youngs[t], poisson[t]);
     }
   }
+  loc[0] += kin;
+  loc[1] += el;
+  loc[2] += mtot;
+}
+
+// this rank's sums (the OpenMP style adds per-thread sums in thread order)
+void PairSPHFrac::energy_local(double loc[3])
+{
+  loc[0] = loc[1] = loc[2] = 0.0;
+  energy_sums(0, atom->nlocal, loc);
+}
+
+void PairSPHFrac::check_energy()
+{
+  const int setup = update->setupflag;
+  double loc[3], glob[3];    // kinetic energy, elastic energy, mass
+  energy_local(loc);
   MPI_Allreduce(loc, glob, 3, MPI_DOUBLE, MPI_SUM, world);
   double work;
   const double kgrip = grip_energy(work);
