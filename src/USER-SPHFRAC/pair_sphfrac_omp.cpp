@@ -155,16 +155,35 @@ void PairSPHFracOMP::acc_reduce_thr(int tid)
   const int ntotal = force->newton_pair ? nall : atom->nlocal;
   const int nthreads = comm->nthreads;
   const size_t st = acc_stride();
+  // atoms with work: those outside thread 0's range and those also summed by another thread, all
+  // in [0, lo0) and [wlo, ntotal); these are split evenly over the threads (the result of an atom
+  // does not depend on which thread adds it)
+  const int lo0 = acc_lo[0], hi0 = acc_hi[0];
+  int wlo = hi0;
+  for (int t = 1; t < nthreads; t++)
+    if (acc_hi[t] > acc_lo[t]) wlo = MIN(wlo, acc_lo[t]);
+  wlo = MAX(wlo, lo0);
+  const int nwork = lo0 + (ntotal - wlo);
   int from, to, t;
-  loop_setup_thr(from, to, t, ntotal, nthreads);
+  loop_setup_thr(from, to, t, nwork, nthreads);
   (void) tid;
-  // thread 0's array is acc itself: zero where thread 0 summed nothing
-  rate_zero_range(acc, from, MIN(to, acc_lo[0]));
-  rate_zero_range(acc, MAX(from, acc_hi[0]), to);
-  for (int t2 = 1; t2 < nthreads; t2++) {
-    const int lo = MAX(from, acc_lo[t2]), hi = MIN(to, acc_hi[t2]);
-    const double *src = acc_thr.data() + st * ntotal * (t2 - 1);
-    for (size_t k = st * lo; k < st * hi; k++) acc[k] += src[k];
+  for (int w = from; w < to; w++) {
+    const int k = (w < lo0) ? w : wlo + (w - lo0);
+    double *_noalias dst = acc + st * k;
+    // acc[k] = thread 0's sum (acc itself, where it summed) + the other threads' sums, in thread
+    // order; the first term copied
+    bool have = (k >= lo0 && k < hi0);
+    for (int t2 = 1; t2 < nthreads; t2++) {
+      if (k < acc_lo[t2] || k >= acc_hi[t2]) continue;
+      const double *_noalias src = acc_thr.data() + st * ((size_t) ntotal * (t2 - 1) + k);
+      if (have)
+        for (size_t q = 0; q < st; q++) dst[q] += src[q];
+      else
+        for (size_t q = 0; q < st; q++) dst[q] = src[q];
+      have = true;
+    }
+    if (!have)
+      for (size_t q = 0; q < st; q++) dst[q] = 0.0;
   }
 }
 
