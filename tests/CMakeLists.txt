@@ -85,5 +85,7 @@ if(SPHFRAC_HAVE_OMP)
   sphfrac_deck_test_program(test_omp unit/test_omp.cpp)
   add_test(NAME omp.serial COMMAND test_omp)
   add_test(NAME omp.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_omp> --gtest_filter=Mpi*)
-  set_tests_properties(omp.serial omp.mpi2 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # passive waiting: threads that sleep instead of spinning at barriers, so that these tests (3 threads,
+  # 2 ranks x 2 threads) stay fast on a machine with fewer free cores; results do not depend on it
+  set_tests_properties(omp.serial omp.mpi2 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endif()

@@ -1,8 +1,9 @@
 // pair_style sphfrac/omp (OpenMP threads of LAMMPS' OPENMP package) against the serial style through
 // the library interface: 2D with local failure, crack cuts and contact, 2D with the non-local
-// criterion, 2D with correct full, 3D with newton on and off, the virial, the -sf omp / -pk omp switches, and (under
-// mpirun -np 2) 2 MPI ranks x 2 threads.  Results must agree within round-off (the per-thread
-// sums are added in another order), and the failure pattern must be the same.
+// criterion, 2D with correct full, 3 threads with all of these, 3D with newton on and off, the
+// virial, the energy check, the -sf omp / -pk omp switches, and (under mpirun -np 2) 2 MPI ranks
+// x 2 threads with the local and the non-local criterion.  Results must agree within round-off
+// (the per-thread sums are added in another order), and the failure pattern must be the same.
 #include "lmp_fixture.h"
 
 #include "comm.h"
@@ -24,6 +25,8 @@ using LAMMPS_NS::LAMMPS;
 namespace {
 
 const double DX = 0.005;
+// toughness mode (failure nonlocal): K_Ic that gives an averaging radius of 3 spacings
+const std::string KIC_EXTRA = " KIc " + std::to_string(1e5 * std::sqrt(M_PI * 3 * DX / 1.156200));
 
 struct State {
   std::vector<double> x, y, vy, sxx, syy, mode, tfail, fy;
@@ -117,9 +120,9 @@ TEST(OpenMP, TwoThreadsMatchSerialWithFailureCutsAndContact)
 
 TEST(OpenMP, NonlocalCriterionMatchesSerial)
 {
-  // toughness mode: K_Ic with an averaging radius of 3 spacings (its non-local step runs serially)
-  const double kic = 1e5 * std::sqrt(M_PI * 3 * DX / 1.156200);
-  const std::string extra = " KIc " + std::to_string(kic);
+  // toughness mode: K_Ic with an averaging radius of 3 spacings (its non-local step: candidates,
+  // averages and localisation choices per atom on the threads)
+  const std::string extra = KIC_EXTRA;
   const State ser = run_deck({}, plate_2d("sphfrac", "failure nonlocal", extra) + "run 300\n");
   const State thr = run_deck({}, "package omp 2\n" + plate_2d("sphfrac/omp", "failure nonlocal", extra) + "run 300\n");
   printf("[ measured ] 2D plate, failure nonlocal: %d failed after 300 steps\n", count_failed(ser.mode));
@@ -129,12 +132,53 @@ TEST(OpenMP, NonlocalCriterionMatchesSerial)
 
 TEST(OpenMP, CorrectFullMatchesSerial)
 {
-  // the corrected momentum equation: its correction pass runs on one thread, the forces threaded
+  // the corrected momentum equation: its correction pass (sums of M, inverses) threaded too
   const State ser = run_deck({}, plate_2d("sphfrac", "correct full") + "run 300\n");
   const State thr = run_deck({}, "package omp 2\n" + plate_2d("sphfrac/omp", "correct full") + "run 300\n");
   printf("[ measured ] 2D plate, correct full: %d failed after 300 steps\n", count_failed(ser.mode));
   ASSERT_GT(count_failed(ser.mode), 3);
   expect_same(ser, thr);
+}
+
+TEST(OpenMP, ThreeThreadsNonlocalCorrectFullAndCrackCuts)
+{
+  // 3 threads: the middle thread's list chunk shares atoms with both neighbours (the reduction of
+  // the per-thread accumulators), with every threaded pass of the step at once
+  const std::string extra = "failure nonlocal correct full crackcut yes";
+  const State ser = run_deck({}, plate_2d("sphfrac", extra, KIC_EXTRA) + "run 300\n");
+  int nthr = 0;
+  const State thr = run_deck({}, "package omp 3\n" + plate_2d("sphfrac/omp", extra, KIC_EXTRA) + "run 300\n",
+                             MPI_COMM_WORLD, nullptr, &nthr);
+  EXPECT_EQ(nthr, 3);
+  printf("[ measured ] 2D plate, 3 threads, nonlocal + correct full + crackcut: %d failed after 300 steps\n",
+         count_failed(ser.mode));
+  ASSERT_GT(count_failed(ser.mode), 3);
+  expect_same(ser, thr);
+}
+
+TEST(OpenMP, EnergyCheckStopsTheSameBlowUp)
+{
+  // the energy check's per-atom sums run in the threaded force loop: at 6x the stable time step
+  // (dtcheck warn lets it start) both styles stop with the instability message at the same step
+  const double dt_stable = 0.3 * 1.2 * DX / 2661.0;
+  std::ostringstream deck;
+  deck.precision(10);
+  deck << plate_commands(12, 16, DX, "dtcheck warn failgroup body")
+       << "fix nve all nve\nfix top top sphfrac/pull 0 0.05 0 ramp 2e-5\nfix bot bot sphfrac/pull 0 -0.05 0 ramp 2e-5\n"
+       << "timestep " << 6.0 * dt_stable << "\nrun 400\n";
+  std::string msg[2];
+  double step[2];
+  for (int k = 0; k < 2; k++) {
+    LAMMPS *lmp = k ? open_lammps({"-pk", "omp", "2", "-sf", "omp"}) : open_lammps();
+    msg[k] = error_of(lmp, deck.str());
+    step[k] = evaluate(lmp, "step");
+    if (k) EXPECT_EQ(std::string(lmp->force->pair_style), "sphfrac/omp");
+    close_lammps(lmp);
+  }
+  for (const auto &m : msg) EXPECT_NE(m.find("numerical instability at step"), std::string::npos) << m;
+  EXPECT_EQ(step[0], step[1]);
+  EXPECT_EQ(msg[0].substr(0, msg[0].find(" (time")), msg[1].substr(0, msg[1].find(" (time")));
+  printf("[ measured ] 6x stable dt: serial stopped at step %.0f, 2 threads at step %.0f\n", step[0], step[1]);
 }
 
 TEST(OpenMP, ThreeDimensionalNewtonOnAndOff)
@@ -174,13 +218,19 @@ TEST(Mpi, TwoRanksTimesTwoThreadsMatchSerial)
   int nprocs, me;
   MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
-  const std::string extra = "crackcut yes";
-  State ser;
-  if (me == 0) ser = run_deck({}, plate_2d("sphfrac", extra) + "run 300\n", MPI_COMM_SELF);
-  const State par = run_deck({}, "package omp 2\n" + plate_2d("sphfrac/omp", extra) + "run 300\n");
-  if (me == 0) {
-    printf("[ measured ] %d rank(s) x 2 threads vs 1 rank serial, %d failed\n", nprocs, count_failed(ser.mode));
-    ASSERT_GT(count_failed(ser.mode), 5);
-    expect_same(ser, par);
+  // local criterion with crack cuts; the non-local one (a particle chosen on the other rank is
+  // marked on its owner by a reverse comm)
+  for (int nl = 0; nl < 2; nl++) {
+    const std::string extra = nl ? "failure nonlocal crackcut yes" : "crackcut yes";
+    const std::string coeff = nl ? KIC_EXTRA : "";
+    State ser;
+    if (me == 0) ser = run_deck({}, plate_2d("sphfrac", extra, coeff) + "run 300\n", MPI_COMM_SELF);
+    const State par = run_deck({}, "package omp 2\n" + plate_2d("sphfrac/omp", extra, coeff) + "run 300\n");
+    if (me == 0) {
+      printf("[ measured ] %s: %d rank(s) x 2 threads vs 1 rank serial, %d failed\n", extra.c_str(), nprocs,
+             count_failed(ser.mode));
+      ASSERT_GT(count_failed(ser.mode), 3);
+      expect_same(ser, par);
+    }
   }
 }
