@@ -23,6 +23,8 @@ import os
 import re
 import sys
 
+from . import fissurefile
+
 PROG = "sphfrac check"
 MAX_REPORTED = 20
 
@@ -250,31 +252,14 @@ def check_data(path):
     nseg = None
     kind = None
     if os.path.isfile(fis):
-        nseg = 0
         # 3D data files may come with disc fissures: 7 numbers 'xc yc zc nx ny nz R' per line
         # (pair sphfrac reads both kinds, not mixed)
-        allowed = (4, 7) if dim == 3 else (4,)
         try:
-            with open(fis, errors="replace") as fh:
-                for lineno, ln in enumerate(fh, 1):
-                    tok = ln.split("#", 1)[0].split()
-                    if not tok:
-                        continue
-                    vals = [_num(t) for t in tok]
-                    if len(tok) not in allowed or any(v is None or not math.isfinite(v) for v in vals):
-                        problems.append("%s:%d: expected 4 finite numbers 'x1 y1 x2 y2'%s"
-                                        % (fis, lineno, " or 7 'xc yc zc nx ny nz R' (3D disc)"
-                                           if dim == 3 else ""))
-                    elif kind is not None and len(tok) != kind:
-                        problems.append("%s:%d: %d numbers after lines with %d: segments and discs "
-                                        "cannot be mixed" % (fis, lineno, len(tok), kind))
-                    elif len(tok) == 7 and not (vals[6] > 0.0 and any(v != 0.0 for v in vals[3:6])):
-                        problems.append("%s:%d: disc needs a non-zero normal and a radius > 0"
-                                        % (fis, lineno))
-                    else:
-                        kind = len(tok)
-                        nseg += 1
+            kind, rows, fis_problems = fissurefile.read(fis, dim=3 if dim == 3 else 2)
+            nseg = len(rows)
+            problems.extend(fis_problems)
         except OSError as e:
+            nseg = 0
             problems.append("cannot read %s: %s" % (fis, e.strerror or e))
     info = {"natoms": natoms, "ntypes": ntypes, "nkappa1": nkappa[1], "nkappa0": nkappa[0],
             "fissure_file": fis if nseg is not None else None, "nsegments": nseg,

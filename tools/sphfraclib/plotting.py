@@ -2,7 +2,11 @@
 
 Damage patterns use the paper's colours: rock matrix blue, pre-existing
 fissures light blue, new cracks red; each particle is a square marker as wide
-as the lattice spacing, axes with equal aspect.
+as the lattice spacing, axes with equal aspect.  The fissures of the specimen's
+fissure file (the pair cuts of ``pair_style sphfrac ... fissures FILE``) are drawn
+over the particles as light-blue lines (under the new cracks), so that they show
+also where no particle starts failed (``--fissure-width 0``, the toughness mode's
+default); see :func:`attach_fissures`.
 """
 
 import math
@@ -11,9 +15,49 @@ import os
 import numpy as np
 
 from . import analysis as an
+from . import fissurefile
 
 COLORS = {an.MATRIX: "#1f3fbf", an.FISSURE: "#8ed8ff", an.CRACK: "#e41a1c"}
 CLASS_NAMES = {an.MATRIX: "matrix", an.FISSURE: "pre-existing fissure", an.CRACK: "new crack"}
+#: z-order: matrix and fissure particles, then the fissure lines, then the new cracks on top
+_Z_PARTICLES, _Z_LINES, _Z_CRACKS = 1.0, 1.5, 2.0
+
+
+def attach_fissures(dump, case_dir, summ=None, warn=None):
+    """Read the fissure file of the case in case_dir (see fissurefile.case_fissure_path) into
+    dump["fissures"] and, for a 2D dump, its lines into dump["fissure_lines"] (drawn by
+    draw_pattern; plot3d.slice_dump cuts 3D fissures with each slice).  A missing, unreadable or bad
+    file leaves no lines; warn(message) (default: a note on stderr) is told why, unless the file is
+    simply absent.  Returns dump."""
+    path = fissurefile.case_fissure_path(case_dir, summ)
+    dim = 3 if "z" in dump["columns"] else 2
+    fis, why = fissurefile.load(path, dim) if path and os.path.exists(path) else (None, None)
+    if why:
+        if warn is None:
+            import sys
+            sys.stderr.write("sphfrac: note: fissure lines not drawn: %s\n" % why)
+        else:
+            warn(why)
+    dump["fissures"] = fis
+    dump["fissure_lines"] = fissurefile.slice_lines(fis) if dim == 2 else []
+    return dump
+
+
+def fissure_linewidth(dx_pts):
+    """Line width [pt] of the fissure lines: about one lattice spacing, at least 0.8 pt (visible
+    at nx 300 in the sweep grids), at most 2 pt."""
+    return float(min(max(0.9 * dx_pts, 0.8), 2.0))
+
+
+def draw_fissure_lines(ax, lines, lw, **kw):
+    """The polylines (arrays (k, 2)) as light-blue lines on ax; returns how many were drawn."""
+    if not lines:
+        return 0
+    from matplotlib.collections import LineCollection
+    ax.add_collection(LineCollection(lines, colors=COLORS[an.FISSURE], linewidths=lw,
+                                     capstyle="butt", zorder=kw.pop("zorder", _Z_LINES), **kw))
+    ax.figure._sphfrac_fissure_lines = True       # the legend then shows the line too
+    return len(lines)
 
 
 def _figure(w, h):
@@ -33,7 +77,9 @@ def _save(fig, path, dpi=130):
 # ---------------------------------------------------------------- patterns
 
 def draw_pattern(ax, dump, t, title=None, dx=None):
-    """Damage pattern of `dump` (analysis.read_dump) at time t on axes `ax`.
+    """Damage pattern of `dump` (analysis.read_dump) at time t on axes `ax`, with the fissure
+    lines of dump["fissure_lines"] (attach_fissures) between the fissure particles and the new
+    cracks.
 
     The axes must already have their final position in the figure (the marker
     size is computed from it).  Returns the class counts {class: n}."""
@@ -61,16 +107,27 @@ def draw_pattern(ax, dump, t, title=None, dx=None):
         counts[k] = int(m.sum())
         if counts[k]:
             ax.scatter(x[m], y[m], s=side * side, marker="s", c=COLORS[k], linewidths=0,
-                       edgecolors="none", rasterized=True)
+                       edgecolors="none", rasterized=True,
+                       zorder=_Z_CRACKS if k == an.CRACK else _Z_PARTICLES)
+    draw_fissure_lines(ax, dump.get("fissure_lines"), fissure_linewidth(dx * pts_per_m))
     if title:
         ax.set_title(title, fontsize=8)
     return counts
 
 
 def _legend(fig):
+    """matrix / pre-existing fissure / new crack; where fissure lines were drawn the fissure entry
+    shows a square (fissure particles) and a line (the fissure file's cuts) side by side."""
     from matplotlib.patches import Patch
     handles = [Patch(color=COLORS[k], label=CLASS_NAMES[k]) for k in (an.MATRIX, an.FISSURE, an.CRACK)]
-    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, frameon=False)
+    kw = {}
+    if getattr(fig, "_sphfrac_fissure_lines", False):
+        from matplotlib.lines import Line2D
+        from matplotlib.legend_handler import HandlerTuple
+        handles[1] = (Patch(color=COLORS[an.FISSURE]), Line2D([], [], color=COLORS[an.FISSURE], lw=2.5))
+        kw["handler_map"] = {tuple: HandlerTuple(ndivide=None, pad=0.6)}
+    fig.legend(handles, [CLASS_NAMES[k] for k in (an.MATRIX, an.FISSURE, an.CRACK)], loc="lower center",
+               ncol=3, fontsize=8, frameon=False, **kw)
 
 
 def pattern_png(path, dump, t, title):
@@ -154,6 +211,7 @@ def case_images(case_dir, res, summ, pattern, row, suffix="", sep="\n", check_du
     dump = an.read_dump(dpath)
     if check_dump is not None:
         check_dump(dump, dpath)
+    attach_fissures(dump, case_dir, summ)
     stages = res["stages"]
     for name in an.STAGES:
         if name not in stages:
@@ -305,5 +363,6 @@ def sweep_figures(root, loaded, names, params, descriptions, trends, grid_png, l
             dp = os.path.join(root, row["case"], "dump.tension.final.gz")
             if res is None or not os.path.isfile(dp):
                 continue
-            entries.append(("%s (seed %s)" % (s, row["seed"]), an.read_dump(dp), res["stages"]))
+            dump = attach_fissures(an.read_dump(dp), os.path.join(root, row["case"]), summ)
+            entries.append(("%s (seed %s)" % (s, row["seed"]), dump, res["stages"]))
         grid_png(os.path.join(root, "fig_patterns_%s.png" % fam), fam, entries)
