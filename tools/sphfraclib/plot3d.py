@@ -4,10 +4,13 @@ A 3D block cannot be shown as one picture of particles, so each case gets
 
 * ``pattern_<stage>.png``: x-y slices (the load axis y upwards) at four depths z = T/8, 3T/8,
   5T/8, 7T/8 (the nearest particle layer) at that load stage, in the paper's colours
-  (matrix blue, pre-existing fissure light blue, new crack red), one square per particle;
+  (matrix blue, pre-existing fissure light blue, new crack red), one square per particle, and
+  the cut of each fissure of the fissure file with the slice plane (a disc's chord) as a
+  light-blue line under the new cracks;
 * ``patterns.png``: the mid-depth slice at the four load stages (as the 2D row);
 * ``cracks3d.png``: every failed particle in 3D at the end of the run, seen from two
-  directions (new cracks red, fissure particles light blue; matrix not drawn);
+  directions (new cracks red, fissure particles light blue; matrix not drawn), with the rim of
+  each disc of the fissure file (24-gon) as a faint light-blue line;
 * ``stress_strain.png``: as in 2D.
 
 Sweep figures (``fig_patterns_{A,B,C}.png``) show the mid-depth slice and a 3D view of the
@@ -19,6 +22,7 @@ import os
 import numpy as np
 
 from . import analysis as an
+from . import fissurefile
 from . import plotting
 
 DEPTHS = (0.125, 0.375, 0.625, 0.875)
@@ -42,7 +46,9 @@ def layer_values(z, dx):
 
 
 def slice_dump(dump, frac, dx=None):
-    """The particles of the layer nearest to depth frac * T, as a 2D-like dump (and its z)."""
+    """The particles of the layer nearest to depth frac * T, as a 2D-like dump (and its z); its
+    "fissure_lines" are the cuts of dump["fissures"] (plotting.attach_fissures) with that layer's
+    plane."""
     dx = dx or lattice_spacing3d(dump)
     c = dump["columns"]
     z0, z1 = dump["box"][2]
@@ -51,9 +57,10 @@ def slice_dump(dump, frac, dx=None):
     want = int(min(max(round(frac * (z1 - z0) / dx - 0.5), k.min()), k.max()))
     sel = k == want
     sub = {n: v[sel] for n, v in c.items()}
+    zl = z0 + (want + 0.5) * dx
     d = {"timestep": dump["timestep"], "natoms": int(sel.sum()), "box": dump["box"][:2] + [[0, 1]],
-         "columns": sub}
-    return d, z0 + (want + 0.5) * dx
+         "columns": sub, "fissure_lines": fissurefile.slice_lines(dump.get("fissures"), zl)}
+    return d, zl
 
 
 def _slices_png(path, dump, t, title):
@@ -88,10 +95,16 @@ def _row_png(path, dump, stages, suptitle):
 
 
 def draw_3d(ax, dump, t, elev, azim, title=None):
-    """Failed particles (new cracks red, fissures light blue) in 3D; y (load) drawn upwards."""
+    """Failed particles (new cracks red, fissures light blue) in 3D, and faintly the rims of the
+    fissures of dump["fissures"] (plotting.attach_fissures); y (load) drawn upwards."""
     c = dump["columns"]
     cls = an.classify(c["i_mode"], c["d_tfail"], t)
     (x0, x1), (y0, y1), (z0, z1) = dump["box"]
+    rims = fissurefile.rim_polylines(dump.get("fissures"), dump["box"])
+    for p in rims:
+        ax.plot(p[:, 0], p[:, 2], p[:, 1], "-", color=plotting.COLORS[an.FISSURE], lw=0.7, alpha=0.8)
+    if rims:
+        ax.figure._sphfrac_fissure_lines = True
     for k, size, alpha in ((an.FISSURE, 5, 0.6), (an.CRACK, 6, 0.85)):
         m = cls == k
         if m.any():
@@ -121,9 +134,15 @@ def _cracks3d_png(path, dump, t, title):
         draw_3d(ax, dump, t, elev, azim, "view from azimuth %d deg, elevation %d deg" % (azim, elev))
     fig.suptitle(title + "\nfailed particles in 3D (matrix not drawn)", fontsize=9)
     from matplotlib.patches import Patch
-    fig.legend(handles=[Patch(color=plotting.COLORS[k], label=plotting.CLASS_NAMES[k])
-                        for k in (an.FISSURE, an.CRACK)], loc="lower center", ncol=2, fontsize=8,
-               frameon=False)
+    handles = [Patch(color=plotting.COLORS[k]) for k in (an.FISSURE, an.CRACK)]
+    kw = {}
+    if getattr(fig, "_sphfrac_fissure_lines", False):
+        from matplotlib.lines import Line2D
+        from matplotlib.legend_handler import HandlerTuple
+        handles[0] = (handles[0], Line2D([], [], color=plotting.COLORS[an.FISSURE], lw=1.5))
+        kw["handler_map"] = {tuple: HandlerTuple(ndivide=None, pad=0.6)}
+    fig.legend(handles, [plotting.CLASS_NAMES[k] for k in (an.FISSURE, an.CRACK)], loc="lower center",
+               ncol=2, fontsize=8, frameon=False, **kw)
     plotting._save(fig, path)
 
 
