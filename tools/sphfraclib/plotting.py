@@ -23,21 +23,29 @@ CLASS_NAMES = {an.MATRIX: "matrix", an.FISSURE: "pre-existing fissure", an.CRACK
 _Z_PARTICLES, _Z_LINES, _Z_CRACKS = 1.0, 1.5, 2.0
 
 
-def attach_fissures(dump, case_dir, summ=None, warn=None):
-    """Read the fissure file of the case in case_dir (see fissurefile.case_fissure_path) into
-    dump["fissures"] and, for a 2D dump, its lines into dump["fissure_lines"] (drawn by
-    draw_pattern; plot3d.slice_dump cuts 3D fissures with each slice).  A missing, unreadable or bad
-    file leaves no lines; warn(message) (default: a note on stderr) is told why, unless the file is
-    simply absent.  Returns dump."""
+def load_case_fissures(case_dir, summ=None, dim=2, warn=None):
+    """The fissures of the case in case_dir (fissurefile.case_fissure_path; fissurefile.load's
+    dict), or None: a missing file gives None silently, an unreadable or bad one None and
+    warn(reason) (default: a note on stderr) -- a picture never fails for its fissure lines."""
     path = fissurefile.case_fissure_path(case_dir, summ)
-    dim = 3 if "z" in dump["columns"] else 2
-    fis, why = fissurefile.load(path, dim) if path and os.path.exists(path) else (None, None)
+    if not path or not os.path.exists(path):
+        return None
+    fis, why = fissurefile.load(path, dim)
     if why:
         if warn is None:
             import sys
             sys.stderr.write("sphfrac: note: fissure lines not drawn: %s\n" % why)
         else:
             warn(why)
+    return fis
+
+
+def attach_fissures(dump, case_dir, summ=None, warn=None):
+    """Read the fissure file of the case in case_dir (load_case_fissures) into dump["fissures"]
+    and, for a 2D dump, its lines into dump["fissure_lines"] (drawn by draw_pattern;
+    plot3d.slice_dump cuts 3D fissures with each slice).  Returns dump."""
+    dim = 3 if "z" in dump["columns"] else 2
+    fis = load_case_fissures(case_dir, summ, dim, warn)
     dump["fissures"] = fis
     dump["fissure_lines"] = fissurefile.slice_lines(fis) if dim == 2 else []
     return dump

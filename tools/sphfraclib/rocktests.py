@@ -423,8 +423,9 @@ def plot_case(test, out, ss, dump, spec, res, title):
     FigureCanvasAgg(fig)
     ax = fig.add_axes([0.08, 0.08, 0.9, 0.82])
     _squares(fig, ax, x, y, spec["dx"], (("matrix", m == an.MODE_INTACT), ("fissure", m == an.MODE_FISSURE),
-                                         ("tensile", m == an.MODE_TENSILE), ("shear", m == an.MODE_SHEAR)))
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, 1.11), ncol=4, fontsize=7, frameon=False,
+                                         ("tensile", m == an.MODE_TENSILE), ("shear", m == an.MODE_SHEAR)),
+             _fissure_lines(out))
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, 1.11), ncol=5, fontsize=7, frameon=False,
               markerscale=2.0)
     ax.set_title(title, fontsize=8, pad=18)
     ax.tick_params(labelsize=7)
@@ -434,8 +435,17 @@ def plot_case(test, out, ss, dump, spec, res, title):
     return files
 
 
-def _squares(fig, ax, x, y, dx, classes):
-    """Draw the particles as squares one spacing wide, coloured by class."""
+def _fissure_lines(out):
+    """The segments of out/specimen.fissures (the SCB notch, --fissure-list, --scheme, --flaw: the
+    pair cuts) as polylines; [] if the file is missing or unreadable (a note on stderr)."""
+    from . import fissurefile, plotting
+    return fissurefile.slice_lines(plotting.load_case_fissures(out, {"data_file": SPECIMEN}, 2))
+
+
+def _squares(fig, ax, x, y, dx, classes, lines=None):
+    """Draw the particles as squares one spacing wide, coloured by class, and the fissure lines
+    (polylines, see _fissure_lines) in the fissure colour between the fissure particles and the
+    tensile / shear ones."""
     ax.set_aspect("equal")
     ax.set_xlim(x.min() - dx, x.max() + dx)
     ax.set_ylim(y.min() - dx, y.max() + dx)
@@ -446,7 +456,14 @@ def _squares(fig, ax, x, y, dx, classes):
     for name, sel in classes:
         if sel.any():
             ax.scatter(x[sel], y[sel], s=size, marker="s", c=CLASS_COLORS[name], linewidths=0,
-                       label="%s (%d)" % (name, sel.sum()))
+                       label="%s (%d)" % (name, sel.sum()),
+                       zorder=1.0 if name in ("matrix", "fissure") else 2.0)
+    if lines:
+        from matplotlib.collections import LineCollection
+        lw = min(max(0.9 * dx * ppm * 72.0 / fig.dpi, 0.8), 2.0)
+        ax.add_collection(LineCollection(lines, colors=CLASS_COLORS["fissure"], linewidths=lw,
+                                         capstyle="butt", zorder=1.5,
+                                         label="fissure / notch cut (%d)" % len(lines)))
     ax.tick_params(labelsize=6)
 
 
@@ -462,6 +479,7 @@ def plot_stages(out, dump, pos, spec, stages, title):
     m = c["i_mode"].astype(int)
     tf = c["d_tfail"]
     n = len(stages)
+    lines = _fissure_lines(out)
     w = np.ptp(x) + spec["dx"]
     h = np.ptp(y) + spec["dx"]
     fig = Figure(figsize=(3.0 * n, 3.0 * h / w + 0.9))
@@ -472,10 +490,12 @@ def plot_stages(out, dump, pos, spec, stages, title):
         classes = (("matrix", (m == an.MODE_INTACT) | ((m >= an.MODE_TENSILE) & ~done)),
                    ("fissure", m == an.MODE_FISSURE), ("tensile", (m == an.MODE_TENSILE) & done),
                    ("shear", (m == an.MODE_SHEAR) & done))
-        _squares(fig, ax, x, y, spec["dx"], classes)
+        _squares(fig, ax, x, y, spec["dx"], classes, lines)
         ax.set_title("%s, t = %.4g ms\n%d tensile, %d shear" % (st["stage"], 1e3 * st["time_s"],
                                                                  st["n_tensile"], st["n_shear"]), fontsize=7)
-    fig.suptitle(title + "  (initial positions; red tensile, green shear, blue fissure)", fontsize=7)
+    fig.suptitle(title + "  (initial positions; red tensile, green shear, blue fissure; blue lines: "
+                 "fissure / notch cuts)" if lines else
+                 title + "  (initial positions; red tensile, green shear, blue fissure)", fontsize=7)
     p = os.path.join(out, "pattern_stages.png")
     fig.savefig(p, dpi=130)
     return p
