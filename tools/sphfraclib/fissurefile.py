@@ -68,8 +68,10 @@ def load(path, dim=3):
     Returns (fissures or None, None or a one-line reason)."""
     if not path:
         return None, "no fissure file"
-    if not os.path.isfile(path):
+    if not os.path.exists(path):
         return None, "no fissure file %s" % path
+    if not os.path.isfile(path):
+        return None, "%s is not a file" % path
     try:
         kind, rows, problems = read(path, dim)
     except (OSError, UnicodeError) as e:
