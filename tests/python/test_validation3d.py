@@ -11,8 +11,8 @@ from sphfraclib import dfn3d
 
 def _intact16(tmp_path, correct):
     out = tmp_path / ("intact_" + correct)
-    r = run_tool("run", "--dim", "3", "--scheme", "intact", "--nx", "16", "--var", "correct", correct,
-                 "--out", out, "-q")
+    extra = ["--var", "correct", correct] if correct != "auto" else []
+    r = run_tool("run", "--dim", "3", "--scheme", "intact", "--nx", "16", *extra, "--out", out, "-q")
     assert r.returncode == 0, r.stderr
     s = json.loads((out / "summary.json").read_text())
     print("[ measured ] 3D intact cube 16^3, correct %s: E nominal %.4g GPa (%+.1f %%), gauge %.4g GPa "
@@ -24,20 +24,23 @@ def _intact16(tmp_path, correct):
     return s
 
 
-def test_intact_cube_nx16_default_correction(tmp_path):
-    # correct yes (the default): nominal E -14.2 %, gauge E -5.6 % at nx 16 (nominal -7.9 %,
-    # gauge -4.1 % at nx 30; examples/tension3d/results/validation.md)
+def test_intact_cube_nx16_correct_yes(tmp_path):
+    # correct yes (the 2D default; the 3D default before 2026-12-15): nominal E -14.2 %, gauge E
+    # -5.6 % at nx 16 (nominal -7.9 %, gauge -4.1 % at nx 30; examples/tension3d/results/validation.md)
     need_lmp()
     s = _intact16(tmp_path, "yes")
     assert -0.17 < s["E_Pa"] / 17e9 - 1 < -0.11
     assert -0.08 < s["E_gauge_Pa"] / 17e9 - 1 < -0.03
 
 
-def test_intact_cube_nx16_full_correction_modulus_within_3_percent(tmp_path):
-    # correct full: the extensometer modulus is within 3 % of E already at nx 16 (+1.3 % measured);
-    # the nominal one (grip strain, includes the grip/end zones) is -7.6 %
+def test_intact_cube_nx16_default_is_full_correction_modulus_within_3_percent(tmp_path):
+    # the deck's default correct auto is 'full' in 3D: the extensometer modulus is within 3 % of E
+    # already at nx 16 (+1.3 % measured); the nominal one (grip strain, includes the grip/end
+    # zones) is -7.6 %
     need_lmp()
-    s = _intact16(tmp_path, "full")
+    s = _intact16(tmp_path, "auto")
+    log = (tmp_path / "intact_auto" / "log.lammps").read_text()
+    assert "correct full" in log and "correct yes" not in log
     assert abs(s["E_gauge_Pa"] / 17e9 - 1) < 0.03
     assert -0.11 < s["E_Pa"] / 17e9 - 1 < -0.04
 
