@@ -15,8 +15,11 @@ runs/toughness; a case whose summary.json exists is skipped, so an interrupted s
 * ``refine``: scheme A2, seed 1.
 
 Modes: ``paper`` (the deck's default, KIc none: the paper's local criterion), ``toughness``
-(``--var KIc VALUE``, default 0.3e6 Pa sqrt(m)), ``toughcut`` (toughness mode with
-``--var crackcut yes``) and ``papercut`` (paper criterion with crack cuts).  Runs go through ``nice -n 10`` with at most
+(``--var KIc VALUE``, default 0.3e6 Pa sqrt(m); the A2 fissures are then pair cuts only, the
+default of 'sphfrac run' in the toughness mode), ``toughband`` (the toughness mode with the A2
+fissures drawn as in the paper mode, a band of failed particles within dx/2: the refine case
+only), ``toughcut`` (toughness mode with ``--var crackcut yes``) and ``papercut`` (paper
+criterion with crack cuts).  Runs go through ``nice -n 10`` with at most
 --jobs (default 2) at once.  ``table`` writes results/centre_crack.{md,csv},
 results/refinement.{md,csv} and the figures, with the predictions of
 ``tools/sphfraclib/toughness.py`` (sphfrac predict).
@@ -42,7 +45,12 @@ W = 0.6
 SIGT = 1e6
 #: mode -> deck variables (KIc is filled in from --KIc)
 MODES = {"paper": [], "toughness": [("KIc", None)],
-         "toughcut": [("KIc", None), ("crackcut", "yes")], "papercut": [("crackcut", "yes")]}
+         "toughcut": [("KIc", None), ("crackcut", "yes")], "papercut": [("crackcut", "yes")],
+         "toughband": [("KIc", None)]}
+#: modes whose preset fissures are drawn as a band of failed particles dx/2 either side (the
+#: paper's drawing; 'sphfrac run' draws them so in the paper mode, and as pair cuts only in the
+#: toughness mode unless --fissure-width is given)
+BAND_MODES = ("toughband",)
 
 
 def case_dir(runs, kind, mode, nx, two_a=None):
@@ -67,7 +75,7 @@ def build_cases(args):
     cases = []
     for nx in args.nx:
         for mode in args.modes:
-            if "centre" in args.cases:
+            if "centre" in args.cases and mode not in BAND_MODES:
                 for two_a in args.two_a:
                     cases.append(("centre", mode, nx, two_a))
             if "refine" in args.cases:
@@ -97,6 +105,8 @@ def run_one(args, case):
         cmd += ["--data", spec]
     else:
         cmd += ["--scheme", "A2", "--seed", "1"]
+        if mode in BAND_MODES:
+            cmd += ["--fissure-width", repr(0.5 * W / nx)]
     for name, value in MODES[mode]:
         cmd += ["--var", name, repr(args.KIc) if value is None else value]
     for name, value in args.var:
@@ -348,7 +358,7 @@ def figures(args, rows, rrows, preds, res):
             label="toughness-mode prediction")
     marks = {100: "o", 200: "^", 300: "D"}
     colors = {"paper": "tab:red", "toughness": "tab:blue", "toughcut": "tab:green",
-              "papercut": "tab:orange"}
+              "papercut": "tab:orange", "toughband": "tab:purple"}
     for mode in args.modes:
         col = colors[mode]
         for nx in args.nx:
