@@ -1336,13 +1336,17 @@ void PairSPHFrac::bin_atoms(double cut)
   std::vector<double> plo(3 * (size_t) npieces, 0.0), phi(3 * (size_t) npieces, 0.0);
   std::vector<int> pn(npieces, 0);
   for_pieces(nall, [&](int from, int to, int piece) {
-    pn[piece] = to - from;
+    double l[3] = {0, 0, 0}, u[3] = {0, 0, 0};
     for (int i = from; i < to; i++)
       for (int d = 0; d < dim; d++) {
-        double &l = plo[3 * piece + d], &u = phi[3 * piece + d];
-        if (i == from || x[i][d] < l) l = x[i][d];
-        if (i == from || x[i][d] > u) u = x[i][d];
+        if (i == from || x[i][d] < l[d]) l[d] = x[i][d];
+        if (i == from || x[i][d] > u[d]) u[d] = x[i][d];
       }
+    pn[piece] = to - from;
+    for (int d = 0; d < 3; d++) {
+      plo[3 * piece + d] = l[d];
+      phi[3 * piece + d] = u[d];
+    }
   });
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool seen = false;
