@@ -836,12 +836,8 @@ def add_test_argument(p):
                         "ucs (uniaxial compression), scb (semi-circular bend); see doc/tools_run.rst")
 
 
-def validate_common(args):
-    args.nx = default_nx(args.nx, args.dim)
-    if args.np < 1:
-        raise UsageError("--np must be >= 1, got %d" % args.np)
-    if args.dumpevery < 0:
-        raise UsageError("--dumpevery must be >= 0, got %d" % args.dumpevery)
+def check_fissure_width_args(args):
+    """--fissure-width of run / sweep: a valid value, and only where a preset is drawn."""
     fw = getattr(args, "fissure_width", "auto")
     fissure_width_rule(fw, args.var)      # refuses a bad value before anything runs
     if str(fw).strip().lower() != "auto":
@@ -852,6 +848,15 @@ def validate_common(args):
         if getattr(args, "test", "tension") != "tension":
             raise UsageError("--fissure-width applies to --test tension presets, not to --test %s"
                              % args.test)
+
+
+def validate_common(args):
+    args.nx = default_nx(args.nx, args.dim)
+    if args.np < 1:
+        raise UsageError("--np must be >= 1, got %d" % args.np)
+    if args.dumpevery < 0:
+        raise UsageError("--dumpevery must be >= 0, got %d" % args.dumpevery)
+    check_fissure_width_args(args)
     for name, _ in args.var:
         if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
             raise UsageError("--var: bad variable name %r" % name)

@@ -301,9 +301,7 @@ def handle(args, parser):
         schemes = [runmod.check_scheme(s) for s in parse_list(args.schemes, "--schemes")]
         seeds = parse_seeds(args)
         if args.test != "tension":
-            if str(args.fissure_width).strip().lower() != "auto":
-                raise runmod.UsageError("--fissure-width applies to --test tension presets, not to "
-                                        "--test %s" % args.test)
+            runmod.check_fissure_width_args(args)     # rock tests do not take it
             os.makedirs(args.out, exist_ok=True)
             runmod.install_signal_handlers()
             return rocktests.sweep(args, schemes, seeds)
