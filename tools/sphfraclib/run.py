@@ -186,9 +186,9 @@ def read_json(path):
 
 def toughness_mode(pairs):
     """True when the deck variables (list of (name, value)) select the toughness mode
-    (-var KIc VALUE, a value other than the deck's default 'none')."""
+    (-var KIc VALUE, read as the rock tests read it: a positive number)."""
     kic = dict((str(k), str(v)) for k, v in (pairs or [])).get("KIc", "none")
-    return kic.strip().lower() != "none"
+    return rocktests.input_toughness(kic) is not None
 
 
 def fissure_width_rule(value, pairs):
