@@ -23,6 +23,7 @@
 #include "sphfrac_geometry.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
+#include "sphfrac_simd.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -61,7 +62,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
     dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
-    cp(nullptr), dp(nullptr), wdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
+    cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), cache_valid(0), list_epoch(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
@@ -75,7 +76,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   manybody_flag = 0;
   no_virial_fdotr_compute = 1;
   comm_forward = 11;
-  comm_reverse = 19;
+  comm_reverse = 16;    // 3D accumulators: L 9, M 6, drho 1
   comm_chosen = 0;
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
   for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
@@ -98,6 +99,7 @@ PairSPHFrac::~PairSPHFrac()
     memory->destroy(cp);
     memory->destroy(dp);
     memory->destroy(wdp);
+    memory->destroy(iwdp);
     memory->destroy(cbar);
   }
   memory->destroy(acc);
@@ -125,6 +127,7 @@ void PairSPHFrac::allocate()
   memory->create(cp, n + 1, "pair:cp");
   memory->create(dp, n + 1, "pair:dp");
   memory->create(wdp, n + 1, n + 1, "pair:wdp");
+  memory->create(iwdp, n + 1, n + 1, "pair:iwdp");
   memory->create(cbar, n + 1, n + 1, "pair:cbar");
   for (int i = 0; i <= n; i++) prefailed[i] = 0;
 }
@@ -476,6 +479,7 @@ double PairSPHFrac::init_one(int i, int j)
   }
   const double dpij = 0.5 * (dp[i] + dp[j]);
   wdp[i][j] = wdp[j][i] = kernel_value(kernel, dim, dpij, h);
+  iwdp[i][j] = iwdp[j][i] = 1.0 / wdp[i][j];
   cbar[i][j] = cbar[j][i] = 0.5 * (cp[i] + cp[j]);
   return 2.0 * h;
 }
@@ -691,7 +695,7 @@ void PairSPHFrac::grow_work()
   }
   nmax = atom->nmax;
   memory->destroy(acc);
-  // L, M and drho of every atom, contiguous (stride acc_stride(), at most 19)
+  // L, M and drho of every atom, contiguous (stride acc_stride(), at most 16)
   memory->create(acc, (bigint) nmax * 19, "pair:acc");
   memory->destroy(Bg);
   Bg = nullptr;
@@ -871,6 +875,9 @@ void PairSPHFrac::compute(int eflag, int vflag)
     for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + list->numneigh[list->ilist[ii]];
     pw.resize(pairoff[inum]);
     pfr.resize(pairoff[inum]);
+    pjx.resize(pairoff[inum]);
+    ppos.resize(pairoff[inum]);
+    pnb.assign(inum, 0);
     list_epoch++;
     if (!seg.empty()) build_pair_cuts();
     if (crackcut > 0.0) {
@@ -942,10 +949,25 @@ namespace {
 template <int DIM> struct RateRec {
   static constexpr int X = 0, V = DIM, VOL = 2 * DIM, M = 2 * DIM + 1, N = 2 * DIM + 2;
 };
-// accumulators per atom: L (DIM x DIM), M (DIM x DIM), drho
+// accumulators per atom: L (DIM x DIM, row-major), M (symmetric: 2D xx yy xy, 3D xx yy zz xy xz
+// yz), drho
 template <int DIM> struct AccRec {
-  static constexpr int L = 0, M = DIM * DIM, RHO = 2 * DIM * DIM, N = 2 * DIM * DIM + 1;
+  static constexpr int NS = DIM * (DIM + 1) / 2;
+  static constexpr int L = 0, M = DIM * DIM, RHO = DIM * DIM + NS, N = DIM * DIM + NS + 1;
 };
+// row and column of the symmetric components (layout of AccRec::M)
+template <int DIM> struct SymIdx {
+  static constexpr int row(int k) { return (DIM == 2) ? (k < 2 ? k : 0) : (k < 3 ? k : (k < 5 ? 0 : 1)); }
+  static constexpr int col(int k) { return (DIM == 2) ? (k < 2 ? k : 1) : (k < 3 ? k : (k == 3 ? 1 : 2)); }
+};
+// the symmetric M of an accumulator record as a full matrix (the rest of M3 untouched)
+template <int DIM> inline void sym_to_full(const double *m, double M3[3][3])
+{
+  for (int k = 0; k < AccRec<DIM>::NS; k++) {
+    const int a = SymIdx<DIM>::row(k), b = SymIdx<DIM>::col(k);
+    M3[a][b] = M3[b][a] = m[k];
+  }
+}
 // force loop: position, velocity, rho, mass, the per-atom tensor A (s/rho^2, symmetric: 2D xx yy
 // xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM row-major) and the
 // artificial stress (symmetric)
@@ -961,7 +983,7 @@ constexpr double FAR_AWAY = 1e100;
 
 int PairSPHFrac::acc_stride() const
 {
-  return 2 * dim * dim + 1;
+  return dim * dim + dim * (dim + 1) / 2 + 1;
 }
 
 /* ----------------------------------------------------------------------
@@ -1080,9 +1102,10 @@ inline void kernel_chunk(const double *_noalias rr, int n, double cut2, double n
 }
 }    // namespace
 
-// pairs of list entries iifrom .. iito-1: kernel values into pw/pfr (0 = no kernel interaction)
-// and, with ACC, the sums of L, M and drho into a (stride AccRec<DIM>::N, i's own sums in
-// registers, j's scattered; with NEWTON also into ghost atoms)
+// pairs of list entries iifrom .. iito-1: the interacting pairs of each i compacted in list order
+// (pnb[ii] of them at pairoff[ii] ..: neighbour pjx, list position ppos, W pw, (dW/dr)/r pfr) and,
+// with ACC, the sums of L, M and drho into a (stride AccRec<DIM>::N, i's own sums in registers,
+// j's scattered; with NEWTON also into ghost atoms)
 template <int DIM, int NEWTON, int CUTS, int ACC>
 void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
 {
@@ -1099,34 +1122,35 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   const unsigned char *cut = paircut.data();
-  double *cw = pw.data(), *cfr = pfr.data();
+  double *_noalias cw = pw.data(), *_noalias cfr = pfr.data();
+  int *_noalias cj = pjx.data(), *_noalias cpos = ppos.data(), *_noalias nb = pnb.data();
 
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     const int off = pairoff[ii];
-    double *_noalias pwi = cw + off;
-    double *_noalias pfri = cfr + off;
     if (mode[i] != MODE_INTACT) {
-      for (int jj = 0; jj < jnum; jj++) pwi[jj] = 0.0;
+      nb[ii] = 0;
       continue;
     }
     const double *pi = P + (size_t) RR::N * i;
-    double xi[DIM], vi[DIM];
-    for (int d = 0; d < DIM; d++) {
-      xi[d] = pi[RR::X + d];
-      vi[d] = pi[RR::V + d];
-    }
+    double xi[DIM];
+    for (int d = 0; d < DIM; d++) xi[d] = pi[RR::X + d];
     // stage 1: the kernel of every neighbour, in chunks: the squared distances gathered, then the
     // kernel evaluated on them in a loop without branches that the compiler vectorises (square
-    // roots and divisions of several pairs at once); 0 = no kernel interaction: outside the
-    // support (also every pair with a failed particle, FAR_AWAY) or cut by a fissure/crack
+    // roots and divisions of several pairs at once); no kernel interaction (W = 0): outside the
+    // support (also every pair with a failed particle, FAR_AWAY) or cut by a fissure/crack.  The
+    // interacting pairs are then compacted without branches (every entry written, the count
+    // advanced only for W > 0).
+    int n = 0;
     for (int j0 = 0; j0 < jnum; j0 += KCHUNK) {
       const int nj = (jnum - j0 < KCHUNK) ? jnum - j0 : KCHUNK;
-      double rr[KCHUNK];
+      double rr[KCHUNK], wk[KCHUNK], frk[KCHUNK];
+      int jk[KCHUNK];
       for (int c = 0; c < nj; c++) {
         const int j = jlist[j0 + c] & NEIGHMASK;
+        jk[c] = j;
         const double *pj = P + (size_t) RR::N * j;
         double r2 = 0.0;
         for (int k = 0; k < DIM; k++) {
@@ -1135,50 +1159,124 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         }
         rr[c] = (CUTS && cut[off + j0 + c]) ? cut2 : r2;
       }
-      if (kern == KERNEL_CUBIC) kernel_chunk<KERNEL_CUBIC>(rr, nj, cut2, norm, hinv, pwi + j0, pfri + j0);
-      else kernel_chunk<KERNEL_WENDLAND>(rr, nj, cut2, norm, hinv, pwi + j0, pfri + j0);
+      if (kern == KERNEL_CUBIC) kernel_chunk<KERNEL_CUBIC>(rr, nj, cut2, norm, hinv, wk, frk);
+      else kernel_chunk<KERNEL_WENDLAND>(rr, nj, cut2, norm, hinv, wk, frk);
+      for (int c = 0; c < nj; c++) {
+        cj[off + n] = jk[c];
+        cpos[off + n] = j0 + c;
+        cw[off + n] = wk[c];
+        cfr[off + n] = frk[c];
+        n += (wk[c] != 0.0);
+      }
     }
+    nb[ii] = n;
     if (!ACC) continue;
     // stage 2: the sums over the interacting pairs
     const double Vi = pi[RR::VOL], mi = pi[RR::M];
-    double Li[DIM * DIM] = {}, Mi[DIM * DIM] = {}, dri = 0.0;
-    for (int jj = 0; jj < jnum; jj++) {
-      if (pwi[jj] == 0.0) continue;
-      const int j = jlist[jj] & NEIGHMASK;
-      const double *pj = P + (size_t) RR::N * j;
-      const double fr = pfri[jj];
-      double d[DIM], g[DIM], vji[DIM];    // x_i - x_j, grad_i W_ij, v_j - v_i
-      double vdotg = 0.0;
-      for (int k = 0; k < DIM; k++) {
-        d[k] = xi[k] - pj[RR::X + k];
-        g[k] = fr * d[k];
-        vji[k] = pj[RR::V + k] - vi[k];
-        vdotg += vji[k] * g[k];
-      }
-      vdotg = -vdotg;    // v_ij . g
-      const double Vj = pj[RR::VOL], mj = pj[RR::M];
-      for (int p = 0; p < DIM; p++)
-        for (int q = 0; q < DIM; q++) {
-          Li[DIM * p + q] += Vj * vji[p] * g[q];
-          Mi[DIM * p + q] -= Vj * d[p] * g[q];
+    const int *_noalias cji = cj + off;
+    const double *_noalias cfri = cfr + off;
+    double *_noalias ai = a + (size_t) AR::N * i;
+    if (DIM == 2) {
+      // 2D on pairs of lanes (x, y): the rows of L, the diagonal of M; per lane the same
+      // operations as the general code below
+      const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
+      v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
+      double Mxy = 0.0, dri = 0.0;
+      for (int k = 0; k < n; k++) {
+        const int j = cji[k];
+        const double *pj = P + (size_t) RR::N * j;
+        const v2d fr = splat2(cfri[k]);
+        const v2d d = xi2 - load2(pj + RR::X);    // x_i - x_j
+        const v2d g = fr * d;                     // grad_i W_ij
+        const v2d vji = load2(pj + RR::V) - vi2;  // v_j - v_i
+        const v2d vg = vji * g;
+        const double vdotg = -(vg[0] + vg[1]);    // v_ij . g
+        const double Vj = pj[RR::VOL], mj = pj[RR::M];
+        const v2d aV = splat2(Vj) * vji, dV = splat2(Vj) * d;
+        L0 += splat2(aV[0]) * g;
+        L1 += splat2(aV[1]) * g;
+        Md -= dV * g;
+        Mxy -= dV[0] * g[1];
+        dri += mj * vdotg;
+        if (NEWTON || j < nlocal) {
+          double *_noalias aj = a + (size_t) AR::N * j;
+          const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
+          store2(aj + AR::L, load2(aj + AR::L) + splat2(bV[0]) * g);
+          store2(aj + AR::L + 2, load2(aj + AR::L + 2) + splat2(bV[1]) * g);
+          store2(aj + AR::M, load2(aj + AR::M) - eV * g);
+          aj[AR::M + 2] -= eV[0] * g[1];
+          aj[AR::RHO] += mi * vdotg;
         }
+      }
+      store2(ai + AR::L, load2(ai + AR::L) + L0);
+      store2(ai + AR::L + 2, load2(ai + AR::L + 2) + L1);
+      store2(ai + AR::M, load2(ai + AR::M) + Md);
+      ai[AR::M + 2] += Mxy;
+      ai[AR::RHO] += dri;
+      continue;
+    }
+    // 3D: x and y on pairs of lanes, z apart; L row-major (p, q), M xx yy zz xy xz yz.  Per
+    // lane the same operations as the scalar sums
+    //   L_i += V_j (v_j - v_i) g^T,  M_i -= V_j (x_i - x_j) g^T (symmetric part kept),
+    //   drho_i += m_j (v_i - v_j) . g,  and the same with V_i, m_i for j.
+    const v2d xi01 = load2(pi + RR::X), vi01 = load2(pi + RR::V);
+    const double xi2 = pi[RR::X + 2], vi2 = pi[RR::V + 2];
+    v2d L0 = splat2(0.0), L1 = splat2(0.0), L2 = splat2(0.0), Lz = splat2(0.0);    // Lz = (L02, L12)
+    v2d Md = splat2(0.0), Mz = splat2(0.0);    // (xx, yy), (xz, yz)
+    double L22 = 0.0, Mzz = 0.0, Mxy = 0.0, dri = 0.0;
+    for (int k = 0; k < n; k++) {
+      const int j = cji[k];
+      const double *pj = P + (size_t) RR::N * j;
+      const double fr = cfri[k];
+      const v2d d01 = xi01 - load2(pj + RR::X);
+      const double d2 = xi2 - pj[RR::X + 2];
+      const v2d g01 = splat2(fr) * d01;
+      const double g2 = fr * d2;
+      const v2d v01 = load2(pj + RR::V) - vi01;
+      const double v2 = pj[RR::V + 2] - vi2;
+      const v2d vg = v01 * g01;
+      const double vdotg = -((vg[0] + vg[1]) + v2 * g2);
+      const double Vj = pj[RR::VOL], mj = pj[RR::M];
+      const v2d a01 = splat2(Vj) * v01, b01 = splat2(Vj) * d01;
+      const double a2 = Vj * v2, b2 = Vj * d2;
+      L0 += splat2(a01[0]) * g01;
+      L1 += splat2(a01[1]) * g01;
+      L2 += splat2(a2) * g01;
+      Lz += a01 * splat2(g2);
+      L22 += a2 * g2;
+      Md -= b01 * g01;
+      Mzz -= b2 * g2;
+      Mxy -= b01[0] * g01[1];
+      Mz -= b01 * splat2(g2);
       dri += mj * vdotg;
       if (NEWTON || j < nlocal) {
         double *_noalias aj = a + (size_t) AR::N * j;
-        for (int p = 0; p < DIM; p++)
-          for (int q = 0; q < DIM; q++) {
-            aj[AR::L + DIM * p + q] += Vi * vji[p] * g[q];
-            aj[AR::M + DIM * p + q] -= Vi * d[p] * g[q];
-          }
+        const v2d c01 = splat2(Vi) * v01, e01 = splat2(Vi) * d01;
+        const double c2 = Vi * v2, e2 = Vi * d2;
+        const v2d cz = c01 * splat2(g2), ez = e01 * splat2(g2);
+        store2(aj + AR::L + 0, load2(aj + AR::L + 0) + splat2(c01[0]) * g01);
+        store2(aj + AR::L + 3, load2(aj + AR::L + 3) + splat2(c01[1]) * g01);
+        store2(aj + AR::L + 6, load2(aj + AR::L + 6) + splat2(c2) * g01);
+        aj[AR::L + 2] += cz[0];
+        aj[AR::L + 5] += cz[1];
+        aj[AR::L + 8] += c2 * g2;
+        store2(aj + AR::M + 0, load2(aj + AR::M + 0) - e01 * g01);
+        aj[AR::M + 2] -= e2 * g2;
+        aj[AR::M + 3] -= e01[0] * g01[1];
+        store2(aj + AR::M + 4, load2(aj + AR::M + 4) - ez);
         aj[AR::RHO] += mi * vdotg;
       }
     }
-    if (!ACC) continue;
-    double *_noalias ai = a + (size_t) AR::N * i;
-    for (int k = 0; k < DIM * DIM; k++) {
-      ai[AR::L + k] += Li[k];
-      ai[AR::M + k] += Mi[k];
-    }
+    store2(ai + AR::L + 0, load2(ai + AR::L + 0) + L0);
+    store2(ai + AR::L + 3, load2(ai + AR::L + 3) + L1);
+    store2(ai + AR::L + 6, load2(ai + AR::L + 6) + L2);
+    ai[AR::L + 2] += Lz[0];
+    ai[AR::L + 5] += Lz[1];
+    ai[AR::L + 8] += L22;
+    store2(ai + AR::M + 0, load2(ai + AR::M + 0) + Md);
+    ai[AR::M + 2] += Mzz;
+    ai[AR::M + 3] += Mxy;
+    store2(ai + AR::M + 4, load2(ai + AR::M + 4) + Mz);
     ai[AR::RHO] += dri;
   }
 }
@@ -1255,8 +1353,7 @@ template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_
       for (int b = 0; b < DIM; b++) L[a][b] = ai[AR::L + DIM * a + b];
     if (correct) {
       double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, Minv[3][3];
-      for (int a = 0; a < DIM; a++)
-        for (int b = 0; b < DIM; b++) M[a][b] = ai[AR::M + DIM * a + b];
+      sym_to_full<DIM>(ai + AR::M, M);
       if (correction_usable(DIM, M, CORRECTION_MIN_EIGEN) && invert(DIM, M, Minv)) {
         double Lc[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
         for (int a = 0; a < DIM; a++)
@@ -1642,9 +1739,7 @@ template <int DIM> void PairSPHFrac::correction_pass()
     for (int i = from; i < to; i++) {
       double M[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, B[3][3];
       const double *Mi = acc + (size_t) AR::N * i + AR::M;
-      if (mode[i] == MODE_INTACT)
-        for (int a = 0; a < DIM; a++)
-          for (int b = 0; b < DIM; b++) M[a][b] = Mi[DIM * a + b];
+      if (mode[i] == MODE_INTACT) sym_to_full<DIM>(Mi, M);
       correction_inverse(DIM, M, CORRECTION_MIN_EIGEN, B);
       for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) Bg[i][3 * a + b] = B[a][b];
@@ -1666,8 +1761,6 @@ template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, doub
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
   const bool recheck = recheck_cuts;
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
@@ -1675,26 +1768,22 @@ template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, doub
     const double xi[3] = {x[i][0], x[i][1], x[i][2]};
     const double Vi = mass[type[i]] / rho[i];
     double *Mi = a + (size_t) AR::N * i + AR::M;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
+    const int off = pairoff[ii];
+    for (int k = off; k < off + pnb[ii]; k++) {
+      const int j = pjx[k];
       if (mode[j] != MODE_INTACT) continue;
-      const int p = pairoff[ii] + jj;
-      if (!(pw[p] > 0.0) || (recheck && paircut[p])) continue;
-      const double fr = pfr[p];
+      if (recheck && paircut[off + ppos[k]]) continue;
+      const double fr = pfr[k];
       double xij[DIM], g[DIM];
       for (int k = 0; k < DIM; k++) {
         xij[k] = xi[k] - x[j][k];
         g[k] = fr * xij[k];
       }
       const double Vj = mass[type[j]] / rho[j];
-      for (int c = 0; c < DIM; c++)
-        for (int b = 0; b < DIM; b++) Mi[DIM * c + b] -= Vj * xij[c] * g[b];
+      for (int k = 0; k < AR::NS; k++) Mi[k] -= Vj * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
       if (newton_pair || j < nlocal) {
         double *Mj = a + (size_t) AR::N * j + AR::M;
-        for (int c = 0; c < DIM; c++)
-          for (int b = 0; b < DIM; b++) Mj[DIM * c + b] -= Vi * xij[c] * g[b];
+        for (int k = 0; k < AR::NS; k++) Mj[k] -= Vi * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
       }
     }
   }
@@ -1829,6 +1918,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const int nlocal = atom->nlocal;
   const double cut2 = 4.0 * h * h;
   const double eta2 = 0.01 * h * h;
+  // members as locals: the stores into f do not make the compiler reload them per pair
+  const double hh = h, alph = alpha, bet = beta, np = npow;
+  const int evf = evflag;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
@@ -1836,6 +1928,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const bool use_contact = contact > 0.0;
   const bool npow4 = (npow == 4.0);
   const double *cw = pw.data(), *cfr = pfr.data();
+  const int *cj = pjx.data(), *cpos = ppos.data();
   const unsigned char *cut = paircut.data();
   // index of the tensor components: 2D xx yy xy, 3D xx yy zz xy xz yz
   constexpr int XX = 0, YY = 1, ZZ = 2, XY = (DIM == 2) ? 2 : 3, XZ = 4, YZ = 5;
@@ -1853,86 +1946,206 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       vi[d] = pi[FR::V + d];
     }
     const double rhoi = pi[FR::RHO], mi = pi[FR::M];
-    const double *wdpi = wdp[itype], *cbari = cbar[itype];
+    const double *wdpi = wdp[itype], *iwdpi = iwdp[itype], *cbari = cbar[itype];
     double fi[DIM] = {};
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
     const int off = pairoff[ii];
-    for (int jj = 0; jj < jnum; jj++) {
-      // kernel values of this step's rate loop; a pair bonded there is bonded here unless one
-      // of the two failed in between or a crack cut appeared
-      const double w = cw[off + jj];
-      if (!(w > 0.0) && !use_contact) continue;
-      const int j = jlist[jj] & NEIGHMASK;
-      const double *pj = P + (size_t) FR::N * j;
-      double d[DIM];
-      for (int k = 0; k < DIM; k++) d[k] = xi[k] - pj[FR::X + k];
-      const int jtype = type[j];
-      const bool bonded = (w > 0.0) && intact_i && mode[j] == MODE_INTACT && !(recheck && cut[off + jj]);
-      double fp[DIM];
-      double r2 = 0.0;
-      for (int k = 0; k < DIM; k++) r2 += d[k] * d[k];
-      if (bonded) {
-        const double fr = cfr[off + jj];
-        double g[DIM];
-        for (int k = 0; k < DIM; k++) g[k] = fr * d[k];
-        double A[FR::NT];
-        for (int k = 0; k < FR::NT; k++) A[k] = FULL ? 0.0 : pi[FR::A + k] + pj[FR::A + k];
-        if (AS && w > wdpi[jtype]) {
-          // only pairs closer than the initial spacing: the clumping signal; a stretched
-          // lattice keeps its exact elastic response
-          const double wr = w / wdpi[jtype];
-          const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, npow);
-          for (int k = 0; k < FR::NT; k++) A[k] += fw * (pi[FR::R + k] + pj[FR::R + k]);
-        }
-        double vx = 0.0;
-        for (int k = 0; k < DIM; k++) vx += (vi[k] - pj[FR::V + k]) * d[k];
-        {
-          // Monaghan viscosity for approaching pairs only; evaluated for all and selected (the
-          // sign of v_ij . x_ij is no branch the processor can predict)
-          const double mu = h * vx / (r2 + eta2);
-          const double pv = (-alpha * cbari[jtype] * mu + beta * mu * mu) / (0.5 * (rhoi + pj[FR::RHO]));
-          const double pvs = (vx < 0.0) ? pv : 0.0;
-          A[XX] -= pvs;
-          A[YY] -= pvs;
-          if (DIM == 3) A[ZZ] -= pvs;
-        }
-        const double mm = mi * pj[FR::M];
-        // F = m_i m_j A . g
-        if (DIM == 2) {
-          fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1]);
-          fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1]);
-        } else {
-          fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1] + A[XZ] * g[DIM - 1]);
-          fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1] + A[YZ] * g[DIM - 1]);
-          fp[DIM - 1] = mm * (A[XZ] * g[0] + A[YZ] * g[1] + A[ZZ] * g[DIM - 1]);
-        }
-        if (FULL) {
-          // correct full: + m_i m_j (T_i + T_j) . g, T general (row-major)
-          for (int a = 0; a < DIM; a++) {
-            double sum = 0.0;
-            for (int c = 0; c < DIM; c++) sum += (pi[FR::A + DIM * a + c] + pj[FR::A + DIM * a + c]) * g[c];
-            fp[a] += mm * sum;
-          }
-        }
-      } else if (use_contact) {
-        // compression-only contact across failed particles and fissure cuts
-        if (r2 >= cut2) continue;
-        const double d0 = 0.5 * (dp[itype] + dp[jtype]);
-        if (r2 >= d0 * d0) continue;
-        const double r = sqrt(r2);
-        const double kc = contact * 0.5 * (youngs[itype] + youngs[jtype]) * ((DIM == 3) ? d0 : 1.0);
-        const double fmag = kc * (d0 - r) / r;
-        for (int k = 0; k < DIM; k++) fp[k] = fmag * d[k];
-      } else {
-        continue;
+    const int nbi = pnb[ii];
+
+    // the force of a bonded pair (kernel values w, fr of this step's rate loop)
+    auto bond_force = [&](const double *pj, int jtype, double w, double fr, const double *d, double r2,
+                          double *fp) {
+      double g[DIM];
+      for (int k = 0; k < DIM; k++) g[k] = fr * d[k];
+      double A[FR::NT];
+      for (int k = 0; k < FR::NT; k++) A[k] = FULL ? 0.0 : pi[FR::A + k] + pj[FR::A + k];
+      if (AS && w > wdpi[jtype]) {
+        // only pairs closer than the initial spacing: the clumping signal; a stretched
+        // lattice keeps its exact elastic response
+        const double wr = w * iwdpi[jtype];
+        const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+        for (int k = 0; k < FR::NT; k++) A[k] += fw * (pi[FR::R + k] + pj[FR::R + k]);
       }
+      double vx = 0.0;
+      for (int k = 0; k < DIM; k++) vx += (vi[k] - pj[FR::V + k]) * d[k];
+      {
+        // Monaghan viscosity for approaching pairs only; evaluated for all and selected (the
+        // sign of v_ij . x_ij is no branch the processor can predict).  With t = h v_ij.x_ij and
+        // D = r^2 + eta^2, mu = t / D and Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division:
+        const double t = hh * vx, D = r2 + eta2;
+        const double pv = 2.0 * t * (bet * t - alph * cbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        // select by a factor 1 or 0 (pv is finite: D > 0): the compiler keeps no branch
+        const double pvs = (double) (vx < 0.0) * pv;
+        A[XX] -= pvs;
+        A[YY] -= pvs;
+        if (DIM == 3) A[ZZ] -= pvs;
+      }
+      const double mm = mi * pj[FR::M];
+      // F = m_i m_j A . g
+      if (DIM == 2) {
+        fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1]);
+        fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1]);
+      } else {
+        fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1] + A[XZ] * g[DIM - 1]);
+        fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1] + A[YZ] * g[DIM - 1]);
+        fp[DIM - 1] = mm * (A[XZ] * g[0] + A[YZ] * g[1] + A[ZZ] * g[DIM - 1]);
+      }
+      if (FULL) {
+        // correct full: + m_i m_j (T_i + T_j) . g, T general (row-major)
+        for (int a = 0; a < DIM; a++) {
+          double sum = 0.0;
+          for (int c = 0; c < DIM; c++) sum += (pi[FR::A + DIM * a + c] + pj[FR::A + DIM * a + c]) * g[c];
+          fp[a] += mm * sum;
+        }
+      }
+    };
+    auto apply = [&](int j, const double *fp, const double *d) {
       for (int k = 0; k < DIM; k++) fi[k] += fp[k];
       if (NEWTON || j < nlocal)
         for (int k = 0; k < DIM; k++) f[3 * j + k] -= fp[k];
-      if (evflag)
+      if (evf)
         tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], (DIM == 3) ? fp[DIM - 1] : 0.0, d[0], d[1],
                    (DIM == 3) ? d[DIM - 1] : 0.0, thr);
+    };
+
+    if (DIM == 2 && !FULL && !use_contact) {
+      // as the general loop below, on pairs of lanes (x, y; the xx and yy components of the
+      // tensors): per lane the same operations
+      const v2d xi2 = load2(pi + FR::X), vi2 = load2(pi + FR::V);
+      const v2d Adi = load2(pi + FR::A), Rdi = load2(pi + FR::R);
+      const double Axyi = pi[FR::A + 2], Rxyi = pi[FR::R + 2];
+      v2d fi2 = splat2(0.0);
+      for (int k = off; k < off + nbi; k++) {
+        const int j = cj[k];
+        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        const double *pj = P + (size_t) FR::N * j;
+        const int jtype = type[j];
+        const double w = cw[k];
+        const v2d d = xi2 - load2(pj + FR::X);
+        const v2d dd = d * d;
+        const double r2 = dd[0] + dd[1];
+        const v2d g = splat2(cfr[k]) * d;
+        v2d Ad = Adi + load2(pj + FR::A);
+        double Axy = Axyi + pj[FR::A + 2];
+        if (AS && w > wdpi[jtype]) {
+          const double wr = w * iwdpi[jtype];
+          const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+          Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
+          Axy += fw * (Rxyi + pj[FR::R + 2]);
+        }
+        const v2d dv = (vi2 - load2(pj + FR::V)) * d;
+        const double vx = dv[0] + dv[1];
+        const double t = hh * vx, D = r2 + eta2;
+        const double pv = 2.0 * t * (bet * t - alph * cbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pvs = (double) (vx < 0.0) * pv;
+        Ad -= splat2(pvs);
+        const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
+        fi2 += fp;
+        if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
+        if (evf) tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], 0.0, d[0], d[1], 0.0, thr);
+      }
+      fi[0] = fi2[0];
+      fi[DIM - 1] = fi2[1];
+    } else if (DIM == 3 && !FULL && !use_contact) {
+      // 3D: x and y (and the tensor pairs xx yy, xz yz) on pairs of lanes, z apart; per lane the
+      // same operations as the general loop below
+      const v2d xi01 = load2(pi + FR::X), vi01 = load2(pi + FR::V);
+      const double xi2 = pi[FR::X + 2], vi2 = pi[FR::V + 2];
+      const v2d Adi = load2(pi + FR::A), Azi = load2(pi + FR::A + 4);
+      const v2d Rdi = load2(pi + FR::R), Rzi = load2(pi + FR::R + 4);
+      const double Azzi = pi[FR::A + 2], Axyi = pi[FR::A + 3], Rzzi = pi[FR::R + 2], Rxyi = pi[FR::R + 3];
+      v2d fi01 = splat2(0.0);
+      double fi2 = 0.0;
+      for (int k = off; k < off + nbi; k++) {
+        const int j = cj[k];
+        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        const double *pj = P + (size_t) FR::N * j;
+        const int jtype = type[j];
+        const double w = cw[k], fr = cfr[k];
+        const v2d d01 = xi01 - load2(pj + FR::X);
+        const double d2 = xi2 - pj[FR::X + 2];
+        const v2d dd = d01 * d01;
+        const double r2 = (dd[0] + dd[1]) + d2 * d2;
+        const v2d g01 = splat2(fr) * d01;
+        const double g2 = fr * d2;
+        v2d Ad = Adi + load2(pj + FR::A), Az = Azi + load2(pj + FR::A + 4);    // (xx, yy), (xz, yz)
+        double Azz = Azzi + pj[FR::A + 2], Axy = Axyi + pj[FR::A + 3];
+        if (AS && w > wdpi[jtype]) {
+          const double wr = w * iwdpi[jtype];
+          const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+          Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
+          Azz += fw * (Rzzi + pj[FR::R + 2]);
+          Axy += fw * (Rxyi + pj[FR::R + 3]);
+          Az += splat2(fw) * (Rzi + load2(pj + FR::R + 4));
+        }
+        const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
+        const double vx = (dv[0] + dv[1]) + (vi2 - pj[FR::V + 2]) * d2;
+        const double t = hh * vx, D = r2 + eta2;
+        const double pv = 2.0 * t * (bet * t - alph * cbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pvs = (double) (vx < 0.0) * pv;
+        Ad -= splat2(pvs);
+        Azz -= pvs;
+        const double mm = mi * pj[FR::M];
+        const v2d fp01 = splat2(mm) * ((Ad * g01 + splat2(Axy) * swap2(g01)) + Az * splat2(g2));
+        const v2d tz = Az * g01;
+        const double fp2 = mm * ((tz[0] + tz[1]) + Azz * g2);
+        fi01 += fp01;
+        fi2 += fp2;
+        if (NEWTON || j < nlocal) {
+          store2(f + 3 * j, load2(f + 3 * j) - fp01);
+          f[3 * j + 2] -= fp2;
+        }
+        if (evf) tally_pair(i, j, nlocal, NEWTON, fp01[0], fp01[1], fp2, d01[0], d01[1], d2, thr);
+      }
+      fi[0] = fi01[0];
+      fi[1] = fi01[1];
+      fi[DIM - 1] = fi2;
+    } else if (!use_contact) {
+      // the compacted interacting pairs of the rate loop; a pair bonded there is bonded here
+      // unless j failed in between or a crack cut appeared
+      for (int k = off; k < off + nbi; k++) {
+        const int j = cj[k];
+        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        const double *pj = P + (size_t) FR::N * j;
+        double d[DIM], r2 = 0.0, fp[DIM];
+        for (int q = 0; q < DIM; q++) {
+          d[q] = xi[q] - pj[FR::X + q];
+          r2 += d[q] * d[q];
+        }
+        bond_force(pj, type[j], cw[k], cfr[k], d, r2, fp);
+        apply(j, fp, d);
+      }
+    } else {
+      // every list entry: the bonded ones as above (found in the compacted pairs, which are in
+      // list order), compression-only contact across failed particles and fissure cuts for the rest
+      const int *jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      int k = off;
+      for (int jj = 0; jj < jnum; jj++) {
+        const bool listed = (k < off + nbi) && cpos[k] == jj;
+        const int kk = k;
+        if (listed) k++;
+        const int j = jlist[jj] & NEIGHMASK;
+        const double *pj = P + (size_t) FR::N * j;
+        double d[DIM], r2 = 0.0, fp[DIM];
+        for (int q = 0; q < DIM; q++) {
+          d[q] = xi[q] - pj[FR::X + q];
+          r2 += d[q] * d[q];
+        }
+        const int jtype = type[j];
+        const bool bonded = listed && intact_i && mode[j] == MODE_INTACT && !(recheck && cut[off + jj]);
+        if (bonded) {
+          bond_force(pj, jtype, cw[kk], cfr[kk], d, r2, fp);
+        } else {
+          if (r2 >= cut2) continue;
+          const double d0 = 0.5 * (dp[itype] + dp[jtype]);
+          if (r2 >= d0 * d0) continue;
+          const double r = sqrt(r2);
+          const double kc = contact * 0.5 * (youngs[itype] + youngs[jtype]) * ((DIM == 3) ? d0 : 1.0);
+          const double fmag = kc * (d0 - r) / r;
+          for (int q = 0; q < DIM; q++) fp[q] = fmag * d[q];
+        }
+        apply(j, fp, d);
+      }
     }
     for (int k = 0; k < DIM; k++) f[3 * i + k] += fi[k];
     bool finite = true;
@@ -1989,7 +2202,7 @@ void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
   }
 }
 
-// the accumulators of an atom (L, M, drho: 9 numbers in 2D, 19 in 3D) travel as one block
+// the accumulators of an atom (L, M, drho: 8 numbers in 2D, 16 in 3D) travel as one block
 int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
 {
   const int st = acc_stride();
@@ -2000,10 +2213,10 @@ int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
     return m;
   }
   if (comm_corr) {
-    // correct full: the correction matrix M only (the second dim x dim block)
-    const int nm = dim * dim;
+    // correct full: the correction matrix M only (the symmetric block after L)
+    const int nm = dim * (dim + 1) / 2;
     for (int i = first; i < last; i++) {
-      const double *a = acc + (size_t) st * i + nm;
+      const double *a = acc + (size_t) st * i + dim * dim;
       for (int k = 0; k < nm; k++) buf[m++] = a[k];
     }
     return m;
@@ -2024,9 +2237,9 @@ void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
     return;
   }
   if (comm_corr) {
-    const int nm = dim * dim;
+    const int nm = dim * (dim + 1) / 2;
     for (int ii = 0; ii < n; ii++) {
-      double *a = acc + (size_t) st * list_[ii] + nm;
+      double *a = acc + (size_t) st * list_[ii] + dim * dim;
       for (int k = 0; k < nm; k++) a[k] += buf[m++];
     }
     return;
@@ -2245,6 +2458,7 @@ double PairSPHFrac::memory_usage()
 {
   double bytes = (double) nmax * (19 + (Bg ? 9 : 0)) * sizeof(double);
   bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
+  bytes += (double) (pnb.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
   return bytes;
 }

@@ -83,7 +83,7 @@ class PairSPHFrac : public Pair {
   SPHFRAC_NS::FailureParams *fpar;    // failure parameters per type
   int *prefailed;
   double *lam, *shear, *cp, *dp;
-  double **wdp, **cbar;
+  double **wdp, **iwdp, **cbar;    // W at the initial spacing, its inverse, mean sound speed
 
   // derived
   double dt_stable, cpmax;
@@ -91,7 +91,7 @@ class PairSPHFrac : public Pair {
 
   // per-atom work arrays (local + ghost)
   int nmax;
-  double *acc;    // per atom L (dim x dim), M (dim x dim), drho, contiguous, stride acc_stride()
+  double *acc;    // per atom L (dim x dim), M (symmetric, dim (dim + 1) / 2), drho, contiguous, stride acc_stride()
   double **Bg;    // correct full: B = M^-1 where usable, else the identity, 9 per atom (local + ghost)
   double **vsetup;    // half-step velocities of the last step, used at setup
   int comm_vh;        // forward comm includes the half-step velocities
@@ -100,7 +100,10 @@ class PairSPHFrac : public Pair {
   // per-pair fissure cuts, aligned with the half neighbor list
   std::vector<int> pairoff;
   std::vector<unsigned char> paircut;
-  std::vector<double> pw, pfr;    // W and (dW/dr)/r of the rate loop, 0 = no kernel interaction
+  // the interacting (kernel) pairs of this step's rate loop, compacted per list entry ii at
+  // pairoff[ii] .. pairoff[ii] + pnb[ii] - 1 in list order: neighbour index, list position, W, (dW/dr)/r
+  std::vector<int> pnb, pjx, ppos;
+  std::vector<double> pw, pfr;
   // per-atom records (local + ghost) streamed by the pair loops, packed once per step:
   // rate loop x, v, m/rho, m; force loop x, v, rho, m, s/rho^2, artificial stress
   std::vector<double> rpack, fpack;
