@@ -8,7 +8,7 @@ files="pair_sphfrac.cpp pair_sphfrac.h fix_sphfrac_pull.cpp fix_sphfrac_pull.h
        fix_sphfrac_platen.cpp fix_sphfrac_platen.h
        compute_sphfrac_status.cpp compute_sphfrac_status.h
        sphfrac_compat.h sphfrac_kernels.h sphfrac_physics.h sphfrac_loading.h
-       sphfrac_failure.h sphfrac_geometry.h"
+       sphfrac_failure.h sphfrac_geometry.h sphfrac_simd.h"
 
 action () {
   if [ "$mode" = "0" ]; then
