@@ -1140,33 +1140,47 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
     // stage 1: the kernel of every neighbour, in chunks: the squared distances gathered, then the
     // kernel evaluated on them in a loop without branches that the compiler vectorises (square
     // roots and divisions of several pairs at once); no kernel interaction (W = 0): outside the
-    // support (also every pair with a failed particle, FAR_AWAY) or cut by a fissure/crack.  The
-    // interacting pairs are then compacted without branches (every entry written, the count
-    // advanced only for W > 0).
+    // support (also every pair with a failed particle, FAR_AWAY) or cut by a fissure/crack.  A
+    // chunk is written where the interacting pairs so far end and compacted in place (without
+    // branches: every entry copied, the count advanced only for pairs inside) only if it has pairs
+    // outside.  (A pair at the rim, r^2 < 4h^2 with W rounded to 0, is kept: it adds exact zeros.)
     int n = 0;
     for (int j0 = 0; j0 < jnum; j0 += KCHUNK) {
       const int nj = (jnum - j0 < KCHUNK) ? jnum - j0 : KCHUNK;
-      double rr[KCHUNK], wk[KCHUNK], frk[KCHUNK];
-      int jk[KCHUNK];
+      double rr[KCHUNK];
+      int inside = 0;    // pairs inside the support (and not cut)
+      int *_noalias cjn = cj + off + n;
+      int *_noalias cposn = cpos + off + n;
       for (int c = 0; c < nj; c++) {
         const int j = jlist[j0 + c] & NEIGHMASK;
-        jk[c] = j;
+        cjn[c] = j;
+        cposn[c] = j0 + c;
         const double *pj = P + (size_t) RR::N * j;
         double r2 = 0.0;
         for (int k = 0; k < DIM; k++) {
           const double dk = xi[k] - pj[RR::X + k];
           r2 += dk * dk;
         }
-        rr[c] = (CUTS && cut[off + j0 + c]) ? cut2 : r2;
+        const double rc = (CUTS && cut[off + j0 + c]) ? cut2 : r2;
+        rr[c] = rc;
+        inside += (rc < cut2);
       }
-      if (kern == KERNEL_CUBIC) kernel_chunk<KERNEL_CUBIC>(rr, nj, cut2, norm, hinv, wk, frk);
-      else kernel_chunk<KERNEL_WENDLAND>(rr, nj, cut2, norm, hinv, wk, frk);
+      double *_noalias wn = cw + off + n;
+      double *_noalias frn = cfr + off + n;
+      if (kern == KERNEL_CUBIC) kernel_chunk<KERNEL_CUBIC>(rr, nj, cut2, norm, hinv, wn, frn);
+      else kernel_chunk<KERNEL_WENDLAND>(rr, nj, cut2, norm, hinv, wn, frn);
+      if (inside == nj) {
+        n += nj;
+        continue;
+      }
+      const int base = off + n;
       for (int c = 0; c < nj; c++) {
-        cj[off + n] = jk[c];
-        cpos[off + n] = j0 + c;
-        cw[off + n] = wk[c];
-        cfr[off + n] = frk[c];
-        n += (wk[c] != 0.0);
+        const int src = base + c, dst = off + n;    // dst <= src
+        cj[dst] = cj[src];
+        cpos[dst] = cpos[src];
+        cw[dst] = cw[src];
+        cfr[dst] = cfr[src];
+        n += (rr[c] < cut2);
       }
     }
     nb[ii] = n;
