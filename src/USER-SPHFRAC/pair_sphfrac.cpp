@@ -2021,7 +2021,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
                    (DIM == 3) ? d[DIM - 1] : 0.0, thr);
     };
 
-    if (DIM == 2 && !FULL && !use_contact) {
+    // the loops on pairs of lanes give the same bits as the general loop, which also tallies the
+    // virial and energy (evflag: thermo and pressure steps only)
+    if (DIM == 2 && !FULL && !use_contact && !evf) {
       // as the general loop below, on pairs of lanes (x, y; the xx and yy components of the
       // tensors): per lane the same operations
       const v2d xi2 = load2(pi + FR::X), vi2 = load2(pi + FR::V);
@@ -2055,11 +2057,10 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
         fi2 += fp;
         if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
-        if (evf) tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], 0.0, d[0], d[1], 0.0, thr);
       }
       fi[0] = fi2[0];
       fi[DIM - 1] = fi2[1];
-    } else if (DIM == 3 && !FULL && !use_contact) {
+    } else if (DIM == 3 && !FULL && !use_contact && !evf) {
       // 3D: x and y (and the tensor pairs xx yy, xz yz) on pairs of lanes, z apart; per lane the
       // same operations as the general loop below
       const v2d xi01 = load2(pi + FR::X), vi01 = load2(pi + FR::V);
@@ -2108,7 +2109,6 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
           store2(f + 3 * j, load2(f + 3 * j) - fp01);
           f[3 * j + 2] -= fp2;
         }
-        if (evf) tally_pair(i, j, nlocal, NEWTON, fp01[0], fp01[1], fp2, d01[0], d01[1], d2, thr);
       }
       fi[0] = fi01[0];
       fi[1] = fi01[1];

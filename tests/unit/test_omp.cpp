@@ -1,7 +1,8 @@
 // pair_style sphfrac/omp (OpenMP threads of LAMMPS' OPENMP package) against the serial style through
 // the library interface: 2D with local failure, crack cuts and contact, 2D with the non-local
 // criterion, 2D with correct full, 3 threads with all of these, 3D with newton on and off, the
-// virial, the energy check, the -sf omp / -pk omp switches, and (under mpirun -np 2) 2 MPI ranks
+// virial, the energy check, the -sf omp / -pk omp switches, the same bits with and without virial
+// steps (the pair loops on pairs of lanes vs the general loop), and (under mpirun -np 2) 2 MPI ranks
 // x 2 threads with the local and the non-local criterion.  Results must agree within round-off
 // (the per-thread sums are added in another order), and the failure pattern must be the same.
 #include "lmp_fixture.h"
@@ -190,6 +191,45 @@ TEST(OpenMP, ThreeDimensionalNewtonOnAndOff)
            count_failed(ser.mode));
     ASSERT_GT(max_abs(ser.fy), 0.0);
     expect_same(ser, thr);
+  }
+}
+
+// the force loop runs on pairs of lanes except on steps that tally the virial (thermo with pressure
+// every step here), which take the general loop: both must give the same bits, else results would
+// depend on the thermo output
+TEST(PairLoops, VirialStepsGiveTheSameBits)
+{
+  const auto every_step = [](std::string deck) {
+    const size_t p = deck.find("thermo 100\n");
+    deck.replace(p, strlen("thermo 100\n"), "thermo 1\n");
+    return deck;
+  };
+  for (const std::string &style : {std::string("sphfrac"), std::string("sphfrac/omp")}) {
+    const std::string pre = (style == "sphfrac") ? "" : "package omp 2\n";
+    const std::string d2 = pre + plate_2d(style, "crackcut yes") + "run 300\n";
+    const State a = run_deck({}, d2), b = run_deck({}, every_step(d2));
+    ASSERT_GT(count_failed(a.mode), 5);
+    for (bool newton : {true, false}) {
+      const std::string d3 = pre + block_3d(style, newton) + "run 200\n";
+      const State c = run_deck({}, d3), d = run_deck({}, every_step(d3));
+      EXPECT_EQ(c.mode, d.mode);
+      EXPECT_EQ(c.tfail, d.tfail);
+      EXPECT_EQ(max_abs_diff(c.y, d.y), 0.0);
+      EXPECT_EQ(max_abs_diff(c.vy, d.vy), 0.0);
+      EXPECT_EQ(max_abs_diff(c.sxx, d.sxx), 0.0);
+      EXPECT_EQ(max_abs_diff(c.syy, d.syy), 0.0);
+      EXPECT_EQ(max_abs_diff(c.fy, d.fy), 0.0);
+    }
+    EXPECT_EQ(a.mode, b.mode);
+    EXPECT_EQ(a.tfail, b.tfail);
+    EXPECT_EQ(max_abs_diff(a.x, b.x), 0.0);
+    EXPECT_EQ(max_abs_diff(a.y, b.y), 0.0);
+    EXPECT_EQ(max_abs_diff(a.vy, b.vy), 0.0);
+    EXPECT_EQ(max_abs_diff(a.sxx, b.sxx), 0.0);
+    EXPECT_EQ(max_abs_diff(a.syy, b.syy), 0.0);
+    EXPECT_EQ(max_abs_diff(a.fy, b.fy), 0.0);
+    printf("[ measured ] %s: 2D plate (%d failed) and 3D block, thermo every step vs every 100: identical\n",
+           style.c_str(), count_failed(a.mode));
   }
 }
 
