@@ -62,7 +62,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
     dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
-    cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
+    cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), cache_valid(0), list_epoch(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
@@ -100,7 +100,7 @@ PairSPHFrac::~PairSPHFrac()
     memory->destroy(dp);
     memory->destroy(wdp);
     memory->destroy(iwdp);
-    memory->destroy(cbar);
+    memory->destroy(acbar);
   }
   memory->destroy(acc);
   memory->destroy(Bg);
@@ -128,7 +128,7 @@ void PairSPHFrac::allocate()
   memory->create(dp, n + 1, "pair:dp");
   memory->create(wdp, n + 1, n + 1, "pair:wdp");
   memory->create(iwdp, n + 1, n + 1, "pair:iwdp");
-  memory->create(cbar, n + 1, n + 1, "pair:cbar");
+  memory->create(acbar, n + 1, n + 1, "pair:acbar");
   for (int i = 0; i <= n; i++) prefailed[i] = 0;
 }
 
@@ -480,7 +480,7 @@ double PairSPHFrac::init_one(int i, int j)
   const double dpij = 0.5 * (dp[i] + dp[j]);
   wdp[i][j] = wdp[j][i] = kernel_value(kernel, dim, dpij, h);
   iwdp[i][j] = iwdp[j][i] = 1.0 / wdp[i][j];
-  cbar[i][j] = cbar[j][i] = 0.5 * (cp[i] + cp[j]);
+  acbar[i][j] = acbar[j][i] = alpha * (0.5 * (cp[i] + cp[j]));
   return 2.0 * h;
 }
 
@@ -1933,7 +1933,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const double cut2 = 4.0 * h * h;
   const double eta2 = 0.01 * h * h;
   // members as locals: the stores into f do not make the compiler reload them per pair
-  const double hh = h, alph = alpha, bet = beta, np = npow;
+  const double hh = h, bet = beta, np = npow;
   const int evf = evflag;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
@@ -1960,7 +1960,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       vi[d] = pi[FR::V + d];
     }
     const double rhoi = pi[FR::RHO], mi = pi[FR::M];
-    const double *wdpi = wdp[itype], *iwdpi = iwdp[itype], *cbari = cbar[itype];
+    const double *wdpi = wdp[itype], *iwdpi = iwdp[itype], *acbari = acbar[itype];
     double fi[DIM] = {};
     const int off = pairoff[ii];
     const int nbi = pnb[ii];
@@ -1986,7 +1986,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         // sign of v_ij . x_ij is no branch the processor can predict).  With t = h v_ij.x_ij and
         // D = r^2 + eta^2, mu = t / D and Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division:
         const double t = hh * vx, D = r2 + eta2;
-        const double pv = 2.0 * t * (bet * t - alph * cbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
         // select by a factor 1 or 0 (pv is finite: D > 0): the compiler keeps no branch
         const double pvs = (double) (vx < 0.0) * pv;
         A[XX] -= pvs;
@@ -2051,7 +2051,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         const v2d dv = (vi2 - load2(pj + FR::V)) * d;
         const double vx = dv[0] + dv[1];
         const double t = hh * vx, D = r2 + eta2;
-        const double pv = 2.0 * t * (bet * t - alph * cbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
         const double pvs = (double) (vx < 0.0) * pv;
         Ad -= splat2(pvs);
         const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
@@ -2095,7 +2095,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
         const double vx = (dv[0] + dv[1]) + (vi2 - pj[FR::V + 2]) * d2;
         const double t = hh * vx, D = r2 + eta2;
-        const double pv = 2.0 * t * (bet * t - alph * cbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
         const double pvs = (double) (vx < 0.0) * pv;
         Ad -= splat2(pvs);
         Azz -= pvs;

@@ -83,7 +83,7 @@ class PairSPHFrac : public Pair {
   SPHFRAC_NS::FailureParams *fpar;    // failure parameters per type
   int *prefailed;
   double *lam, *shear, *cp, *dp;
-  double **wdp, **iwdp, **cbar;    // W at the initial spacing, its inverse, mean sound speed
+  double **wdp, **iwdp, **acbar;    // W at the initial spacing, its inverse, alpha x mean sound speed
 
   // derived
   double dt_stable, cpmax;
