@@ -106,7 +106,7 @@ set(PKG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/src/USER-SPHFRAC")
 add_library(sphfrac_core STATIC
   ${PKG_DIR}/pair_sphfrac.cpp ${PKG_DIR}/fix_sphfrac_pull.cpp ${PKG_DIR}/fix_sphfrac_print.cpp
   ${PKG_DIR}/fix_sphfrac_platen.cpp ${PKG_DIR}/pair_sphfrac_checks.cpp
-  ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/sphfrac_register.cpp)
+  ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/sphfrac_register.cpp ${PKG_DIR}/pair_sphfrac_avx2.cpp)
 target_include_directories(sphfrac_core PUBLIC "${PKG_DIR}")
 target_link_libraries(sphfrac_core PUBLIC lammps_headers)
 target_compile_options(sphfrac_core PRIVATE -Wall -Wextra -Wno-unused-parameter)

@@ -204,10 +204,21 @@ class PairSPHFrac : public Pair {
   virtual void tally_pair(int i, int j, int nlocal, int newton, double fx, double fy, double fz, double dx,
                           double dy, double dz, void *thr);
   template <int DIM> void rate_pack(int from, int to);
-  template <int DIM, int NEWTON, int CUTS, int ACC> void rate_pairs(int iifrom, int iito, double *a);
+  template <int DIM, int NEWTON, int CUTS, int ACC, int ISA> void rate_pairs(int iifrom, int iito, double *a);
   template <int DIM> int update_state(int from, int to, double &lmax_bad);
   template <int DIM, int FULL> void force_pack(int from, int to, double **v);
-  template <int DIM, int NEWTON, int AS, int FULL> int force_pairs(int iifrom, int iito, double *f, void *thr);
+  template <int DIM, int NEWTON, int AS, int FULL, int ISA> int force_pairs(int iifrom, int iito, double *f, void *thr);
+  // the pair loops for an instruction set (pair_sphfrac_loops.h): ISA_GENERIC is the build's
+  // default, ISA_AVX2 the same code compiled for AVX2 (pair_sphfrac_avx2.cpp, x86-64 with GCC),
+  // chosen at init where the processor has it (environment SPHFRAC_ISA=generic turns it off)
+  enum { ISA_GENERIC = 0, ISA_AVX2 = 1 };
+  int isa;
+  void choose_isa();
+  static bool avx2_compiled();
+  template <int ISA> void rate_range_isa(int iifrom, int iito, double *a, bool accumulate);
+  template <int ISA> int force_range_isa(int iifrom, int iito, double *f, void *thr);
+  void rate_range_avx2(int iifrom, int iito, double *a, bool accumulate);
+  int force_range_avx2(int iifrom, int iito, double *f, void *thr);
 };
 
 }    // namespace LAMMPS_NS

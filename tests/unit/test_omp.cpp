@@ -15,6 +15,7 @@
 #include <mpi.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -231,6 +232,48 @@ TEST(PairLoops, VirialStepsGiveTheSameBits)
     printf("[ measured ] %s: 2D plate (%d failed) and 3D block, thermo every step vs every 100: identical\n",
            style.c_str(), count_failed(a.mode));
   }
+}
+
+// the pair loops compiled for AVX2 (chosen where the processor has it) against the default ones:
+// the same bits (no FMA); where AVX2 is not available both runs take the default loops
+TEST(PairLoops, AvxAndGenericLoopsGiveTheSameBits)
+{
+  const auto with_isa = [](const char *isa, const std::string &deck) {
+    setenv("SPHFRAC_ISA", isa, 1);
+    const State s = run_deck({}, deck);
+    unsetenv("SPHFRAC_ISA");
+    return s;
+  };
+  const std::vector<std::string> decks = {
+      plate_2d("sphfrac", "crackcut yes") + "run 300\n",
+      plate_2d("sphfrac", "failure nonlocal correct full", KIC_EXTRA) + "run 300\n",
+      plate_2d("sphfrac", "contact 0.1") + "run 300\n",
+      "package omp 2\n" + plate_2d("sphfrac/omp", "crackcut yes") + "run 300\n",
+      block_3d("sphfrac", true) + "run 200\n", block_3d("sphfrac", false) + "run 200\n",
+      "package omp 2\n" + block_3d("sphfrac/omp", true) + "run 200\n"};
+  for (const std::string &deck : decks) {
+    const State a = with_isa("generic", deck), b = with_isa("auto", deck);
+    EXPECT_EQ(a.mode, b.mode);
+    EXPECT_EQ(a.tfail, b.tfail);
+    EXPECT_EQ(max_abs_diff(a.x, b.x), 0.0);
+    EXPECT_EQ(max_abs_diff(a.y, b.y), 0.0);
+    EXPECT_EQ(max_abs_diff(a.vy, b.vy), 0.0);
+    EXPECT_EQ(max_abs_diff(a.sxx, b.sxx), 0.0);
+    EXPECT_EQ(max_abs_diff(a.syy, b.syy), 0.0);
+    EXPECT_EQ(max_abs_diff(a.fy, b.fy), 0.0);
+  }
+  printf("[ measured ] %zu decks (2D local/crackcut, nonlocal + correct full, contact, omp; 3D newton on/off, omp): "
+         "default and AVX2 loops identical\n", decks.size());
+}
+
+TEST(PairLoops, BadInstructionSetNameIsRejected)
+{
+  setenv("SPHFRAC_ISA", "sse9", 1);
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, plate_2d("sphfrac", "") + "run 0\n");
+  close_lammps(lmp);
+  unsetenv("SPHFRAC_ISA");
+  EXPECT_NE(msg.find("SPHFRAC_ISA = 'sse9' is not one of auto, generic, avx2"), std::string::npos) << msg;
 }
 
 TEST(OpenMP, SuffixSwitchSelectsTheThreadedStyle)

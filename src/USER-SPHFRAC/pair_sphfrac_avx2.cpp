@@ -1,0 +1,76 @@
+/* ----------------------------------------------------------------------
+   USER-SPHFRAC: the pair loops of pair sphfrac compiled for AVX2 (x86-64,
+   GCC): VEX-encoded SSE/AVX instructions and 4-wide vector loops where the
+   compiler finds them.  No FMA (target "avx2" does not enable it), so every
+   operation is the same IEEE double operation as in the default build and
+   the results are the same bits.  PairSPHFrac::choose_isa() runs these only
+   where the processor has AVX2.  Other compilers and processors get the
+   default loops here too (avx2_compiled() is false).
+------------------------------------------------------------------------- */
+
+#include "pair_sphfrac.h"
+
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__INTEL_LLVM_COMPILER) && defined(__x86_64__)
+#define SPHFRAC_AVX2_LOOPS 1
+#endif
+
+// everything the loops use from other headers is declared before the target switch, so that
+// only the loops themselves (the ISA_AVX2 instances below) are compiled for AVX2
+#include "atom.h"
+#include "error.h"
+#include "force.h"
+#include "neigh_list.h"
+#include "sphfrac_kernels.h"
+#include "sphfrac_physics.h"
+#include "sphfrac_records.h"
+#include "sphfrac_simd.h"
+
+#include <cmath>
+#include <cstring>
+
+#ifdef SPHFRAC_AVX2_LOOPS
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+
+#include "pair_sphfrac_loops.h"
+
+using namespace LAMMPS_NS;
+
+#ifdef SPHFRAC_AVX2_LOOPS
+
+bool PairSPHFrac::avx2_compiled()
+{
+  return true;
+}
+
+void PairSPHFrac::rate_range_avx2(int iifrom, int iito, double *a, bool accumulate)
+{
+  rate_range_isa<ISA_AVX2>(iifrom, iito, a, accumulate);
+}
+
+int PairSPHFrac::force_range_avx2(int iifrom, int iito, double *f, void *thr)
+{
+  return force_range_isa<ISA_AVX2>(iifrom, iito, f, thr);
+}
+
+#pragma GCC pop_options
+
+#else
+
+bool PairSPHFrac::avx2_compiled()
+{
+  return false;
+}
+
+void PairSPHFrac::rate_range_avx2(int iifrom, int iito, double *a, bool accumulate)
+{
+  rate_range_isa<ISA_GENERIC>(iifrom, iito, a, accumulate);
+}
+
+int PairSPHFrac::force_range_avx2(int iifrom, int iito, double *f, void *thr)
+{
+  return force_range_isa<ISA_GENERIC>(iifrom, iito, f, thr);
+}
+
+#endif

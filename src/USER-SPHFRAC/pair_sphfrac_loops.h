@@ -1,0 +1,540 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   USER-SPHFRAC: the pair loops of pair sphfrac (velocity gradient /
+   correction / density rate sums, and forces), as member templates.
+   Included by pair_sphfrac.cpp (ISA_GENERIC: the default instruction set
+   of the build) and by pair_sphfrac_avx2.cpp (ISA_AVX2: the same source
+   compiled for AVX2 without FMA, chosen at run time where the processor has
+   it; the template argument keeps the two sets of functions apart).  Every
+   operation is the same IEEE operation in both, so results are the same bits.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_PAIR_SPHFRAC_LOOPS_H
+#define LMP_PAIR_SPHFRAC_LOOPS_H
+
+#include "pair_sphfrac.h"
+
+#include "atom.h"
+#include "force.h"
+#include "neigh_list.h"
+#include "sphfrac_kernels.h"
+#include "sphfrac_physics.h"
+#include "sphfrac_records.h"
+#include "sphfrac_simd.h"
+
+#include <cmath>
+
+namespace LAMMPS_NS {
+
+using namespace SPHFRAC_NS;
+
+// internal linkage: each translation unit (default, AVX2) keeps its own copy
+namespace {
+// atoms per block of the rate loop's kernel stage (one vectorised kernel loop over all their pairs)
+constexpr int KBLOCK = 16;
+
+// in place: wr[c] holds a squared distance on entry, W on exit, fr[c] (dW/dr)/r; both 0 where the
+// squared distance is >= cut2
+template <int KERN>
+inline void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double cut2, double norm, double hinv)
+{
+  for (int c = 0; c < n; c++) {
+    const double r2 = wr[c];
+    const double r = sqrt(r2);
+    const double q0 = r * hinv;
+    const double q = (q0 < 2.0) ? q0 : 2.0;
+    double w, dw;
+    kernel_eval_inside(KERN, q, norm, hinv, w, dw);
+    const double f = dw / r;
+    const bool inside = r2 < cut2;
+    wr[c] = inside ? w : 0.0;
+    fr[c] = inside ? f : 0.0;
+  }
+}
+}    // namespace
+
+// pairs of list entries iifrom .. iito-1: the interacting pairs of each i compacted in list order
+// (pnb[ii] of them at pairoff[ii] ..: neighbour pjx, list position ppos, W pw, (dW/dr)/r pfr) and,
+// with ACC, the sums of L, M and drho into a (stride AccRec<DIM>::N, i's own sums in registers,
+// j's scattered; with NEWTON also into ghost atoms)
+template <int DIM, int NEWTON, int CUTS, int ACC, int ISA>
+void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
+{
+  using RR = RateRec<DIM>;
+  using AR = AccRec<DIM>;
+  const double *_noalias P = rpack.data();
+  const int *mode = atom->ivector[idx_mode];
+  const int nlocal = atom->nlocal;
+  const double norm = kernel_norm(kernel, DIM, h);
+  const double hinv = 1.0 / h;
+  const double cut2 = 4.0 * h * h;
+  const int kern = kernel;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const unsigned char *cut = paircut.data();
+  double *_noalias cw = pw.data(), *_noalias cfr = pfr.data();
+  int *_noalias cj = pjx.data(), *_noalias cpos = ppos.data(), *_noalias nb = pnb.data();
+
+  for (int ib = iifrom; ib < iito; ib += KBLOCK) {
+    const int ie = (iito - ib < KBLOCK) ? iito : ib + KBLOCK;
+    // stage 1, on a block of atoms: the squared distances of all their list entries (in list
+    // order, at pairoff[ii]: contiguous over the block), then the kernel on all of them in one
+    // loop without branches that the compiler vectorises (square roots and divisions of several
+    // pairs at once); no kernel interaction (W = 0): outside the support (also every pair with a
+    // failed particle, FAR_AWAY, and every pair of a failed i) or cut by a fissure/crack.  nb
+    // counts the pairs inside for now.
+    for (int ii = ib; ii < ie; ii++) {
+      const int i = ilist[ii];
+      const int *jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      const int off = pairoff[ii];
+      const double *pi = P + (size_t) RR::N * i;
+      const bool intact = (mode[i] == MODE_INTACT);
+      double xi[DIM];
+      for (int d = 0; d < DIM; d++) xi[d] = pi[RR::X + d];
+      int inside = 0;
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        cj[off + jj] = j;
+        cpos[off + jj] = jj;
+        const double *pj = P + (size_t) RR::N * j;
+        double r2 = 0.0;
+        for (int k = 0; k < DIM; k++) {
+          const double dk = xi[k] - pj[RR::X + k];
+          r2 += dk * dk;
+        }
+        const double rc = ((CUTS && cut[off + jj]) || !intact) ? cut2 : r2;
+        cw[off + jj] = rc;
+        inside += (rc < cut2);
+      }
+      nb[ii] = inside;
+    }
+    {
+      const int p0 = pairoff[ib], np = pairoff[ie] - p0;
+      if (kern == KERNEL_CUBIC) kernel_inplace<KERNEL_CUBIC>(cw + p0, cfr + p0, np, cut2, norm, hinv);
+      else kernel_inplace<KERNEL_WENDLAND>(cw + p0, cfr + p0, np, cut2, norm, hinv);
+    }
+    for (int ii = ib; ii < ie; ii++) {
+      const int i = ilist[ii];
+      if (mode[i] != MODE_INTACT) {
+        nb[ii] = 0;
+        continue;
+      }
+      const int jnum = numneigh[i];
+      const int off = pairoff[ii];
+      const double *pi = P + (size_t) RR::N * i;
+      // the interacting pairs compacted in place (without branches: every entry copied, the count
+      // advanced only for W > 0), if some are not.  (A pair at the rim, r^2 < 4h^2 with W rounded
+      // to 0, stays where all are inside: it adds exact zeros.)
+      int n = nb[ii];
+      if (n < jnum) {
+        n = 0;
+        for (int c = 0; c < jnum; c++) {
+          const int src = off + c, dst = off + n;    // dst <= src
+          const double w = cw[src];
+          cj[dst] = cj[src];
+          cpos[dst] = cpos[src];
+          cw[dst] = w;
+          cfr[dst] = cfr[src];
+          n += (w != 0.0);
+        }
+        nb[ii] = n;
+      }
+    if (!ACC) continue;
+    // stage 2: the sums over the interacting pairs
+    const double Vi = pi[RR::VOL], mi = pi[RR::M];
+    const int *_noalias cji = cj + off;
+    const double *_noalias cfri = cfr + off;
+    double *_noalias ai = a + (size_t) AR::N * i;
+    if (DIM == 2) {
+      // 2D on pairs of lanes (x, y): the rows of L, the diagonal of M; per lane the same
+      // operations as the general code below
+      const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
+      v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
+      double Mxy = 0.0, dri = 0.0;
+      for (int k = 0; k < n; k++) {
+        const int j = cji[k];
+        const double *pj = P + (size_t) RR::N * j;
+        const v2d fr = splat2(cfri[k]);
+        const v2d d = xi2 - load2(pj + RR::X);    // x_i - x_j
+        const v2d g = fr * d;                     // grad_i W_ij
+        const v2d vji = load2(pj + RR::V) - vi2;  // v_j - v_i
+        const v2d vg = vji * g;
+        const double vdotg = -(vg[0] + vg[1]);    // v_ij . g
+        const double Vj = pj[RR::VOL], mj = pj[RR::M];
+        const v2d aV = splat2(Vj) * vji, dV = splat2(Vj) * d;
+        L0 += splat2(aV[0]) * g;
+        L1 += splat2(aV[1]) * g;
+        Md -= dV * g;
+        Mxy -= dV[0] * g[1];
+        dri += mj * vdotg;
+        if (NEWTON || j < nlocal) {
+          double *_noalias aj = a + (size_t) AR::N * j;
+          const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
+          store2(aj + AR::L, load2(aj + AR::L) + splat2(bV[0]) * g);
+          store2(aj + AR::L + 2, load2(aj + AR::L + 2) + splat2(bV[1]) * g);
+          store2(aj + AR::M, load2(aj + AR::M) - eV * g);
+          aj[AR::M + 2] -= eV[0] * g[1];
+          aj[AR::RHO] += mi * vdotg;
+        }
+      }
+      store2(ai + AR::L, load2(ai + AR::L) + L0);
+      store2(ai + AR::L + 2, load2(ai + AR::L + 2) + L1);
+      store2(ai + AR::M, load2(ai + AR::M) + Md);
+      ai[AR::M + 2] += Mxy;
+      ai[AR::RHO] += dri;
+      continue;
+    }
+    // 3D: x and y on pairs of lanes, z apart; L row-major (p, q), M xx yy zz xy xz yz.  Per
+    // lane the same operations as the scalar sums
+    //   L_i += V_j (v_j - v_i) g^T,  M_i -= V_j (x_i - x_j) g^T (symmetric part kept),
+    //   drho_i += m_j (v_i - v_j) . g,  and the same with V_i, m_i for j.
+    const v2d xi01 = load2(pi + RR::X), vi01 = load2(pi + RR::V);
+    const double xi2 = pi[RR::X + 2], vi2 = pi[RR::V + 2];
+    v2d L0 = splat2(0.0), L1 = splat2(0.0), L2 = splat2(0.0), Lz = splat2(0.0);    // Lz = (L02, L12)
+    v2d Md = splat2(0.0), Mz = splat2(0.0);    // (xx, yy), (xz, yz)
+    double L22 = 0.0, Mzz = 0.0, Mxy = 0.0, dri = 0.0;
+    for (int k = 0; k < n; k++) {
+      const int j = cji[k];
+      const double *pj = P + (size_t) RR::N * j;
+      const double fr = cfri[k];
+      const v2d d01 = xi01 - load2(pj + RR::X);
+      const double d2 = xi2 - pj[RR::X + 2];
+      const v2d g01 = splat2(fr) * d01;
+      const double g2 = fr * d2;
+      const v2d v01 = load2(pj + RR::V) - vi01;
+      const double v2 = pj[RR::V + 2] - vi2;
+      const v2d vg = v01 * g01;
+      const double vdotg = -((vg[0] + vg[1]) + v2 * g2);
+      const double Vj = pj[RR::VOL], mj = pj[RR::M];
+      const v2d a01 = splat2(Vj) * v01, b01 = splat2(Vj) * d01;
+      const double a2 = Vj * v2, b2 = Vj * d2;
+      L0 += splat2(a01[0]) * g01;
+      L1 += splat2(a01[1]) * g01;
+      L2 += splat2(a2) * g01;
+      Lz += a01 * splat2(g2);
+      L22 += a2 * g2;
+      Md -= b01 * g01;
+      Mzz -= b2 * g2;
+      Mxy -= b01[0] * g01[1];
+      Mz -= b01 * splat2(g2);
+      dri += mj * vdotg;
+      if (NEWTON || j < nlocal) {
+        double *_noalias aj = a + (size_t) AR::N * j;
+        const v2d c01 = splat2(Vi) * v01, e01 = splat2(Vi) * d01;
+        const double c2 = Vi * v2, e2 = Vi * d2;
+        const v2d cz = c01 * splat2(g2), ez = e01 * splat2(g2);
+        store2(aj + AR::L + 0, load2(aj + AR::L + 0) + splat2(c01[0]) * g01);
+        store2(aj + AR::L + 3, load2(aj + AR::L + 3) + splat2(c01[1]) * g01);
+        store2(aj + AR::L + 6, load2(aj + AR::L + 6) + splat2(c2) * g01);
+        aj[AR::L + 2] += cz[0];
+        aj[AR::L + 5] += cz[1];
+        aj[AR::L + 8] += c2 * g2;
+        store2(aj + AR::M + 0, load2(aj + AR::M + 0) - e01 * g01);
+        aj[AR::M + 2] -= e2 * g2;
+        aj[AR::M + 3] -= e01[0] * g01[1];
+        store2(aj + AR::M + 4, load2(aj + AR::M + 4) - ez);
+        aj[AR::RHO] += mi * vdotg;
+      }
+    }
+    store2(ai + AR::L + 0, load2(ai + AR::L + 0) + L0);
+    store2(ai + AR::L + 3, load2(ai + AR::L + 3) + L1);
+    store2(ai + AR::L + 6, load2(ai + AR::L + 6) + L2);
+    ai[AR::L + 2] += Lz[0];
+    ai[AR::L + 5] += Lz[1];
+    ai[AR::L + 8] += L22;
+    store2(ai + AR::M + 0, load2(ai + AR::M + 0) + Md);
+    ai[AR::M + 2] += Mzz;
+    ai[AR::M + 3] += Mxy;
+    store2(ai + AR::M + 4, load2(ai + AR::M + 4) + Mz);
+    ai[AR::RHO] += dri;
+  }
+  }
+}
+
+
+template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double *a, bool accumulate)
+{
+  const bool cuts = !seg.empty() || crackcut > 0.0;
+  const bool newton = force->newton_pair;
+#define SPHFRAC_RATE(D, N, C)                                                 \
+  (accumulate ? rate_pairs<D, N, C, 1, ISA>(iifrom, iito, a) : rate_pairs<D, N, C, 0, ISA>(iifrom, iito, a))
+  if (dim == 2) {
+    if (newton) cuts ? SPHFRAC_RATE(2, 1, 1) : SPHFRAC_RATE(2, 1, 0);
+    else cuts ? SPHFRAC_RATE(2, 0, 1) : SPHFRAC_RATE(2, 0, 0);
+  } else {
+    if (newton) cuts ? SPHFRAC_RATE(3, 1, 1) : SPHFRAC_RATE(3, 1, 0);
+    else cuts ? SPHFRAC_RATE(3, 0, 1) : SPHFRAC_RATE(3, 0, 0);
+  }
+#undef SPHFRAC_RATE
+}
+
+// pairs of list entries iifrom .. iito-1 into the force array f (3 per atom); returns 1 + the
+// first atom with a non-finite force, else 0
+template <int DIM, int NEWTON, int AS, int FULL, int ISA>
+int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr)
+{
+  using FR = ForceRec<DIM, FULL>;
+  const double *_noalias P = fpack.data();
+  const int *type = atom->type;
+  const int *mode = atom->ivector[idx_mode];
+  const int nlocal = atom->nlocal;
+  const double cut2 = 4.0 * h * h;
+  const double eta2 = 0.01 * h * h;
+  // members as locals: the stores into f do not make the compiler reload them per pair
+  const double hh = h, bet = beta, np = npow;
+  const int evf = evflag;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const bool recheck = recheck_cuts;
+  const bool use_contact = contact > 0.0;
+  const bool npow4 = (npow == 4.0);
+  const double *cw = pw.data(), *cfr = pfr.data();
+  const int *cj = pjx.data(), *cpos = ppos.data();
+  const unsigned char *cut = paircut.data();
+  // index of the tensor components: 2D xx yy xy, 3D xx yy zz xy xz yz
+  constexpr int XX = 0, YY = 1, ZZ = 2, XY = (DIM == 2) ? 2 : 3, XZ = 4, YZ = 5;
+  int nonfinite = 0;
+
+  for (int ii = iifrom; ii < iito; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const bool intact_i = (mode[i] == MODE_INTACT);
+    if (!intact_i && !use_contact) continue;
+    const double *pi = P + (size_t) FR::N * i;
+    double xi[DIM], vi[DIM];
+    for (int d = 0; d < DIM; d++) {
+      xi[d] = pi[FR::X + d];
+      vi[d] = pi[FR::V + d];
+    }
+    const double rhoi = pi[FR::RHO], mi = pi[FR::M];
+    const double *wdpi = wdp[itype], *iwdpi = iwdp[itype], *acbari = acbar[itype];
+    double fi[DIM] = {};
+    const int off = pairoff[ii];
+    const int nbi = pnb[ii];
+
+    // the force of a bonded pair (kernel values w, fr of this step's rate loop)
+    auto bond_force = [&](const double *pj, int jtype, double w, double fr, const double *d, double r2,
+                          double *fp) {
+      double g[DIM];
+      for (int k = 0; k < DIM; k++) g[k] = fr * d[k];
+      double A[FR::NT];
+      for (int k = 0; k < FR::NT; k++) A[k] = FULL ? 0.0 : pi[FR::A + k] + pj[FR::A + k];
+      if (AS && w > wdpi[jtype]) {
+        // only pairs closer than the initial spacing: the clumping signal; a stretched
+        // lattice keeps its exact elastic response
+        const double wr = w * iwdpi[jtype];
+        const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+        for (int k = 0; k < FR::NT; k++) A[k] += fw * (pi[FR::R + k] + pj[FR::R + k]);
+      }
+      double vx = 0.0;
+      for (int k = 0; k < DIM; k++) vx += (vi[k] - pj[FR::V + k]) * d[k];
+      {
+        // Monaghan viscosity for approaching pairs only; evaluated for all and selected (the
+        // sign of v_ij . x_ij is no branch the processor can predict).  With t = h v_ij.x_ij and
+        // D = r^2 + eta^2, mu = t / D and Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division:
+        const double t = hh * vx, D = r2 + eta2;
+        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        // select by a factor 1 or 0 (pv is finite: D > 0): the compiler keeps no branch
+        const double pvs = (double) (vx < 0.0) * pv;
+        A[XX] -= pvs;
+        A[YY] -= pvs;
+        if (DIM == 3) A[ZZ] -= pvs;
+      }
+      const double mm = mi * pj[FR::M];
+      // F = m_i m_j A . g
+      if (DIM == 2) {
+        fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1]);
+        fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1]);
+      } else {
+        fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1] + A[XZ] * g[DIM - 1]);
+        fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1] + A[YZ] * g[DIM - 1]);
+        fp[DIM - 1] = mm * (A[XZ] * g[0] + A[YZ] * g[1] + A[ZZ] * g[DIM - 1]);
+      }
+      if (FULL) {
+        // correct full: + m_i m_j (T_i + T_j) . g, T general (row-major)
+        for (int a = 0; a < DIM; a++) {
+          double sum = 0.0;
+          for (int c = 0; c < DIM; c++) sum += (pi[FR::A + DIM * a + c] + pj[FR::A + DIM * a + c]) * g[c];
+          fp[a] += mm * sum;
+        }
+      }
+    };
+    auto apply = [&](int j, const double *fp, const double *d) {
+      for (int k = 0; k < DIM; k++) fi[k] += fp[k];
+      if (NEWTON || j < nlocal)
+        for (int k = 0; k < DIM; k++) f[3 * j + k] -= fp[k];
+      if (evf)
+        tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], (DIM == 3) ? fp[DIM - 1] : 0.0, d[0], d[1],
+                   (DIM == 3) ? d[DIM - 1] : 0.0, thr);
+    };
+
+    // the loops on pairs of lanes give the same bits as the general loop, which also tallies the
+    // virial and energy (evflag: thermo and pressure steps only)
+    if (DIM == 2 && !FULL && !use_contact && !evf) {
+      // as the general loop below, on pairs of lanes (x, y; the xx and yy components of the
+      // tensors): per lane the same operations
+      const v2d xi2 = load2(pi + FR::X), vi2 = load2(pi + FR::V);
+      const v2d Adi = load2(pi + FR::A), Rdi = load2(pi + FR::R);
+      const double Axyi = pi[FR::A + 2], Rxyi = pi[FR::R + 2];
+      v2d fi2 = splat2(0.0);
+      for (int k = off; k < off + nbi; k++) {
+        const int j = cj[k];
+        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        const double *pj = P + (size_t) FR::N * j;
+        const int jtype = type[j];
+        const double w = cw[k];
+        const v2d d = xi2 - load2(pj + FR::X);
+        const v2d dd = d * d;
+        const double r2 = dd[0] + dd[1];
+        const v2d g = splat2(cfr[k]) * d;
+        v2d Ad = Adi + load2(pj + FR::A);
+        double Axy = Axyi + pj[FR::A + 2];
+        if (AS && w > wdpi[jtype]) {
+          const double wr = w * iwdpi[jtype];
+          const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+          Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
+          Axy += fw * (Rxyi + pj[FR::R + 2]);
+        }
+        const v2d dv = (vi2 - load2(pj + FR::V)) * d;
+        const double vx = dv[0] + dv[1];
+        const double t = hh * vx, D = r2 + eta2;
+        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pvs = (double) (vx < 0.0) * pv;
+        Ad -= splat2(pvs);
+        const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
+        fi2 += fp;
+        if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
+      }
+      fi[0] = fi2[0];
+      fi[DIM - 1] = fi2[1];
+    } else if (DIM == 3 && !FULL && !use_contact && !evf) {
+      // 3D: x and y (and the tensor pairs xx yy, xz yz) on pairs of lanes, z apart; per lane the
+      // same operations as the general loop below
+      const v2d xi01 = load2(pi + FR::X), vi01 = load2(pi + FR::V);
+      const double xi2 = pi[FR::X + 2], vi2 = pi[FR::V + 2];
+      const v2d Adi = load2(pi + FR::A), Azi = load2(pi + FR::A + 4);
+      const v2d Rdi = load2(pi + FR::R), Rzi = load2(pi + FR::R + 4);
+      const double Azzi = pi[FR::A + 2], Axyi = pi[FR::A + 3], Rzzi = pi[FR::R + 2], Rxyi = pi[FR::R + 3];
+      v2d fi01 = splat2(0.0);
+      double fi2 = 0.0;
+      for (int k = off; k < off + nbi; k++) {
+        const int j = cj[k];
+        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        const double *pj = P + (size_t) FR::N * j;
+        const int jtype = type[j];
+        const double w = cw[k], fr = cfr[k];
+        const v2d d01 = xi01 - load2(pj + FR::X);
+        const double d2 = xi2 - pj[FR::X + 2];
+        const v2d dd = d01 * d01;
+        const double r2 = (dd[0] + dd[1]) + d2 * d2;
+        const v2d g01 = splat2(fr) * d01;
+        const double g2 = fr * d2;
+        v2d Ad = Adi + load2(pj + FR::A), Az = Azi + load2(pj + FR::A + 4);    // (xx, yy), (xz, yz)
+        double Azz = Azzi + pj[FR::A + 2], Axy = Axyi + pj[FR::A + 3];
+        if (AS && w > wdpi[jtype]) {
+          const double wr = w * iwdpi[jtype];
+          const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+          Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
+          Azz += fw * (Rzzi + pj[FR::R + 2]);
+          Axy += fw * (Rxyi + pj[FR::R + 3]);
+          Az += splat2(fw) * (Rzi + load2(pj + FR::R + 4));
+        }
+        const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
+        const double vx = (dv[0] + dv[1]) + (vi2 - pj[FR::V + 2]) * d2;
+        const double t = hh * vx, D = r2 + eta2;
+        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pvs = (double) (vx < 0.0) * pv;
+        Ad -= splat2(pvs);
+        Azz -= pvs;
+        const double mm = mi * pj[FR::M];
+        const v2d fp01 = splat2(mm) * ((Ad * g01 + splat2(Axy) * swap2(g01)) + Az * splat2(g2));
+        const v2d tz = Az * g01;
+        const double fp2 = mm * ((tz[0] + tz[1]) + Azz * g2);
+        fi01 += fp01;
+        fi2 += fp2;
+        if (NEWTON || j < nlocal) {
+          store2(f + 3 * j, load2(f + 3 * j) - fp01);
+          f[3 * j + 2] -= fp2;
+        }
+      }
+      fi[0] = fi01[0];
+      fi[1] = fi01[1];
+      fi[DIM - 1] = fi2;
+    } else if (!use_contact) {
+      // the compacted interacting pairs of the rate loop; a pair bonded there is bonded here
+      // unless j failed in between or a crack cut appeared
+      for (int k = off; k < off + nbi; k++) {
+        const int j = cj[k];
+        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        const double *pj = P + (size_t) FR::N * j;
+        double d[DIM], r2 = 0.0, fp[DIM];
+        for (int q = 0; q < DIM; q++) {
+          d[q] = xi[q] - pj[FR::X + q];
+          r2 += d[q] * d[q];
+        }
+        bond_force(pj, type[j], cw[k], cfr[k], d, r2, fp);
+        apply(j, fp, d);
+      }
+    } else {
+      // every list entry: the bonded ones as above (found in the compacted pairs, which are in
+      // list order), compression-only contact across failed particles and fissure cuts for the rest
+      const int *jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      int k = off;
+      for (int jj = 0; jj < jnum; jj++) {
+        const bool listed = (k < off + nbi) && cpos[k] == jj;
+        const int kk = k;
+        if (listed) k++;
+        const int j = jlist[jj] & NEIGHMASK;
+        const double *pj = P + (size_t) FR::N * j;
+        double d[DIM], r2 = 0.0, fp[DIM];
+        for (int q = 0; q < DIM; q++) {
+          d[q] = xi[q] - pj[FR::X + q];
+          r2 += d[q] * d[q];
+        }
+        const int jtype = type[j];
+        const bool bonded = listed && intact_i && mode[j] == MODE_INTACT && !(recheck && cut[off + jj]);
+        if (bonded) {
+          bond_force(pj, jtype, cw[kk], cfr[kk], d, r2, fp);
+        } else {
+          if (r2 >= cut2) continue;
+          const double d0 = 0.5 * (dp[itype] + dp[jtype]);
+          if (r2 >= d0 * d0) continue;
+          const double r = sqrt(r2);
+          const double kc = contact * 0.5 * (youngs[itype] + youngs[jtype]) * ((DIM == 3) ? d0 : 1.0);
+          const double fmag = kc * (d0 - r) / r;
+          for (int q = 0; q < DIM; q++) fp[q] = fmag * d[q];
+        }
+        apply(j, fp, d);
+      }
+    }
+    for (int k = 0; k < DIM; k++) f[3 * i + k] += fi[k];
+    bool finite = true;
+    for (int k = 0; k < DIM; k++) finite = finite && std::isfinite(fi[k]);
+    if (!finite && !nonfinite) nonfinite = i + 1;
+  }
+  return nonfinite;
+}
+
+
+template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double *f, void *thr)
+{
+  const bool newton = force->newton_pair;
+  const bool as = eps_as > 0.0;
+  const bool full = (correct == 2);
+#define SPHFRAC_FORCE(D, N, S)                                                                    \
+  (full ? force_pairs<D, N, S, 1, ISA>(iifrom, iito, f, thr) : force_pairs<D, N, S, 0, ISA>(iifrom, iito, f, thr))
+  if (dim == 2) {
+    if (newton) return as ? SPHFRAC_FORCE(2, 1, 1) : SPHFRAC_FORCE(2, 1, 0);
+    return as ? SPHFRAC_FORCE(2, 0, 1) : SPHFRAC_FORCE(2, 0, 0);
+  }
+  if (newton) return as ? SPHFRAC_FORCE(3, 1, 1) : SPHFRAC_FORCE(3, 1, 0);
+  return as ? SPHFRAC_FORCE(3, 0, 1) : SPHFRAC_FORCE(3, 0, 0);
+#undef SPHFRAC_FORCE
+}
+
+}    // namespace LAMMPS_NS
+
+#endif

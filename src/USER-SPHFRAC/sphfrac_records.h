@@ -1,0 +1,51 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   USER-SPHFRAC: per-atom layouts of the packed state the pair loops of pair
+   sphfrac stream through (one contiguous record per local + ghost atom,
+   built once per step) and of the per-atom pair sums.  Internal to
+   pair_sphfrac*.cpp.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_SPHFRAC_RECORDS_H
+#define LMP_SPHFRAC_RECORDS_H
+
+namespace SPHFRAC_NS {
+
+// rate loop: position, velocity, volume m/rho, mass; a failed particle gets a far-away position,
+// so that its pairs fail the cutoff test without a look at its mode
+template <int DIM> struct RateRec {
+  static constexpr int X = 0, V = DIM, VOL = 2 * DIM, M = 2 * DIM + 1, N = 2 * DIM + 2;
+};
+// accumulators per atom: L (DIM x DIM, row-major), M (symmetric: 2D xx yy xy, 3D xx yy zz xy xz
+// yz), drho
+template <int DIM> struct AccRec {
+  static constexpr int NS = DIM * (DIM + 1) / 2;
+  static constexpr int L = 0, M = DIM * DIM, RHO = DIM * DIM + NS, N = DIM * DIM + NS + 1;
+};
+// row and column of the symmetric components (layout of AccRec::M)
+template <int DIM> struct SymIdx {
+  static constexpr int row(int k) { return (DIM == 2) ? (k < 2 ? k : 0) : (k < 3 ? k : (k < 5 ? 0 : 1)); }
+  static constexpr int col(int k) { return (DIM == 2) ? (k < 2 ? k : 1) : (k < 3 ? k : (k == 3 ? 1 : 2)); }
+};
+// the symmetric M of an accumulator record as a full matrix (the rest of M3 untouched)
+template <int DIM> inline void sym_to_full(const double *m, double M3[3][3])
+{
+  for (int k = 0; k < AccRec<DIM>::NS; k++) {
+    const int a = SymIdx<DIM>::row(k), b = SymIdx<DIM>::col(k);
+    M3[a][b] = M3[b][a] = m[k];
+  }
+}
+// force loop: position, velocity, rho, mass, the per-atom tensor A (s/rho^2, symmetric: 2D xx yy
+// xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM row-major) and the
+// artificial stress (symmetric)
+template <int DIM, int FULL = 0> struct ForceRec {
+  static constexpr int NT = (DIM == 2) ? 3 : 6;
+  static constexpr int NA = FULL ? DIM * DIM : NT;
+  static constexpr int X = 0, V = DIM, RHO = 2 * DIM, M = 2 * DIM + 1, A = 2 * DIM + 2, R = A + NA,
+                       N = R + NT;
+};
+// far-away position of failed particles in the rate record (squares stay finite in 3D)
+constexpr double FAR_AWAY = 1e100;
+
+}    // namespace SPHFRAC_NS
+
+#endif
