@@ -81,6 +81,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   comm_reverse = 16;    // 3D accumulators: L 9, M 6, drho 1
   comm_chosen = 0;
   isa = -1;    // chosen at init (choose_isa)
+  bonds_stale = 1;
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
   for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
 }
@@ -1589,6 +1590,18 @@ void PairSPHFrac::force_prepare()
   const int nall = atom->nlocal + atom->nghost;
   fpack.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1));
   ensure_kernel_cache();
+  // a particle (local or ghost) that failed since the rate loop (this step's update, the
+  // non-local step, another rank's update through the forward comm) still has its pairs in the
+  // compacted lists (its rate record is not FAR_AWAY): then the force loop checks the modes
+  const int *mode = atom->ivector[idx_mode];
+  const double *P = rpack.data();
+  const size_t nrec = (dim == 2) ? RateRec<2>::N : RateRec<3>::N;
+  bonds_stale = 0;
+  for (int i = 0; i < nall; i++)
+    if (mode[i] != MODE_INTACT && P[nrec * i + RateRec<2>::X] != FAR_AWAY) {
+      bonds_stale = 1;
+      break;
+    }
 }
 
 // at setup (no rate loop before) the kernel cache is filled here, with the same bonding rule

@@ -108,6 +108,7 @@ class PairSPHFrac : public Pair {
   // rate loop x, v, m/rho, m; force loop x, v, rho, m, s/rho^2, artificial stress
   std::vector<double> rpack, fpack;
   int cache_valid;                // pw/pfr hold this step's values
+  int bonds_stale;                // a particle of the compacted pairs failed since the rate loop
   int list_epoch;                 // counts the rebuilds of the per-pair arrays (new neighbor list)
 
   // indices of custom per-atom fields

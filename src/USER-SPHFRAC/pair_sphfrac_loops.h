@@ -288,6 +288,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   const bool recheck = recheck_cuts;
+  // the modes of the compacted pairs' atoms need a look only if one failed since the rate loop
+  const bool checkj = recheck || bonds_stale;
   const bool use_contact = contact > 0.0;
   const bool npow4 = (npow == 4.0);
   const double *cw = pw.data(), *cfr = pfr.data();
@@ -381,7 +383,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       v2d fi2 = splat2(0.0);
       for (int k = off; k < off + nbi; k++) {
         const int j = cj[k];
-        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
         const double *pj = P + (size_t) FR::N * j;
         const int jtype = type[j];
         const double w = cw[k];
@@ -421,7 +423,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       double fi2 = 0.0;
       for (int k = off; k < off + nbi; k++) {
         const int j = cj[k];
-        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
         const double *pj = P + (size_t) FR::N * j;
         const int jtype = type[j];
         const double w = cw[k], fr = cfr[k];
@@ -467,7 +469,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       // unless j failed in between or a crack cut appeared
       for (int k = off; k < off + nbi; k++) {
         const int j = cj[k];
-        if (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]])) continue;
+        if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
         const double *pj = P + (size_t) FR::N * j;
         double d[DIM], r2 = 0.0, fp[DIM];
         for (int q = 0; q < DIM; q++) {
