@@ -62,7 +62,8 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), cbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
-    nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), cache_valid(0), list_epoch(0), idx_rho(-1),
+    nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
+    rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
     spacing_checked(0), energy_ref(0.0), work_ref(0.0)
@@ -103,6 +104,8 @@ PairSPHFrac::~PairSPHFrac()
   memory->destroy(acc);
   memory->destroy(Bg);
   memory->destroy(vsetup);
+  memory->destroy(rstore);
+  memory->destroy(rstore_ok);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -687,6 +690,10 @@ void PairSPHFrac::grow_work()
       for (int i = 0; i < nmax; i++)
         for (int k = 0; k < 9; k++) Bg[i][k] = (k % 4 == 0) ? 1.0 : 0.0;
     }
+    if (rstore_wanted() && !rstore && nmax > 0) {
+      memory->create(rstore, (bigint) nmax * 6, "pair:rstore");
+      memory->create(rstore_ok, nmax, "pair:rstore_ok");
+    }
     return;
   }
   nmax = atom->nmax;
@@ -695,7 +702,11 @@ void PairSPHFrac::grow_work()
   memory->create(acc, (bigint) nmax * 19, "pair:acc");
   memory->destroy(Bg);
   Bg = nullptr;
-  if (correct == 2) grow_work();    // creates Bg (identity) at the new size
+  memory->destroy(rstore);
+  memory->destroy(rstore_ok);
+  rstore = nullptr;
+  rstore_ok = nullptr;
+  grow_work();    // creates Bg (identity, correct full) and rstore (3D artificial stress) at the new size
 }
 
 /* ----------------------------------------------------------------------
@@ -885,10 +896,15 @@ void PairSPHFrac::compute(int eflag, int vflag)
   // at setup the state is as stored (no update), and the viscous forces use the half-step
   // velocities of the last step (d_vh*), so a restarted run continues exactly
   const int setup = update->setupflag;
+  rstore_on = 0;
   if (!setup) {
     sync_clock(update->ntimestep - 1);
     run_rate();    // also keeps this step's half-step velocities (d_vh*)
     run_update();
+    // the update stored the artificial stress of the local atoms that are intact after it; their
+    // stress and density stay as they are until the force pass (failures of the non-local step
+    // change the mode, which the force pass checks first)
+    rstore_on = (rstore_wanted() && rstore) ? 1 : 0;
   }
 
   comm_vh = setup;
@@ -1245,8 +1261,12 @@ template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_
   const double dt = update->dt;
   const double time = elapsed_time();
   const bool nonlocal = failure_on && fmodel->nonlocal;
+  // 3D: the artificial stress of the force pass from the eigenvalues of the failure check
+  const bool store = (DIM == 3) && rstore_wanted() && rstore;
+  const FailureIntactBound intact_bound = (DIM == 3 && failure_on) ? fmodel->intact_bound : nullptr;
 
   for (int i = from; i < to; i++) {
+    if (store) rstore_ok[i] = 0;
     if (mode[i] != MODE_INTACT) continue;
     const int t = type[i];
     const double *ai = acc + (size_t) AR::N * i;
@@ -1287,19 +1307,42 @@ template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_
     rho[i] += dt * ai[AR::RHO];
 
     int newmode = MODE_INTACT;
+    double R[6];
+    bool haveR = false;
     if (nonlocal) {
       // decided after all stresses of the step are known (nonlocal_failure)
-      principal_extremes(s, planar, s1loc[i], s3loc[i]);
+      if (store) {
+        principal_extremes_artificial(s, rho[i], eps_as, planar, s1loc[i], s3loc[i], R);
+        haveR = true;
+      } else {
+        principal_extremes(s, planar, s1loc[i], s3loc[i]);
+      }
     } else if (failure_on && (amask[i] & failbit)) {
-      FailureInput in;
-      principal_extremes(s, planar, in.s1, in.s3);
-      in.s1avg = in.s1;
-      newmode = fmodel->check(in, fpar[t]);
+      // where bounds of the principal stresses prove the particle intact, the check is skipped
+      // (the same decision, see FailureModel::intact_bound)
+      double s1hi, s3lo;
+      if (!(intact_bound && sym3_eigen_bounds(s, s1hi, s3lo) && intact_bound(s1hi, s3lo, fpar[t]))) {
+        FailureInput in;
+        if (store) {
+          principal_extremes_artificial(s, rho[i], eps_as, planar, in.s1, in.s3, R);
+          haveR = true;
+        } else {
+          principal_extremes(s, planar, in.s1, in.s3);
+        }
+        in.s1avg = in.s1;
+        newmode = fmodel->check(in, fpar[t]);
+      }
     }
     if (newmode != MODE_INTACT) {
       fail_atom(i, newmode, s, time);
     } else {
       for (int k = 0; k < 6; k++) sp[k][i] = s[k];
+      if (store) {
+        if (!haveR) artificial_stress(s, rho[i], eps_as, planar, R);
+        double *ri = rstore + 6 * (size_t) i;
+        for (int k = 0; k < 6; k++) ri[k] = R[k];
+        rstore_ok[i] = 1;
+      }
     }
   }
   return 0;
@@ -1761,6 +1804,10 @@ template <int DIM, int FULL> void PairSPHFrac::force_pack(int from, int to, doub
   for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
   // tensor components kept: 2D xx yy xy, 3D all six (layout xx yy zz xy xz yz)
   static constexpr int comp2[3] = {0, 1, 3};
+  // 3D: the artificial stress of the local atoms stored by this step's update (same function of
+  // the same stress and density); ghosts, setup steps and the rest compute it here
+  const bool stored = (DIM == 3) && rstore_on;
+  const int nlocal = atom->nlocal;
   double *P = fpack.data();
   for (int i = from; i < to; i++) {
     double *p = P + (size_t) FR::N * i;
@@ -1783,7 +1830,14 @@ template <int DIM, int FULL> void PairSPHFrac::force_pack(int from, int to, doub
       } else {
         for (int k = 0; k < 6; k++) A[k] = s[k] * ir2;
       }
-      if (eps_as > 0.0) artificial_stress(s, rho[i], eps_as, planar, R);
+      if (eps_as > 0.0) {
+        if (stored && i < nlocal && rstore_ok[i]) {
+          const double *ri = rstore + 6 * (size_t) i;
+          for (int k = 0; k < 6; k++) R[k] = ri[k];
+        } else {
+          artificial_stress(s, rho[i], eps_as, planar, R);
+        }
+      }
     }
     for (int k = 0; k < FR::NT; k++) p[FR::R + k] = R[(DIM == 2) ? comp2[k] : k];
     if (FULL) {
@@ -2243,7 +2297,8 @@ void *PairSPHFrac::extract(const char *str, int &dim_out)
 
 double PairSPHFrac::memory_usage()
 {
-  double bytes = (double) nmax * (19 + (Bg ? 9 : 0)) * sizeof(double);
+  double bytes = (double) nmax * (19 + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
+  if (rstore_ok) bytes += (double) nmax;
   bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
   return bytes;

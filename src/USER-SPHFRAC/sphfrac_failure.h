@@ -5,7 +5,8 @@
    A criterion is one function  int check(const FailureInput &, const FailureParams &)
    returning MODE_INTACT, MODE_TENSILE or MODE_SHEAR, plus an entry in the
    registry failure_models() (name, number of per-type coefficients stored in
-   restart files, whether it needs the non-local stress average).  The pair
+   restart files, whether it needs the non-local stress average, optionally a
+   bound test that proves a particle intact without its principal stresses).  The pair
    style looks a model up by name; nothing else needs to change for a new one.
 
    Also here: the non-local stress average of the toughness mode (weight,
@@ -101,20 +102,41 @@ inline bool nonlocal_chosen_fails(double s1, const FailureParams &p)
   return s1 >= p.sigt;
 }
 
+// Shortcut of the Mohr-Coulomb check without the principal stresses: true only if
+// failure_check_mohr_coulomb() returns MODE_INTACT for every s1 <= s1hi and s3 >= s3lo (both in
+// [s3lo, s1hi]), as evaluated in floating point.  The tension test s1 >= sigma_t is exact, so s1hi < sigma_t
+// settles it; the shear function g = (s1 - s3)/2 + (s1 + s3)/2 sin(phi) - c cos(phi) (shear where
+// g >= 0) rises with s1 and falls with s3 (|sin(phi)| <= 1), so g(s1hi, s3lo) bounds it, and a
+// margin of 1e-12 (|s1hi| + |s3lo| + c) covers the round-off of both evaluations (a few ulps).
+inline bool failure_intact_bound_mohr_coulomb(double s1hi, double s3lo, const FailureParams &p)
+{
+  if (!(s1hi < p.sigt)) return false;
+  double cphi, sphi;
+  cos_sin_cached(p.phi, cphi, sphi);
+  const double g = 0.5 * (s1hi - s3lo) + 0.5 * (s1hi + s3lo) * sphi - p.coh * cphi;
+  return g < -1e-12 * (std::fabs(s1hi) + std::fabs(s3lo) + std::fabs(p.coh));
+}
+
 using FailureCheck = int (*)(const FailureInput &, const FailureParams &);
+// optional: true if check() is known to return MODE_INTACT for all principal stresses
+// s1 <= s1hi, s3 >= s3lo (a criterion monotone in s1 and s3; nullptr = no such shortcut), so the
+// pair style may skip the principal stresses where bounds of them prove the particle intact
+using FailureIntactBound = bool (*)(double s1hi, double s3lo, const FailureParams &);
 
 struct FailureModel {
   const char *name;
   int ncoeff;          // per-type coefficients (FailureParams in as_array order) kept in restarts
   bool nonlocal;       // the tensile check uses the stress averaged over FailureParams::radius
   FailureCheck check;
+  FailureIntactBound intact_bound;
 };
 
 inline const FailureModel *failure_models(int &n)
 {
+  // the non-local model has no shortcut: its s1 values are compared between particles
   static const FailureModel models[] = {
-      {"mohr/coulomb", 3, false, failure_check_mohr_coulomb},
-      {"nonlocal", 5, true, failure_check_nonlocal},
+      {"mohr/coulomb", 3, false, failure_check_mohr_coulomb, failure_intact_bound_mohr_coulomb},
+      {"nonlocal", 5, true, failure_check_nonlocal, nullptr},
   };
   n = sizeof(models) / sizeof(models[0]);
   return models;

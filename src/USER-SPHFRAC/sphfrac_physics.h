@@ -280,8 +280,53 @@ inline double mc_ucs(double coh, double phi)
   return 2.0 * coh * std::cos(phi) / (1.0 - std::sin(phi));
 }
 
+// Bounds of the extreme eigenvalues of the symmetric 3x3 matrix s (layout xx yy zz xy xz yz) that
+// hold for the values sym3_eigenvalues() computes, round-off included (Gershgorin discs widened by
+// a margin): ev[0] <= hi and ev[2] >= lo.  Exact arithmetic: every eigenvalue lies in a disc
+// s_aa +- sum_b!=a |s_ab|.  The computed values: the diagonal case is exact; otherwise ev[0] and
+// ev[2] are either the simple eigenvalue (from the cubic, error a few ulps of |s|) or an
+// eigenvalue of the 2x2 compression of s to the plane normal to its eigenvector, which lies
+// between the extreme eigenvalues of s (Cauchy interlacing) up to a few ulps of |s|.  The margin,
+// 1e-10 of sum |s_ab| over all nine entries (>= |s|), is 1000 times the largest error the unit
+// tests allow (1e-13 |s|; measured 3.4e-15).  Returns false (no bounds) outside 1e-140 < sum <
+// 1e140, where squares could underflow or overflow, and for non-finite s.
+inline bool sym3_eigen_bounds(const double s[6], double &hi, double &lo)
+{
+  const double a3 = std::fabs(s[3]), a4 = std::fabs(s[4]), a5 = std::fabs(s[5]);
+  const double sum = std::fabs(s[0]) + std::fabs(s[1]) + std::fabs(s[2]) + 2.0 * (a3 + a4 + a5);
+  if (!(sum > 1e-140 && sum < 1e140)) return false;
+  const double m = 1e-10 * sum;
+  const double r0 = a3 + a4, r1 = a3 + a5, r2 = a4 + a5;
+  const double h0 = s[0] + r0, h1 = s[1] + r1, h2 = s[2] + r2;
+  const double l0 = s[0] - r0, l1 = s[1] - r1, l2 = s[2] - r2;
+  hi = ((h0 > h1) ? (h0 > h2 ? h0 : h2) : (h1 > h2 ? h1 : h2)) + m;
+  lo = ((l0 < l1) ? (l0 < l2 ? l0 : l2) : (l1 < l2 ? l1 : l2)) - m;
+  return true;
+}
+
 // Artificial stress (Monaghan 2000, Gray et al. 2001): R = -eps * sigma_pos / rho^2
 // in the principal frame, rotated back.  Output r[6] in the same layout as s.
+// 3D part with the eigenvalues ev[0] >= ev[1] >= ev[2] of s given (from sym3_eigenvalues):
+// all principal values positive: f s; none: 0; one (l1 > 0 >= l2): f l1 v1 v1^T; two
+// (l2 > 0 >= l3): f (s - l3 v3 v3^T), with f = -eps/rho^2.  The eigenvector used belongs to the
+// eigenvalue separated from the others by at least its own size, so its error times that
+// eigenvalue stays at round-off of |s|.
+inline void artificial_stress_sym3(const double s[6], const double ev[3], double f, double r[6])
+{
+  if (ev[2] > 0.0) {
+    for (int k = 0; k < 6; k++) r[k] = f * s[k];
+  } else if (ev[0] <= 0.0) {
+    for (int k = 0; k < 6; k++) r[k] = 0.0;
+  } else {
+    const bool one = ev[1] <= 0.0;
+    const double l = one ? ev[0] : ev[2];
+    double v[3];
+    sym3_eigenvector(s, l, v);
+    const double vv[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]};
+    for (int k = 0; k < 6; k++) r[k] = one ? f * l * vv[k] : f * (s[k] - l * vv[k]);
+  }
+}
+
 inline void artificial_stress(const double s[6], double rho, double eps, int planar, double r[6])
 {
   const double f = -eps / (rho * rho);
@@ -306,24 +351,40 @@ inline void artificial_stress(const double s[6], double rho, double eps, int pla
     }
     return;
   }
-  // 3D without an iterative eigen-decomposition: all principal values positive: f s; none: 0;
-  // one (l1 > 0 >= l2): f l1 v1 v1^T; two (l2 > 0 >= l3): f (s - l3 v3 v3^T).  The eigenvector used
-  // belongs to the eigenvalue separated from the others by at least its own size, so its error
-  // times that eigenvalue stays at round-off of |s|.
+  // 3D without an iterative eigen-decomposition.  A definite stress needs no eigenvalues: where the
+  // bounds of sym3_eigen_bounds prove that the computed eigenvalues are all positive (or none
+  // is), the branch below is known and gives the same bits as with the eigenvalues
+  double hi, lo;
+  if (sym3_eigen_bounds(s, hi, lo)) {
+    if (lo > 0.0) {
+      for (int k = 0; k < 6; k++) r[k] = f * s[k];
+      return;
+    }
+    if (hi < 0.0) {
+      for (int k = 0; k < 6; k++) r[k] = 0.0;
+      return;
+    }
+  }
   double ev[3];
   sym3_eigenvalues(s, ev);
-  if (ev[2] > 0.0) {
-    for (int k = 0; k < 6; k++) r[k] = f * s[k];
-  } else if (ev[0] <= 0.0) {
-    for (int k = 0; k < 6; k++) r[k] = 0.0;
-  } else {
-    const bool one = ev[1] <= 0.0;
-    const double l = one ? ev[0] : ev[2];
-    double v[3];
-    sym3_eigenvector(s, l, v);
-    const double vv[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]};
-    for (int k = 0; k < 6; k++) r[k] = one ? f * l * vv[k] : f * (s[k] - l * vv[k]);
+  artificial_stress_sym3(s, ev, f, r);
+}
+
+// principal_extremes() and artificial_stress() of the same stress, in 3D from one
+// eigen-decomposition instead of two: the same bits as the two calls (2D: the two calls)
+inline void principal_extremes_artificial(const double s[6], double rho, double eps, int planar, double &smax,
+                                          double &smin, double r[6])
+{
+  if (planar != SOLID_3D) {
+    principal_extremes(s, planar, smax, smin);
+    artificial_stress(s, rho, eps, planar, r);
+    return;
   }
+  double ev[3];
+  sym3_eigenvalues(s, ev);
+  smax = ev[0];
+  smin = ev[2];
+  artificial_stress_sym3(s, ev, -eps / (rho * rho), r);
 }
 
 // inverse of a 2x2 or 3x3 matrix stored in M[3][3]; returns false if singular
