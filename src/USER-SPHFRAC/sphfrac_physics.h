@@ -327,33 +327,34 @@ inline void artificial_stress_sym3(const double s[6], const double ev[3], double
   }
 }
 
-inline void artificial_stress(const double s[6], double rho, double eps, int planar, double r[6])
+// 2D part (in-plane stress xx yy xy), f = -eps/rho^2: the positive part of the in-plane stress
+// without trigonometry: with both principal values positive it is s itself, with one,
+// s1 n1 n1^T = s1 (s - s2 1) / (s1 - s2)
+inline void artificial_stress_2d(const double s[6], double f, double r[6])
 {
-  const double f = -eps / (rho * rho);
-  if (planar != SOLID_3D) {
-    // positive part of the in-plane stress without trigonometry: with both principal values
-    // positive it is s itself, with one, s1 n1 n1^T = s1 (s - s2 1) / (s1 - s2)
-    const double c = 0.5 * (s[0] + s[1]);
-    const double rad = std::sqrt(0.25 * (s[0] - s[1]) * (s[0] - s[1]) + s[3] * s[3]);
-    const double s1 = c + rad, s2 = c - rad;
-    r[2] = r[4] = r[5] = 0.0;
-    if (s2 > 0.0) {
-      r[0] = f * s[0];
-      r[1] = f * s[1];
-      r[3] = f * s[3];
-    } else if (s1 > 0.0) {
-      const double k = f * s1 / (s1 - s2);
-      r[0] = k * (s[0] - s2);
-      r[1] = k * (s[1] - s2);
-      r[3] = k * s[3];
-    } else {
-      r[0] = r[1] = r[3] = 0.0;
-    }
-    return;
+  const double c = 0.5 * (s[0] + s[1]);
+  const double rad = std::sqrt(0.25 * (s[0] - s[1]) * (s[0] - s[1]) + s[3] * s[3]);
+  const double s1 = c + rad, s2 = c - rad;
+  r[2] = r[4] = r[5] = 0.0;
+  if (s2 > 0.0) {
+    r[0] = f * s[0];
+    r[1] = f * s[1];
+    r[3] = f * s[3];
+  } else if (s1 > 0.0) {
+    const double k = f * s1 / (s1 - s2);
+    r[0] = k * (s[0] - s2);
+    r[1] = k * (s[1] - s2);
+    r[3] = k * s[3];
+  } else {
+    r[0] = r[1] = r[3] = 0.0;
   }
-  // 3D without an iterative eigen-decomposition.  A definite stress needs no eigenvalues: where the
-  // bounds of sym3_eigen_bounds prove that the computed eigenvalues are all positive (or none
-  // is), the branch below is known and gives the same bits as with the eigenvalues
+}
+
+// 3D part without an iterative eigen-decomposition.  A definite stress needs no eigenvalues:
+// where the bounds of sym3_eigen_bounds prove that the computed eigenvalues are all positive (or
+// none is), the branch of artificial_stress_sym3 is known and gives the same bits without them
+inline void artificial_stress_3d(const double s[6], double f, double r[6])
+{
   double hi, lo;
   if (sym3_eigen_bounds(s, hi, lo)) {
     if (lo > 0.0) {
@@ -368,6 +369,13 @@ inline void artificial_stress(const double s[6], double rho, double eps, int pla
   double ev[3];
   sym3_eigenvalues(s, ev);
   artificial_stress_sym3(s, ev, f, r);
+}
+
+inline void artificial_stress(const double s[6], double rho, double eps, int planar, double r[6])
+{
+  const double f = -eps / (rho * rho);
+  if (planar != SOLID_3D) artificial_stress_2d(s, f, r);
+  else artificial_stress_3d(s, f, r);
 }
 
 // principal_extremes() and artificial_stress() of the same stress, in 3D from one

@@ -1,6 +1,6 @@
 // Unit tests of the failure sub-models of pair sphfrac (sphfrac_failure.h): registry, parameter
 // struct, non-local weight and its calibration against the mode-I singular field, G_f conversion,
-// crack normals and the pair-crosses-crack test.
+// crack normals, the pair-crosses-crack test, the intact bound of the Mohr-Coulomb check.
 #include "sphfrac_failure.h"
 
 #include <gtest/gtest.h>
@@ -68,6 +68,98 @@ TEST(FailureRegistry, MohrCoulombIsThePaperCriterion)
       FailureInput in{s1, s3, s1};
       EXPECT_EQ(mc->check(in, p), failure_mode(s1, s3, p.sigt, p.coh, p.phi)) << s1 << " " << s3;
     }
+}
+
+namespace {
+// reproducible uniform numbers in [-1, 1) (64-bit LCG)
+struct Rnd11 {
+  unsigned long long state;
+  double operator()()
+  {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return ((state >> 11) * (1.0 / 9007199254740992.0)) * 2.0 - 1.0;
+  }
+};
+}    // namespace
+
+TEST(FailureRegistry, MohrCoulombIntactBoundNeverHidesAFailure)
+{
+  // where the bound test says intact, the check on any principal stresses within the bounds says
+  // so too; first on (s1, s3) pairs in and at the corners of the bounds, then on 3D stresses with
+  // the bounds of sym3_eigen_bounds and the computed eigenvalues, many of them within round-off of
+  // the tension cut-off or the shear envelope
+  const FailureModel *mc = find_failure_model("mohr/coulomb");
+  const FailureModel *nl = find_failure_model("nonlocal");
+  ASSERT_NE(mc->intact_bound, nullptr);
+  EXPECT_EQ(nl->intact_bound, nullptr);    // its s1 values are compared between particles
+  Rnd11 rnd{31337};
+  int proved = 0, checked = 0;
+  for (int k = 0; k < 200000; k++) {
+    FailureParams p;
+    p.sigt = 1e6 * (1.0 + 0.9 * rnd());
+    p.coh = 3e6 * (1.0 + 0.9 * rnd());
+    p.phi = (k % 7 == 0) ? 0.0 : 0.75 * SPHFRAC_PI * 0.5 * (rnd() + 1.0) * (89.9 / 135.0);
+    const double span = (k % 3 == 0) ? 1e5 : 3e7;
+    const double s1hi = span * rnd(), s3lo = s1hi - span * 0.5 * (rnd() + 1.0);
+    if (!mc->intact_bound(s1hi, s3lo, p)) continue;
+    proved++;
+    for (int m = 0; m < 4; m++) {
+      const double s1 = (m == 0) ? s1hi : s3lo + (s1hi - s3lo) * 0.5 * (rnd() + 1.0);
+      const double s3 = (m == 0) ? s3lo : s3lo + (s1 - s3lo) * 0.5 * (rnd() + 1.0);
+      FailureInput in{s1, s3, s1};
+      EXPECT_EQ(mc->check(in, p), MODE_INTACT) << s1 << " " << s3;
+      checked++;
+    }
+  }
+  EXPECT_GT(proved, 20000);
+  // 3D stresses: random, and scaled so that s1 is within a relative 1e-15 .. 1e-6 of sigma_t or of
+  // the shear envelope
+  FailureParams p;
+  p.sigt = 1e6;
+  p.coh = 3e6;
+  p.phi = 30.0 * SPHFRAC_PI / 180.0;
+  int skipped = 0, near = 0;
+  for (int k = 0; k < 100000; k++) {
+    double s[6];
+    for (int q = 0; q < 6; q++) s[q] = 2e6 * rnd();
+    if (k % 4 == 1 || k % 4 == 3) for (int q = 3; q < 6; q++) s[q] *= (k % 4 == 1) ? 1e-6 : 1e-12;
+    if (k % 4 >= 2) {
+      // scale s to the failure surface along the ray (where the check first fails), then just inside
+      double ev[3];
+      sym3_eigenvalues(s, ev);
+      double a = 0.0, b = 1.0;
+      auto fails = [&](double f) { return failure_mode(f * ev[0], f * ev[2], p.sigt, p.coh, p.phi) != MODE_INTACT; };
+      while (!fails(b) && b < 1e6) b *= 2.0;
+      for (int it = 0; it < 200 && fails(b); it++) {
+        const double mid = 0.5 * (a + b);
+        if (fails(mid)) b = mid; else a = mid;
+        if (b - a <= 1e-16 * b) break;
+      }
+      const double rel = std::pow(10.0, -15.0 + 9.0 * 0.5 * (rnd() + 1.0));
+      for (int q = 0; q < 6; q++) s[q] *= a * (1.0 - ((k % 2) ? rel : 0.0));
+    }
+    double ev[3], hi, lo;
+    sym3_eigenvalues(s, ev);
+    FailureInput in{ev[0], ev[2], ev[0]};
+    const int mode = mc->check(in, p);
+    if (sym3_eigen_bounds(s, hi, lo) && mc->intact_bound(hi, lo, p)) {
+      skipped++;
+      near += (k % 4 >= 2);
+      EXPECT_EQ(mode, MODE_INTACT) << k;
+    }
+  }
+  printf("[ measured ] Mohr-Coulomb bound: %d of 200000 bounds proved intact (%d checks); 3D: %d of 100000 "
+         "stresses skipped (%d of them scaled to within 1e-6 of the failure surface)\n", proved, checked,
+         skipped, near);
+  EXPECT_GT(near, 1000);
+  EXPECT_GT(skipped, 10000);
+  // at and above the cut-off the bound never claims intact
+  EXPECT_FALSE(mc->intact_bound(p.sigt, 0.0, p));
+  EXPECT_FALSE(mc->intact_bound(NAN, 0.0, p));
+  EXPECT_FALSE(mc->intact_bound(0.0, NAN, p));
+  EXPECT_TRUE(mc->intact_bound(0.5 * p.sigt, 0.0, p));
+  EXPECT_FALSE(mc->intact_bound(0.0, -1.001 * mc_ucs(p.coh, p.phi), p));
+  EXPECT_TRUE(mc->intact_bound(0.0, -0.999 * mc_ucs(p.coh, p.phi), p));
 }
 
 TEST(FailureRegistry, NonlocalTensionFromTheAverageShearLocal)

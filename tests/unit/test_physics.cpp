@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 using namespace SPHFRAC_NS;
 
@@ -267,6 +268,149 @@ TEST(Principal, ClosedFormEigenvaluesMatchJacobi)
          worst_ev, worst_as);
   EXPECT_LT(worst_ev, 1e-13);
   EXPECT_LT(worst_as, 1e-9);
+}
+
+// symmetric test stresses (layout xx yy zz xy xz yz) of many kinds, R diag(l) R^T with a random
+// rotation R where rotated: general entries, diagonal, double and triple roots, all negative, all
+// positive, mixed signs with one eigenvalue near zero (the definite / indefinite boundary), near
+// uniaxial, zero; scaled over 1e-3 .. 1e9
+static void test_stress(Uniform11 &rnd, int kind, double s[6])
+{
+  const double scale = std::pow(10.0, -3.0 + 12.0 * 0.5 * (rnd() + 1.0));
+  double l[3] = {rnd(), rnd(), rnd()};
+  bool rotate = true;
+  switch (kind) {
+    case 0: for (int k = 0; k < 6; k++) s[k] = scale * rnd(); return;
+    case 1: rotate = false; break;
+    case 2: l[1] = l[0]; break;
+    case 3: l[1] = l[2] = l[0]; break;
+    case 4: for (double &x : l) x = -std::fabs(x) - 1e-3; break;
+    case 5: for (double &x : l) x = std::fabs(x) + 1e-3; break;
+    case 6: l[0] = std::fabs(l[0]) + 0.1; l[1] = -std::fabs(l[1]) - 0.1; l[2] = 1e-13 * rnd(); break;
+    case 7: l[0] = 1.0; l[1] = 1e-3 * rnd(); l[2] = 1e-3 * rnd(); break;
+    default: for (int k = 0; k < 6; k++) s[k] = 0.0; return;
+  }
+  double q[4] = {rnd(), rnd(), rnd(), rnd()};
+  const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double &x : q) x /= qn;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                    {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                    {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+  if (!rotate)
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) R[a][b] = (a == b) ? 1.0 : 0.0;
+  double S[3][3];
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double sum = 0.0;
+      for (int k = 0; k < 3; k++) sum += R[a][k] * scale * l[k] * R[b][k];
+      S[a][b] = sum;
+    }
+  s[0] = S[0][0]; s[1] = S[1][1]; s[2] = S[2][2];
+  s[3] = 0.5 * (S[0][1] + S[1][0]); s[4] = 0.5 * (S[0][2] + S[2][0]); s[5] = 0.5 * (S[1][2] + S[2][1]);
+}
+static constexpr int TEST_STRESS_KINDS = 9;
+
+static bool same_bits(const double *a, const double *b, int n)
+{
+  return std::memcmp(a, b, sizeof(double) * n) == 0;
+}
+
+TEST(Principal, EigenBoundsHoldForTheComputedEigenvalues)
+{
+  Uniform11 rnd{4242};
+  int n = 0;
+  double tight = 0.0;
+  for (int k = 0; k < 40000; k++) {
+    double s[6], ev[3], hi, lo;
+    const int kind = k % TEST_STRESS_KINDS;
+    test_stress(rnd, kind, s);
+    sym3_eigenvalues(s, ev);
+    if (kind == 8) {    // zero stress: no bounds (nothing to gain), the eigenvalues are exact
+      EXPECT_FALSE(sym3_eigen_bounds(s, hi, lo));
+      continue;
+    }
+    ASSERT_TRUE(sym3_eigen_bounds(s, hi, lo)) << k;
+    n++;
+    for (int q = 0; q < 3; q++) {
+      EXPECT_LE(ev[q], hi) << k;
+      EXPECT_GE(ev[q], lo) << k;
+    }
+    // Gershgorin: exact for diagonal matrices up to the margin
+    double sum = std::fabs(s[0]) + std::fabs(s[1]) + std::fabs(s[2]);
+    for (int q = 3; q < 6; q++) sum += 2.0 * std::fabs(s[q]);
+    if (kind == 1) {
+      EXPECT_NEAR(hi, ev[0], 2e-10 * sum);
+      EXPECT_NEAR(lo, ev[2], 2e-10 * sum);
+    }
+    tight = std::max(tight, (hi - ev[0]) / sum);
+  }
+  EXPECT_GT(n, 35000);
+  printf("[ measured ] eigenvalue bounds: %d matrices, largest gap hi - ev[0] = %.3g of sum |s|\n", n, tight);
+  // no bounds where they could not be trusted
+  double hi, lo;
+  const double tiny[6] = {1e-150, 0, 0, 1e-151, 0, 0}, huge[6] = {1e150, 0, 0, 0, 0, 0};
+  const double bad[6] = {1.0, NAN, 0, 0, 0, 0}, inf[6] = {INFINITY, 0, 0, 0, 0, 0};
+  EXPECT_FALSE(sym3_eigen_bounds(tiny, hi, lo));
+  EXPECT_FALSE(sym3_eigen_bounds(huge, hi, lo));
+  EXPECT_FALSE(sym3_eigen_bounds(bad, hi, lo));
+  EXPECT_FALSE(sym3_eigen_bounds(inf, hi, lo));
+}
+
+// artificial_stress() without the shortcut of definite stresses: the eigenvalues, then the branches
+static void artificial_stress_eigen(const double s[6], double rho, double eps, double r[6])
+{
+  double ev[3];
+  sym3_eigenvalues(s, ev);
+  artificial_stress_sym3(s, ev, -eps / (rho * rho), r);
+}
+
+TEST(ArtificialStress, DefiniteShortcutGivesTheSameBits)
+{
+  // the shortcut (all principal values provably positive: f s; all negative: 0) gives exactly what
+  // the eigenvalue branches give, on definite, near-definite, degenerate and indefinite stresses
+  Uniform11 rnd{99};
+  int pos = 0, neg = 0, n = 0;
+  for (int k = 0; k < 40000; k++) {
+    double s[6], r[6], re[6], hi, lo;
+    test_stress(rnd, k % TEST_STRESS_KINDS, s);
+    const double rho = 2000.0 + 1000.0 * rnd();
+    artificial_stress(s, rho, 0.3, SOLID_3D, r);
+    artificial_stress_eigen(s, rho, 0.3, re);
+    EXPECT_TRUE(same_bits(r, re, 6)) << k;
+    n++;
+    if (sym3_eigen_bounds(s, hi, lo)) {
+      pos += lo > 0.0;
+      neg += hi < 0.0;
+    }
+  }
+  printf("[ measured ] artificial stress: %d stresses, shortcut taken for %d positive and %d negative "
+         "definite ones\n", n, pos, neg);
+  EXPECT_GT(pos, 4000);
+  EXPECT_GT(neg, 4000);
+}
+
+TEST(ArtificialStress, WithPrincipalExtremesGivesTheSameBits)
+{
+  // one eigen-decomposition for the failure check and the artificial stress: the same bits as
+  // principal_extremes() and artificial_stress() apart, 3D and both 2D states
+  Uniform11 rnd{2027};
+  for (int planar : {SOLID_3D, PLANE_STRESS, PLANE_STRAIN})
+    for (int k = 0; k < 30000; k++) {
+      double s[6];
+      test_stress(rnd, k % TEST_STRESS_KINDS, s);
+      if (planar == PLANE_STRESS) s[2] = s[4] = s[5] = 0.0;
+      if (planar == PLANE_STRAIN) s[4] = s[5] = 0.0;
+      const double rho = 2600.0 * (1.0 + 0.01 * rnd());
+      double smax, smin, r[6], smax2, smin2, r2[6];
+      principal_extremes_artificial(s, rho, 0.3, planar, smax, smin, r);
+      principal_extremes(s, planar, smax2, smin2);
+      artificial_stress(s, rho, 0.3, planar, r2);
+      EXPECT_TRUE(same_bits(&smax, &smax2, 1)) << planar << " " << k;
+      EXPECT_TRUE(same_bits(&smin, &smin2, 1)) << planar << " " << k;
+      EXPECT_TRUE(same_bits(r, r2, 6)) << planar << " " << k;
+    }
 }
 
 TEST(Correction, UsableIn3DMatchesJacobiCriterion)
