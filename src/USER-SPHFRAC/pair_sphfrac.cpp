@@ -1261,7 +1261,8 @@ template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_
   const double dt = update->dt;
   const double time = elapsed_time();
   const bool nonlocal = failure_on && fmodel->nonlocal;
-  // 3D: the artificial stress of the force pass from the eigenvalues of the failure check
+  // 3D: the artificial stress of the force pass from the eigenvalues of the failure check, where
+  // the check needs them
   const bool store = (DIM == 3) && rstore_wanted() && rstore;
   const FailureIntactBound intact_bound = (DIM == 3 && failure_on) ? fmodel->intact_bound : nullptr;
 
@@ -1307,12 +1308,14 @@ template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_
     rho[i] += dt * ai[AR::RHO];
 
     int newmode = MODE_INTACT;
-    double R[6];
+    // where the failure check needs the eigenvalues, the artificial stress comes with them
+    // (written to rstore, valid once rstore_ok[i] is set below)
     bool haveR = false;
+    double *ri = store ? rstore + 6 * (size_t) i : nullptr;
     if (nonlocal) {
       // decided after all stresses of the step are known (nonlocal_failure)
       if (store) {
-        principal_extremes_artificial(s, rho[i], eps_as, planar, s1loc[i], s3loc[i], R);
+        principal_extremes_artificial(s, rho[i], eps_as, planar, s1loc[i], s3loc[i], ri);
         haveR = true;
       } else {
         principal_extremes(s, planar, s1loc[i], s3loc[i]);
@@ -1324,7 +1327,7 @@ template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_
       if (!(intact_bound && sym3_eigen_bounds(s, s1hi, s3lo) && intact_bound(s1hi, s3lo, fpar[t]))) {
         FailureInput in;
         if (store) {
-          principal_extremes_artificial(s, rho[i], eps_as, planar, in.s1, in.s3, R);
+          principal_extremes_artificial(s, rho[i], eps_as, planar, in.s1, in.s3, ri);
           haveR = true;
         } else {
           principal_extremes(s, planar, in.s1, in.s3);
@@ -1337,12 +1340,9 @@ template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_
       fail_atom(i, newmode, s, time);
     } else {
       for (int k = 0; k < 6; k++) sp[k][i] = s[k];
-      if (store) {
-        if (!haveR) artificial_stress(s, rho[i], eps_as, planar, R);
-        double *ri = rstore + 6 * (size_t) i;
-        for (int k = 0; k < 6; k++) ri[k] = R[k];
-        rstore_ok[i] = 1;
-      }
+      // elsewhere the force pass computes it (cheaper than storing it for a definite stress, and
+      // still one eigen-decomposition at most)
+      if (haveR) rstore_ok[i] = 1;
     }
   }
   return 0;

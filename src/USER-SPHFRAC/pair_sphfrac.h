@@ -97,8 +97,9 @@ class PairSPHFrac : public Pair {
   int comm_vh;        // forward comm includes the half-step velocities
   int comm_corr;      // correct full: 1 = forward comm of Bg only, reverse comm of Mg only
   // 3D artificial stress of the local atoms, computed by the stress update of this step from the
-  // eigenvalues of its failure check (6 per atom, layout of s) and reused by the force pass;
-  // rstore_ok[i] = 1 where stored for atom i, rstore_on = 1 once the update of this step ran
+  // eigenvalues of its failure check where it needs them (6 per atom, layout of s) and reused by
+  // the force pass; rstore_ok[i] = 1 where stored for atom i, rstore_on = 1 once the update of this
+  // step ran
   double *rstore;
   unsigned char *rstore_ok;
   int rstore_on;
