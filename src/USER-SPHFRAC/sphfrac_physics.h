@@ -288,13 +288,20 @@ inline double mc_ucs(double coh, double phi)
 // eigenvalue of the 2x2 compression of s to the plane normal to its eigenvector, which lies
 // between the extreme eigenvalues of s (Cauchy interlacing) up to a few ulps of |s|.  The margin,
 // 1e-10 of sum |s_ab| over all nine entries (>= |s|), is 1000 times the largest error the unit
-// tests allow (1e-13 |s|; measured 3.4e-15).  Returns false (no bounds) outside 1e-140 < sum <
-// 1e140, where squares could underflow or overflow, and for non-finite s.
+// tests allow (1e-13 |s|; measured 3.4e-15).  That error bound needs the squares and products
+// sym3_eigenvalues forms (of the deviatoric part d = the off-diagonal entries and the differences
+// of the diagonal ones: up to d^4) to stay normal numbers: no bounds (false) for a non-diagonal s
+// with max |d| < 1e-70 (e.g. 1e6 1 + 1e-100 off-diagonal, where the eigenvector underflows and
+// sym3_eigenvalues returns NaN), for sum |s_ab| >= 1e70, and for non-finite s.
 inline bool sym3_eigen_bounds(const double s[6], double &hi, double &lo)
 {
   const double a3 = std::fabs(s[3]), a4 = std::fabs(s[4]), a5 = std::fabs(s[5]);
   const double sum = std::fabs(s[0]) + std::fabs(s[1]) + std::fabs(s[2]) + 2.0 * (a3 + a4 + a5);
-  if (!(sum > 1e-140 && sum < 1e140)) return false;
+  if (!(sum < 1e70)) return false;
+  if (a3 + a4 + a5 != 0.0) {
+    const double d01 = std::fabs(s[0] - s[1]), d12 = std::fabs(s[1] - s[2]), d02 = std::fabs(s[0] - s[2]);
+    if (!(a3 >= 1e-70 || a4 >= 1e-70 || a5 >= 1e-70 || d01 >= 1e-70 || d12 >= 1e-70 || d02 >= 1e-70)) return false;
+  }
   const double m = 1e-10 * sum;
   const double r0 = a3 + a4, r1 = a3 + a5, r2 = a4 + a5;
   const double h0 = s[0] + r0, h1 = s[1] + r1, h2 = s[2] + r2;

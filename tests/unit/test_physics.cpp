@@ -327,10 +327,6 @@ TEST(Principal, EigenBoundsHoldForTheComputedEigenvalues)
     const int kind = k % TEST_STRESS_KINDS;
     test_stress(rnd, kind, s);
     sym3_eigenvalues(s, ev);
-    if (kind == 8) {    // zero stress: no bounds (nothing to gain), the eigenvalues are exact
-      EXPECT_FALSE(sym3_eigen_bounds(s, hi, lo));
-      continue;
-    }
     ASSERT_TRUE(sym3_eigen_bounds(s, hi, lo)) << k;
     n++;
     for (int q = 0; q < 3; q++) {
@@ -346,16 +342,37 @@ TEST(Principal, EigenBoundsHoldForTheComputedEigenvalues)
     }
     tight = std::max(tight, (hi - ev[0]) / sum);
   }
-  EXPECT_GT(n, 35000);
+  EXPECT_EQ(n, 40000);
   printf("[ measured ] eigenvalue bounds: %d matrices, largest gap hi - ev[0] = %.3g of sum |s|\n", n, tight);
-  // no bounds where they could not be trusted
-  double hi, lo;
+  // deviatoric parts down to 1e-69 (absolute) on a large mean stress: the bounds still hold
+  for (int k = 0; k < 2000; k++) {
+    double s[6], ev[3], hi, lo;
+    const double mean = 1e6 * rnd(), d = std::pow(10.0, -69.0 + 70.0 * 0.5 * (rnd() + 1.0));
+    for (int q = 0; q < 6; q++) s[q] = (q < 3 ? mean : 0.0) + d * rnd();
+    sym3_eigenvalues(s, ev);
+    ASSERT_TRUE(sym3_eigen_bounds(s, hi, lo)) << k;
+    EXPECT_LE(ev[0], hi) << k;
+    EXPECT_GE(ev[2], lo) << k;
+  }
+  // no bounds where they could not be trusted: a deviatoric part below 1e-70 (sym3_eigenvalues
+  // returns NaN for this one), huge or non-finite entries; diagonal ones are always exact
+  double hi, lo, ev[3];
+  const double flat[6] = {1e6, 1e6, 1e6, 1e-100, 2e-100, -1e-100};
+  sym3_eigenvalues(flat, ev);
+  EXPECT_FALSE(sym3_eigen_bounds(flat, hi, lo));
   const double tiny[6] = {1e-150, 0, 0, 1e-151, 0, 0}, huge[6] = {1e150, 0, 0, 0, 0, 0};
   const double bad[6] = {1.0, NAN, 0, 0, 0, 0}, inf[6] = {INFINITY, 0, 0, 0, 0, 0};
   EXPECT_FALSE(sym3_eigen_bounds(tiny, hi, lo));
   EXPECT_FALSE(sym3_eigen_bounds(huge, hi, lo));
   EXPECT_FALSE(sym3_eigen_bounds(bad, hi, lo));
   EXPECT_FALSE(sym3_eigen_bounds(inf, hi, lo));
+  const double tinydiag[6] = {1e-300, -2e-300, 0, 0, 0, 0};
+  ASSERT_TRUE(sym3_eigen_bounds(tinydiag, hi, lo));
+  sym3_eigenvalues(tinydiag, ev);
+  EXPECT_EQ(ev[0], 1e-300);
+  EXPECT_EQ(ev[2], -2e-300);
+  EXPECT_GE(hi, ev[0]);
+  EXPECT_LE(lo, ev[2]);
 }
 
 // artificial_stress() without the shortcut of definite stresses: the eigenvalues, then the branches
