@@ -333,16 +333,15 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       double vx = 0.0;
       for (int k = 0; k < DIM; k++) vx += (vi[k] - pj[FR::V + k]) * d[k];
       {
-        // Monaghan viscosity for approaching pairs only; evaluated for all and selected (the
-        // sign of v_ij . x_ij is no branch the processor can predict).  With t = h v_ij.x_ij and
-        // D = r^2 + eta^2, mu = t / D and Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division:
-        const double t = hh * vx, D = r2 + eta2;
+        // Monaghan viscosity for approaching pairs only (v_ij . x_ij < 0), without a branch (its
+        // sign is no branch the processor can predict): t = h min(v_ij . x_ij, 0) is 0 for the
+        // others, and so is Pi.  With D = r^2 + eta^2, mu = t / D and
+        // Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division:
+        const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
         const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
-        // select by a factor 1 or 0 (pv is finite: D > 0): the compiler keeps no branch
-        const double pvs = (double) (vx < 0.0) * pv;
-        A[XX] -= pvs;
-        A[YY] -= pvs;
-        if (DIM == 3) A[ZZ] -= pvs;
+        A[XX] -= pv;
+        A[YY] -= pv;
+        if (DIM == 3) A[ZZ] -= pv;
       }
       const double mm = mi * pj[FR::M];
       // F = m_i m_j A . g
@@ -401,10 +400,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         }
         const v2d dv = (vi2 - load2(pj + FR::V)) * d;
         const double vx = dv[0] + dv[1];
-        const double t = hh * vx, D = r2 + eta2;
+        const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;    // as in bond_force
         const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
-        const double pvs = (double) (vx < 0.0) * pv;
-        Ad -= splat2(pvs);
+        Ad -= splat2(pv);
         const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
         fi2 += fp;
         if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
@@ -445,11 +443,10 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         }
         const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
         const double vx = (dv[0] + dv[1]) + (vi2 - pj[FR::V + 2]) * d2;
-        const double t = hh * vx, D = r2 + eta2;
+        const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;    // as in bond_force
         const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
-        const double pvs = (double) (vx < 0.0) * pv;
-        Ad -= splat2(pvs);
-        Azz -= pvs;
+        Ad -= splat2(pv);
+        Azz -= pv;
         const double mm = mi * pj[FR::M];
         const v2d fp01 = splat2(mm) * ((Ad * g01 + splat2(Axy) * swap2(g01)) + Az * splat2(g2));
         const v2d tz = Az * g01;
