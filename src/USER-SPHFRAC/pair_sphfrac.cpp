@@ -48,8 +48,6 @@ using namespace LAMMPS_NS;
 using namespace SPHFRAC_NS;
 
 static constexpr double DEG2RAD = SPHFRAC_PI / 180.0;
-// smallest eigenvalue of the correction matrix for which the correction is applied
-static constexpr double CORRECTION_MIN_EIGEN = 0.2;
 // default half extent of a failed particle's crack plane, in particle spacings: covers the gaps of
 // 45-degree staircase cracks of a square lattice (0.707) and of {111} planes of a cubic one (0.816)
 static constexpr double CRACKCUT_DEFAULT_EXTENT = 0.85;
@@ -1043,32 +1041,10 @@ void PairSPHFrac::rate_zero_range(double *a, int from, int to)
 
 void PairSPHFrac::rate_pack_range(int from, int to)
 {
-  if (dim == 2) rate_pack<2>(from, to);
-  else rate_pack<3>(from, to);
+  if (isa == ISA_AVX2) rate_pack_range_avx2(from, to);
+  else rate_pack_range_isa<ISA_GENERIC>(from, to);
 }
 
-template <int DIM> void PairSPHFrac::rate_pack(int from, int to)
-{
-  using RR = RateRec<DIM>;
-  double **x = atom->x;
-  double **v = atom->v;
-  const int *type = atom->type;
-  const double *mass = atom->mass;
-  const int *mode = atom->ivector[idx_mode];
-  const double *rho = atom->dvector[idx_rho];
-  double *P = rpack.data();
-  for (int i = from; i < to; i++) {
-    double *p = P + (size_t) RR::N * i;
-    const bool intact = (mode[i] == MODE_INTACT);
-    for (int a = 0; a < DIM; a++) {
-      p[RR::X + a] = intact ? x[i][a] : FAR_AWAY;
-      p[RR::V + a] = v[i][a];
-    }
-    const double m = mass[type[i]];
-    p[RR::VOL] = m / rho[i];
-    p[RR::M] = m;
-  }
-}
 
 void PairSPHFrac::rate_range(int iifrom, int iito, double *a, bool accumulate)
 {
@@ -1111,8 +1087,8 @@ void PairSPHFrac::update_finish()
 
 int PairSPHFrac::update_range(int from, int to, double &lmax_bad)
 {
-  if (dim == 2) return update_state<2>(from, to, lmax_bad);
-  return update_state<3>(from, to, lmax_bad);
+  if (isa == ISA_AVX2) return update_range_avx2(from, to, lmax_bad);
+  return update_range_isa<ISA_GENERIC>(from, to, lmax_bad);
 }
 
 // a strain increment of 1 % in one step is no physics but a blow-up: stop with a clear message
@@ -1124,105 +1100,6 @@ void PairSPHFrac::blowup_error(int i, double lmax)
              atom->x[i][1], atom->x[i][2], lmax * update->dt);
 }
 
-// local atoms from .. to-1; returns 1 + the first atom with a blow-up (its |L| in lmax_bad), else 0.
-// Touches only atom i's own state: safe to run on disjoint ranges in parallel.
-template <int DIM> int PairSPHFrac::update_state(int from, int to, double &lmax_bad)
-{
-  using AR = AccRec<DIM>;
-  const int *type = atom->type;
-  const int *amask = atom->mask;
-  int *mode = atom->ivector[idx_mode];
-  double *rho = atom->dvector[idx_rho];
-  double *sp[6];
-  for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
-  const double dt = update->dt;
-  const double time = elapsed_time();
-  const bool nonlocal = failure_on && fmodel->nonlocal;
-  // 3D: the artificial stress of the force pass from the eigenvalues of the failure check, where
-  // the check needs them
-  const bool store = (DIM == 3) && rstore_wanted() && rstore;
-  const FailureIntactBound intact_bound = (DIM == 3 && failure_on) ? fmodel->intact_bound : nullptr;
-
-  for (int i = from; i < to; i++) {
-    if (store) rstore_ok[i] = 0;
-    if (mode[i] != MODE_INTACT) continue;
-    const int t = type[i];
-    const double *ai = acc + (size_t) AR::N * i;
-    double L[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    for (int a = 0; a < DIM; a++)
-      for (int b = 0; b < DIM; b++) L[a][b] = ai[AR::L + DIM * a + b];
-    if (correct) {
-      double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, Minv[3][3];
-      sym_to_full<DIM>(ai + AR::M, M);
-      if (correction_usable(DIM, M, CORRECTION_MIN_EIGEN) && invert(DIM, M, Minv)) {
-        double Lc[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-        for (int a = 0; a < DIM; a++)
-          for (int b = 0; b < DIM; b++) {
-            double sum = 0.0;
-            for (int k = 0; k < DIM; k++) sum += L[a][k] * Minv[k][b];
-            Lc[a][b] = sum;
-          }
-        for (int a = 0; a < DIM; a++)
-          for (int b = 0; b < DIM; b++) L[a][b] = Lc[a][b];
-      }
-    }
-    double lmax = 0.0;
-    for (int a = 0; a < DIM; a++)
-      for (int b = 0; b < DIM; b++) lmax = MAX(lmax, fabs(L[a][b]));
-    if (!(lmax * dt < 0.01)) {
-      lmax_bad = lmax;
-      return i + 1;
-    }
-    double s[6], ds[6];
-    for (int k = 0; k < 6; k++) s[k] = sp[k][i];
-    Elastic el;
-    el.lambda = lam[t];
-    el.G = shear[t];
-    el.cp = cp[t];
-    stress_rate(L, s, el, planar, ds);
-    for (int k = 0; k < 6; k++) s[k] += dt * ds[k];
-    rho[i] += dt * ai[AR::RHO];
-
-    int newmode = MODE_INTACT;
-    // where the failure check needs the eigenvalues, the artificial stress comes with them
-    // (written to rstore, valid once rstore_ok[i] is set below)
-    bool haveR = false;
-    double *ri = store ? rstore + 6 * (size_t) i : nullptr;
-    if (nonlocal) {
-      // decided after all stresses of the step are known (nonlocal_failure)
-      if (store) {
-        principal_extremes_artificial(s, rho[i], eps_as, planar, s1loc[i], s3loc[i], ri);
-        haveR = true;
-      } else {
-        principal_extremes(s, planar, s1loc[i], s3loc[i]);
-      }
-    } else if (failure_on && (amask[i] & failbit)) {
-      // where bounds of the principal stresses prove the particle intact, the check is skipped
-      // (the same decision, see FailureModel::intact_bound)
-      double s1hi, s3lo;
-      if (!(intact_bound && sym3_eigen_bounds(s, s1hi, s3lo) && intact_bound(s1hi, s3lo, fpar[t]))) {
-        FailureInput in;
-        if (store) {
-          principal_extremes_artificial(s, rho[i], eps_as, planar, in.s1, in.s3, ri);
-          haveR = true;
-        } else {
-          principal_extremes(s, planar, in.s1, in.s3);
-        }
-        in.s1avg = in.s1;
-        newmode = fmodel->check(in, fpar[t]);
-      }
-    }
-    if (newmode != MODE_INTACT) {
-      fail_atom(i, newmode, s, time);
-    } else {
-      for (int k = 0; k < 6; k++) sp[k][i] = s[k];
-      // elsewhere the force pass computes it (cheaper than storing it for a definite stress, and
-      // still one eigen-decomposition at most)
-      if (haveR) rstore_ok[i] = 1;
-    }
-  }
-  return 0;
-}
 
 /* ----------------------------------------------------------------------
    local atom i fails now in mode newmode with stress s: kappa 0, stress 0,
@@ -1667,67 +1544,10 @@ void PairSPHFrac::nonfinite_error(int i)
 
 void PairSPHFrac::force_pack_range(int from, int to, double **v)
 {
-  const bool full = (correct == 2);
-  if (dim == 2) full ? force_pack<2, 1>(from, to, v) : force_pack<2, 0>(from, to, v);
-  else full ? force_pack<3, 1>(from, to, v) : force_pack<3, 0>(from, to, v);
+  if (isa == ISA_AVX2) force_pack_range_avx2(from, to, v);
+  else force_pack_range_isa<ISA_GENERIC>(from, to, v);
 }
 
-template <int DIM, int FULL> void PairSPHFrac::force_pack(int from, int to, double **v)
-{
-  using FR = ForceRec<DIM, FULL>;
-  double **x = atom->x;
-  const int *type = atom->type;
-  const double *mass = atom->mass;
-  const int *mode = atom->ivector[idx_mode];
-  const double *rho = atom->dvector[idx_rho];
-  const double *sp[6];
-  for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
-  // tensor components kept: 2D xx yy xy, 3D all six (layout xx yy zz xy xz yz)
-  static constexpr int comp2[3] = {0, 1, 3};
-  // 3D: the artificial stress of the local atoms stored by this step's update (same function of
-  // the same stress and density); ghosts, setup steps and the rest compute it here
-  const bool stored = (DIM == 3) && rstore_on;
-  const int nlocal = atom->nlocal;
-  double *P = fpack.data();
-  for (int i = from; i < to; i++) {
-    double *p = P + (size_t) FR::N * i;
-    for (int a = 0; a < DIM; a++) {
-      p[FR::X + a] = x[i][a];
-      p[FR::V + a] = v[i][a];
-    }
-    p[FR::RHO] = rho[i];
-    p[FR::M] = mass[type[i]];
-    double A[6] = {0, 0, 0, 0, 0, 0}, R[6] = {0, 0, 0, 0, 0, 0}, T[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    if (mode[i] == MODE_INTACT) {
-      double s[6];
-      for (int k = 0; k < 6; k++) s[k] = sp[k][i];
-      const double ir2 = 1.0 / (rho[i] * rho[i]);
-      if (FULL) {
-        double B[3][3];
-        for (int a = 0; a < 3; a++)
-          for (int b = 0; b < 3; b++) B[a][b] = Bg[i][3 * a + b];
-        corrected_stress(DIM, s, ir2, B, T);
-      } else {
-        for (int k = 0; k < 6; k++) A[k] = s[k] * ir2;
-      }
-      if (eps_as > 0.0) {
-        if (stored && i < nlocal && rstore_ok[i]) {
-          const double *ri = rstore + 6 * (size_t) i;
-          for (int k = 0; k < 6; k++) R[k] = ri[k];
-        } else {
-          artificial_stress(s, rho[i], eps_as, planar, R);
-        }
-      }
-    }
-    for (int k = 0; k < FR::NT; k++) p[FR::R + k] = R[(DIM == 2) ? comp2[k] : k];
-    if (FULL) {
-      for (int a = 0; a < DIM; a++)
-        for (int c = 0; c < DIM; c++) p[FR::A + DIM * a + c] = T[3 * a + c];
-    } else {
-      for (int k = 0; k < FR::NT; k++) p[FR::A + k] = A[(DIM == 2) ? comp2[k] : k];
-    }
-  }
-}
 
 int PairSPHFrac::force_range(int iifrom, int iito, double *f, void *thr)
 {

@@ -212,10 +212,10 @@ class PairSPHFrac : public Pair {
   void nonfinite_error(int i);
   virtual void tally_pair(int i, int j, int nlocal, int newton, double fx, double fy, double fz, double dx,
                           double dy, double dz, void *thr);
-  template <int DIM> void rate_pack(int from, int to);
+  template <int DIM, int ISA> void rate_pack(int from, int to);
   template <int DIM, int NEWTON, int CUTS, int ACC, int ISA> void rate_pairs(int iifrom, int iito, double *a);
-  template <int DIM> int update_state(int from, int to, double &lmax_bad);
-  template <int DIM, int FULL> void force_pack(int from, int to, double **v);
+  template <int DIM, int ISA> int update_state(int from, int to, double &lmax_bad);
+  template <int DIM, int FULL, int ISA> void force_pack(int from, int to, double **v);
   template <int DIM, int NEWTON, int AS, int FULL, int ISA> int force_pairs(int iifrom, int iito, double *f, void *thr);
   // the pair loops for an instruction set (pair_sphfrac_loops.h): ISA_GENERIC is the build's
   // default, ISA_AVX2 the same code compiled for AVX2 (pair_sphfrac_avx2.cpp, x86-64 with GCC),
@@ -228,6 +228,12 @@ class PairSPHFrac : public Pair {
   template <int ISA> int force_range_isa(int iifrom, int iito, double *f, void *thr);
   void rate_range_avx2(int iifrom, int iito, double *a, bool accumulate);
   int force_range_avx2(int iifrom, int iito, double *f, void *thr);
+  template <int ISA> void rate_pack_range_isa(int from, int to);
+  template <int ISA> int update_range_isa(int from, int to, double &lmax_bad);
+  template <int ISA> void force_pack_range_isa(int from, int to, double **v);
+  void rate_pack_range_avx2(int from, int to);
+  int update_range_avx2(int from, int to, double &lmax_bad);
+  void force_pack_range_avx2(int from, int to, double **v);
 };
 
 }    // namespace LAMMPS_NS

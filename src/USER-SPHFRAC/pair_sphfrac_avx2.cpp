@@ -20,6 +20,8 @@
 #include "error.h"
 #include "force.h"
 #include "neigh_list.h"
+#include "update.h"
+#include "sphfrac_failure.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
 #include "sphfrac_records.h"
@@ -54,6 +56,21 @@ int PairSPHFrac::force_range_avx2(int iifrom, int iito, double *f, void *thr)
   return force_range_isa<ISA_AVX2>(iifrom, iito, f, thr);
 }
 
+void PairSPHFrac::rate_pack_range_avx2(int from, int to)
+{
+  rate_pack_range_isa<ISA_AVX2>(from, to);
+}
+
+int PairSPHFrac::update_range_avx2(int from, int to, double &lmax_bad)
+{
+  return update_range_isa<ISA_AVX2>(from, to, lmax_bad);
+}
+
+void PairSPHFrac::force_pack_range_avx2(int from, int to, double **v)
+{
+  force_pack_range_isa<ISA_AVX2>(from, to, v);
+}
+
 #pragma GCC pop_options
 
 #else
@@ -71,6 +88,21 @@ void PairSPHFrac::rate_range_avx2(int iifrom, int iito, double *a, bool accumula
 int PairSPHFrac::force_range_avx2(int iifrom, int iito, double *f, void *thr)
 {
   return force_range_isa<ISA_GENERIC>(iifrom, iito, f, thr);
+}
+
+void PairSPHFrac::rate_pack_range_avx2(int from, int to)
+{
+  rate_pack_range_isa<ISA_GENERIC>(from, to);
+}
+
+int PairSPHFrac::update_range_avx2(int from, int to, double &lmax_bad)
+{
+  return update_range_isa<ISA_GENERIC>(from, to, lmax_bad);
+}
+
+void PairSPHFrac::force_pack_range_avx2(int from, int to, double **v)
+{
+  force_pack_range_isa<ISA_GENERIC>(from, to, v);
 }
 
 #endif

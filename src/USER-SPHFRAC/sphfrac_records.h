@@ -43,6 +43,8 @@ template <int DIM, int FULL = 0> struct ForceRec {
   static constexpr int X = 0, V = DIM, RHO = 2 * DIM, M = 2 * DIM + 1, A = 2 * DIM + 2, R = A + NA,
                        N = R + NT;
 };
+// smallest eigenvalue of the correction matrix for which the correction is applied
+constexpr double CORRECTION_MIN_EIGEN = 0.2;
 // far-away position of failed particles in the rate record (squares stay finite in 3D)
 constexpr double FAR_AWAY = 1e100;
 
