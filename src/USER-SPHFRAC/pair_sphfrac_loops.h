@@ -76,6 +76,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
   const unsigned char *cut = paircut.data();
   double *_noalias cw = pw.data(), *_noalias cfr = pfr.data();
   int *_noalias cj = pjx.data(), *_noalias cpos = ppos.data(), *_noalias nb = pnb.data();
+  // list positions are read only with fissure/crack cuts (rechecked in the force loop) or contact
+  const bool need_pos = CUTS || contact > 0.0;
 
   for (int ib = iifrom; ib < iito; ib += KBLOCK) {
     const int ie = (iito - ib < KBLOCK) ? iito : ib + KBLOCK;
@@ -98,7 +100,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         cj[off + jj] = j;
-        cpos[off + jj] = jj;
+        if (need_pos) cpos[off + jj] = jj;
         const double *pj = P + (size_t) RR::N * j;
         double r2 = 0.0;
         for (int k = 0; k < DIM; k++) {
@@ -135,7 +137,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
           const int src = off + c, dst = off + n;    // dst <= src
           const double w = cw[src];
           cj[dst] = cj[src];
-          cpos[dst] = cpos[src];
+          if (need_pos) cpos[dst] = cpos[src];
           cw[dst] = w;
           cfr[dst] = cfr[src];
           n += (w != 0.0);
