@@ -358,8 +358,9 @@ inline void artificial_stress_2d(const double s[6], double f, double r[6])
 }
 
 // 3D part without an iterative eigen-decomposition.  A definite stress needs no eigenvalues:
-// where the bounds of sym3_eigen_bounds prove that the computed eigenvalues are all positive (or
-// none is), the branch of artificial_stress_sym3 is known and gives the same bits without them
+// where the bounds of sym3_eigen_bounds prove that the computed eigenvalues are all positive
+// (lo > 0) or none is (hi <= 0), the branch of artificial_stress_sym3 is known and gives the same
+// bits without them
 inline void artificial_stress_3d(const double s[6], double f, double r[6])
 {
   double hi, lo;
@@ -368,7 +369,7 @@ inline void artificial_stress_3d(const double s[6], double f, double r[6])
       for (int k = 0; k < 6; k++) r[k] = f * s[k];
       return;
     }
-    if (hi < 0.0) {
+    if (hi <= 0.0) {    // also the zero stress
       for (int k = 0; k < 6; k++) r[k] = 0.0;
       return;
     }

@@ -385,7 +385,7 @@ static void artificial_stress_eigen(const double s[6], double rho, double eps, d
 
 TEST(ArtificialStress, DefiniteShortcutGivesTheSameBits)
 {
-  // the shortcut (all principal values provably positive: f s; all negative: 0) gives exactly what
+  // the shortcut (all principal values provably positive: f s; none positive: 0) gives exactly what
   // the eigenvalue branches give, on definite, near-definite, degenerate and indefinite stresses
   Uniform11 rnd{99};
   int pos = 0, neg = 0, n = 0;
@@ -399,11 +399,11 @@ TEST(ArtificialStress, DefiniteShortcutGivesTheSameBits)
     n++;
     if (sym3_eigen_bounds(s, hi, lo)) {
       pos += lo > 0.0;
-      neg += hi < 0.0;
+      neg += hi <= 0.0;
     }
   }
-  printf("[ measured ] artificial stress: %d stresses, shortcut taken for %d positive and %d negative "
-         "definite ones\n", n, pos, neg);
+  printf("[ measured ] artificial stress: %d stresses, shortcut taken for %d positive definite ones and %d "
+         "with no positive principal value\n", n, pos, neg);
   EXPECT_GT(pos, 4000);
   EXPECT_GT(neg, 4000);
 }
