@@ -31,6 +31,7 @@
 #include <cstring>
 
 #ifdef SPHFRAC_AVX2_LOOPS
+#pragma GCC diagnostic ignored "-Wpsabi"    // see pair_sphfrac_loops.h
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #endif

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   USER-SPHFRAC: a pair of doubles as one value (x and y of a vector, two
-   components of a tensor) for the 2D pair loops.
+   USER-SPHFRAC: a pair (and a quadruple) of doubles as one value (x and y
+   of a vector, components of a tensor) for the pair loops.
 
    With GCC, Clang and the Intel LLVM compilers this is a generic vector
    type (vector_size 16: one SSE2 register on x86-64, NEON on ARM64, two
@@ -16,28 +16,55 @@ namespace SPHFRAC_NS {
 
 #if defined(__GNUC__) || defined(__clang__)
 
+// always inlined: the AVX2 pair loops (pair_sphfrac_avx2.cpp) use these default-target helpers,
+// and a 32-byte vector passed to an out-of-line copy would take another calling convention there
+// (GCC's -Wpsabi note, silenced here: no such call remains)
+#define SPHFRAC_SIMD_INLINE inline __attribute__((always_inline))
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 typedef double v2d __attribute__((vector_size(16)));
 // unaligned, may alias double arrays
 typedef double v2d_u __attribute__((vector_size(16), aligned(8), may_alias));
 
-inline v2d load2(const double *p)
+SPHFRAC_SIMD_INLINE v2d load2(const double *p)
 {
   return *(const v2d_u *) p;
 }
-inline void store2(double *p, v2d a)
+SPHFRAC_SIMD_INLINE void store2(double *p, v2d a)
 {
   *(v2d_u *) p = a;
 }
-inline v2d splat2(double a)
+SPHFRAC_SIMD_INLINE v2d splat2(double a)
 {
   return v2d{a, a};
 }
-inline v2d make2(double a, double b)
+SPHFRAC_SIMD_INLINE v2d make2(double a, double b)
 {
   return v2d{a, b};
 }
 
+typedef double v4d __attribute__((vector_size(32)));
+typedef double v4d_u __attribute__((vector_size(32), aligned(8), may_alias));
+
+SPHFRAC_SIMD_INLINE v4d load4(const double *p)
+{
+  return *(const v4d_u *) p;
+}
+SPHFRAC_SIMD_INLINE void store4(double *p, v4d a)
+{
+  *(v4d_u *) p = a;
+}
+SPHFRAC_SIMD_INLINE v4d make4(double a, double b, double c, double d)
+{
+  return v4d{a, b, c, d};
+}
+
+#pragma GCC diagnostic pop
+
 #else
+
+#define SPHFRAC_SIMD_INLINE inline
 
 struct v2d {
   double e[2];
@@ -91,10 +118,46 @@ inline v2d &operator-=(v2d &a, v2d b)
   return a;
 }
 
+struct v4d {
+  double e[4];
+  double operator[](int k) const { return e[k]; }
+  double &operator[](int k) { return e[k]; }
+};
+inline v4d make4(double a, double b, double c, double d)
+{
+  v4d r;
+  r.e[0] = a;
+  r.e[1] = b;
+  r.e[2] = c;
+  r.e[3] = d;
+  return r;
+}
+inline v4d load4(const double *p)
+{
+  return make4(p[0], p[1], p[2], p[3]);
+}
+inline void store4(double *p, v4d a)
+{
+  for (int k = 0; k < 4; k++) p[k] = a.e[k];
+}
+inline v4d operator+(v4d a, v4d b)
+{
+  return make4(a.e[0] + b.e[0], a.e[1] + b.e[1], a.e[2] + b.e[2], a.e[3] + b.e[3]);
+}
+inline v4d operator*(v4d a, v4d b)
+{
+  return make4(a.e[0] * b.e[0], a.e[1] * b.e[1], a.e[2] * b.e[2], a.e[3] * b.e[3]);
+}
+inline v4d &operator+=(v4d &a, v4d b)
+{
+  a = a + b;
+  return a;
+}
+
 #endif
 
 // (a1, a0): the lanes swapped
-inline v2d swap2(v2d a)
+SPHFRAC_SIMD_INLINE v2d swap2(v2d a)
 {
   return make2(a[1], a[0]);
 }
