@@ -40,70 +40,44 @@
 
 using namespace LAMMPS_NS;
 
+// the instruction set of the loops this file instantiates: AVX2 where compiled for it, else the
+// default loops (then choose_isa() never selects these, as avx2_compiled() is false)
 #ifdef SPHFRAC_AVX2_LOOPS
-
-bool PairSPHFrac::avx2_compiled()
-{
-  return true;
-}
-
-void PairSPHFrac::rate_range_avx2(int iifrom, int iito, double *a, bool accumulate)
-{
-  rate_range_isa<ISA_AVX2>(iifrom, iito, a, accumulate);
-}
-
-int PairSPHFrac::force_range_avx2(int iifrom, int iito, double *f, void *thr)
-{
-  return force_range_isa<ISA_AVX2>(iifrom, iito, f, thr);
-}
-
-void PairSPHFrac::rate_pack_range_avx2(int from, int to)
-{
-  rate_pack_range_isa<ISA_AVX2>(from, to);
-}
-
-int PairSPHFrac::update_range_avx2(int from, int to, double &lmax_bad)
-{
-  return update_range_isa<ISA_AVX2>(from, to, lmax_bad);
-}
-
-void PairSPHFrac::force_pack_range_avx2(int from, int to, double **v)
-{
-  force_pack_range_isa<ISA_AVX2>(from, to, v);
-}
-
-#pragma GCC pop_options
-
+#define SPHFRAC_THIS_ISA ISA_AVX2
 #else
+#define SPHFRAC_THIS_ISA ISA_GENERIC
+#endif
 
 bool PairSPHFrac::avx2_compiled()
 {
-  return false;
+  return SPHFRAC_THIS_ISA == ISA_AVX2;
 }
 
 void PairSPHFrac::rate_range_avx2(int iifrom, int iito, double *a, bool accumulate)
 {
-  rate_range_isa<ISA_GENERIC>(iifrom, iito, a, accumulate);
+  rate_range_isa<SPHFRAC_THIS_ISA>(iifrom, iito, a, accumulate);
 }
 
 int PairSPHFrac::force_range_avx2(int iifrom, int iito, double *f, void *thr)
 {
-  return force_range_isa<ISA_GENERIC>(iifrom, iito, f, thr);
+  return force_range_isa<SPHFRAC_THIS_ISA>(iifrom, iito, f, thr);
 }
 
 void PairSPHFrac::rate_pack_range_avx2(int from, int to)
 {
-  rate_pack_range_isa<ISA_GENERIC>(from, to);
+  rate_pack_range_isa<SPHFRAC_THIS_ISA>(from, to);
 }
 
 int PairSPHFrac::update_range_avx2(int from, int to, double &lmax_bad)
 {
-  return update_range_isa<ISA_GENERIC>(from, to, lmax_bad);
+  return update_range_isa<SPHFRAC_THIS_ISA>(from, to, lmax_bad);
 }
 
 void PairSPHFrac::force_pack_range_avx2(int from, int to, double **v)
 {
-  force_pack_range_isa<ISA_GENERIC>(from, to, v);
+  force_pack_range_isa<SPHFRAC_THIS_ISA>(from, to, v);
 }
 
+#ifdef SPHFRAC_AVX2_LOOPS
+#pragma GCC pop_options
 #endif

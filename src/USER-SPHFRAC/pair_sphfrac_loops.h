@@ -156,43 +156,16 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
     const int *_noalias cji = cj + off;
     const double *_noalias cfri = cfr + off;
     double *_noalias ai = a + (size_t) AR::N * i;
-    if (DIM == 2 && ISA == ISA_AVX2) {
-      // 2D on pairs of lanes (x, y): the rows of L, the diagonal of M; per lane the same
-      // operations as the general code below
+    if (DIM == 2) {
+      // 2D on pairs of lanes (x, y): per lane the same operations as the scalar sums.  The AVX2
+      // loops add them as quadruples, L (xx xy yx yy) and (M xx, M yy, M xy, drho), the
+      // accumulator record's layout (L 0-3, M 4-6, drho 7; a subtraction is the addition of the
+      // product times -1); the default loops keep pairs (the rows of L, the diagonal of M): GCC
+      // splits quadruples through memory there, which costs more than it saves
+      const bool quad = (ISA == ISA_AVX2);
       const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
-      // L (xx xy yx yy) and (M xx, M yy, M xy, drho) as quadruples: the accumulator record's
-      // layout (L 0-3, M 4-6, drho 7); a subtraction is the addition of the product times -1
       const v4d sgn = make4(-1.0, -1.0, -1.0, 1.0);
       v4d L4 = make4(0.0, 0.0, 0.0, 0.0), M4 = make4(0.0, 0.0, 0.0, 0.0);
-      for (int k = 0; k < n; k++) {
-        const int j = cji[k];
-        const double *pj = P + (size_t) RR::N * j;
-        const v2d fr = splat2(cfri[k]);
-        const v2d d = xi2 - load2(pj + RR::X);    // x_i - x_j
-        const v2d g = fr * d;                     // grad_i W_ij
-        const v2d vji = load2(pj + RR::V) - vi2;  // v_j - v_i
-        const v2d vg = vji * g;
-        const double vdotg = -(vg[0] + vg[1]);    // v_ij . g
-        const double Vj = pj[RR::VOL], mj = pj[RR::M];
-        const v2d aV = splat2(Vj) * vji, dV = splat2(Vj) * d;
-        const v4d gg = make4(g[0], g[1], g[0], g[1]), gm = make4(g[0], g[1], g[1], vdotg);
-        L4 += make4(aV[0], aV[0], aV[1], aV[1]) * gg;
-        M4 += sgn * (make4(dV[0], dV[1], dV[0], mj) * gm);
-        if (NEWTON || j < nlocal) {
-          double *_noalias aj = a + (size_t) AR::N * j;
-          const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
-          store4(aj + AR::L, load4(aj + AR::L) + make4(bV[0], bV[0], bV[1], bV[1]) * gg);
-          store4(aj + AR::M, load4(aj + AR::M) + sgn * (make4(eV[0], eV[1], eV[0], mi) * gm));
-        }
-      }
-      store4(ai + AR::L, load4(ai + AR::L) + L4);
-      store4(ai + AR::M, load4(ai + AR::M) + M4);
-      continue;
-    }
-    if (DIM == 2) {
-      // the same on pairs of lanes only (the default instruction set: GCC splits the quadruples
-      // through memory there, which costs more than it saves)
-      const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
       v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
       double Mxy = 0.0, dri = 0.0;
       for (int k = 0; k < n; k++) {
@@ -206,26 +179,42 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         const double vdotg = -(vg[0] + vg[1]);    // v_ij . g
         const double Vj = pj[RR::VOL], mj = pj[RR::M];
         const v2d aV = splat2(Vj) * vji, dV = splat2(Vj) * d;
-        L0 += splat2(aV[0]) * g;
-        L1 += splat2(aV[1]) * g;
-        Md -= dV * g;
-        Mxy -= dV[0] * g[1];
-        dri += mj * vdotg;
-        if (NEWTON || j < nlocal) {
-          double *_noalias aj = a + (size_t) AR::N * j;
-          const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
-          store2(aj + AR::L, load2(aj + AR::L) + splat2(bV[0]) * g);
-          store2(aj + AR::L + 2, load2(aj + AR::L + 2) + splat2(bV[1]) * g);
-          store2(aj + AR::M, load2(aj + AR::M) - eV * g);
-          aj[AR::M + 2] -= eV[0] * g[1];
-          aj[AR::RHO] += mi * vdotg;
+        double *_noalias aj = a + (size_t) AR::N * j;
+        const bool to_j = NEWTON || j < nlocal;
+        const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
+        if (quad) {
+          const v4d gg = make4(g[0], g[1], g[0], g[1]), gm = make4(g[0], g[1], g[1], vdotg);
+          L4 += make4(aV[0], aV[0], aV[1], aV[1]) * gg;
+          M4 += sgn * (make4(dV[0], dV[1], dV[0], mj) * gm);
+          if (to_j) {
+            store4(aj + AR::L, load4(aj + AR::L) + make4(bV[0], bV[0], bV[1], bV[1]) * gg);
+            store4(aj + AR::M, load4(aj + AR::M) + sgn * (make4(eV[0], eV[1], eV[0], mi) * gm));
+          }
+        } else {
+          L0 += splat2(aV[0]) * g;
+          L1 += splat2(aV[1]) * g;
+          Md -= dV * g;
+          Mxy -= dV[0] * g[1];
+          dri += mj * vdotg;
+          if (to_j) {
+            store2(aj + AR::L, load2(aj + AR::L) + splat2(bV[0]) * g);
+            store2(aj + AR::L + 2, load2(aj + AR::L + 2) + splat2(bV[1]) * g);
+            store2(aj + AR::M, load2(aj + AR::M) - eV * g);
+            aj[AR::M + 2] -= eV[0] * g[1];
+            aj[AR::RHO] += mi * vdotg;
+          }
         }
       }
-      store2(ai + AR::L, load2(ai + AR::L) + L0);
-      store2(ai + AR::L + 2, load2(ai + AR::L + 2) + L1);
-      store2(ai + AR::M, load2(ai + AR::M) + Md);
-      ai[AR::M + 2] += Mxy;
-      ai[AR::RHO] += dri;
+      if (quad) {
+        store4(ai + AR::L, load4(ai + AR::L) + L4);
+        store4(ai + AR::M, load4(ai + AR::M) + M4);
+      } else {
+        store2(ai + AR::L, load2(ai + AR::L) + L0);
+        store2(ai + AR::L + 2, load2(ai + AR::L + 2) + L1);
+        store2(ai + AR::M, load2(ai + AR::M) + Md);
+        ai[AR::M + 2] += Mxy;
+        ai[AR::RHO] += dri;
+      }
       continue;
     }
     // 3D: x and y on pairs of lanes, z apart; L row-major (p, q), M xx yy zz xy xz yz.  Per

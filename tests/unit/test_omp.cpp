@@ -101,6 +101,19 @@ void expect_same(const State &a, const State &b, bool failures = true)
          max_abs_diff(a.syy, b.syy), max_abs(a.syy), max_abs_diff(a.fy, b.fy), max_abs(a.fy));
 }
 
+// the same bits: failures, positions, velocities, stresses, forces
+void expect_identical(const State &a, const State &b)
+{
+  EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.tfail, b.tfail);
+  EXPECT_EQ(max_abs_diff(a.x, b.x), 0.0);
+  EXPECT_EQ(max_abs_diff(a.y, b.y), 0.0);
+  EXPECT_EQ(max_abs_diff(a.vy, b.vy), 0.0);
+  EXPECT_EQ(max_abs_diff(a.sxx, b.sxx), 0.0);
+  EXPECT_EQ(max_abs_diff(a.syy, b.syy), 0.0);
+  EXPECT_EQ(max_abs_diff(a.fy, b.fy), 0.0);
+}
+
 }    // namespace
 
 TEST(OpenMP, TwoThreadsMatchSerialWithFailureCutsAndContact)
@@ -213,22 +226,9 @@ TEST(PairLoops, VirialStepsGiveTheSameBits)
     for (bool newton : {true, false}) {
       const std::string d3 = pre + block_3d(style, newton) + "run 200\n";
       const State c = run_deck({}, d3), d = run_deck({}, every_step(d3));
-      EXPECT_EQ(c.mode, d.mode);
-      EXPECT_EQ(c.tfail, d.tfail);
-      EXPECT_EQ(max_abs_diff(c.y, d.y), 0.0);
-      EXPECT_EQ(max_abs_diff(c.vy, d.vy), 0.0);
-      EXPECT_EQ(max_abs_diff(c.sxx, d.sxx), 0.0);
-      EXPECT_EQ(max_abs_diff(c.syy, d.syy), 0.0);
-      EXPECT_EQ(max_abs_diff(c.fy, d.fy), 0.0);
+      expect_identical(c, d);
     }
-    EXPECT_EQ(a.mode, b.mode);
-    EXPECT_EQ(a.tfail, b.tfail);
-    EXPECT_EQ(max_abs_diff(a.x, b.x), 0.0);
-    EXPECT_EQ(max_abs_diff(a.y, b.y), 0.0);
-    EXPECT_EQ(max_abs_diff(a.vy, b.vy), 0.0);
-    EXPECT_EQ(max_abs_diff(a.sxx, b.sxx), 0.0);
-    EXPECT_EQ(max_abs_diff(a.syy, b.syy), 0.0);
-    EXPECT_EQ(max_abs_diff(a.fy, b.fy), 0.0);
+    expect_identical(a, b);
     printf("[ measured ] %s: 2D plate (%d failed) and 3D block, thermo every step vs every 100: identical\n",
            style.c_str(), count_failed(a.mode));
   }
@@ -253,14 +253,7 @@ TEST(PairLoops, AvxAndGenericLoopsGiveTheSameBits)
       "package omp 2\n" + block_3d("sphfrac/omp", true) + "run 200\n"};
   for (const std::string &deck : decks) {
     const State a = with_isa("generic", deck), b = with_isa("auto", deck);
-    EXPECT_EQ(a.mode, b.mode);
-    EXPECT_EQ(a.tfail, b.tfail);
-    EXPECT_EQ(max_abs_diff(a.x, b.x), 0.0);
-    EXPECT_EQ(max_abs_diff(a.y, b.y), 0.0);
-    EXPECT_EQ(max_abs_diff(a.vy, b.vy), 0.0);
-    EXPECT_EQ(max_abs_diff(a.sxx, b.sxx), 0.0);
-    EXPECT_EQ(max_abs_diff(a.syy, b.syy), 0.0);
-    EXPECT_EQ(max_abs_diff(a.fy, b.fy), 0.0);
+    expect_identical(a, b);
   }
   printf("[ measured ] %zu decks (2D local/crackcut, nonlocal + correct full, contact, omp; 3D newton on/off, omp): "
          "default and AVX2 loops identical\n", decks.size());
