@@ -77,7 +77,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   manybody_flag = 0;
   no_virial_fdotr_compute = 1;
   comm_forward = 11;
-  comm_reverse = 16;    // 3D accumulators: L 9, M 6, drho 1
+  comm_reverse = AccRec<3>::N;    // 3D accumulators: L 9, M 6, drho 1
   comm_chosen = 0;
   isa = -1;    // chosen at init (choose_isa)
   bonds_stale = 1;
@@ -730,7 +730,7 @@ void PairSPHFrac::grow_work()
   nmax = atom->nmax;
   memory->destroy(acc);
   // L, M and drho of every atom, contiguous (stride acc_stride(), at most 16)
-  memory->create(acc, (bigint) nmax * 19, "pair:acc");
+  memory->create(acc, (bigint) nmax * AccRec<3>::N, "pair:acc");
   memory->destroy(Bg);
   Bg = nullptr;
   memory->destroy(rstore);
@@ -1862,7 +1862,7 @@ void *PairSPHFrac::extract(const char *str, int &dim_out)
 
 double PairSPHFrac::memory_usage()
 {
-  double bytes = (double) nmax * (19 + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
+  double bytes = (double) nmax * (AccRec<3>::N + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
   if (rstore_ok) bytes += (double) nmax;
   bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
   bytes += (double) (pnb.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);

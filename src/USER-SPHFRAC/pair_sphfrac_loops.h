@@ -150,140 +150,139 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         }
         nb[ii] = n;
       }
-    if (!ACC) continue;
-    // stage 2: the sums over the interacting pairs
-    const double Vi = pi[RR::VOL], mi = pi[RR::M];
-    const int *_noalias cji = cj + off;
-    const double *_noalias cfri = cfr + off;
-    double *_noalias ai = a + (size_t) AR::N * i;
-    if (DIM == 2) {
-      // 2D on pairs of lanes (x, y): per lane the same operations as the scalar sums.  The AVX2
-      // loops add them as quadruples, L (xx xy yx yy) and (M xx, M yy, M xy, drho), the
-      // accumulator record's layout (L 0-3, M 4-6, drho 7; a subtraction is the addition of the
-      // product times -1); the default loops keep pairs (the rows of L, the diagonal of M): GCC
-      // splits quadruples through memory there, which costs more than it saves
-      const bool quad = (ISA == ISA_AVX2);
-      const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
-      const v4d sgn = make4(-1.0, -1.0, -1.0, 1.0);
-      v4d L4 = make4(0.0, 0.0, 0.0, 0.0), M4 = make4(0.0, 0.0, 0.0, 0.0);
-      v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
-      double Mxy = 0.0, dri = 0.0;
+      if (!ACC) continue;
+      // stage 2: the sums over the interacting pairs
+      const double Vi = pi[RR::VOL], mi = pi[RR::M];
+      const int *_noalias cji = cj + off;
+      const double *_noalias cfri = cfr + off;
+      double *_noalias ai = a + (size_t) AR::N * i;
+      if (DIM == 2) {
+        // 2D on pairs of lanes (x, y): per lane the same operations as the scalar sums.  The AVX2
+        // loops add them as quadruples, L (xx xy yx yy) and (M xx, M yy, M xy, drho), the
+        // accumulator record's layout (L 0-3, M 4-6, drho 7; a subtraction is the addition of the
+        // product times -1); the default loops keep pairs (the rows of L, the diagonal of M): GCC
+        // splits quadruples through memory there, which costs more than it saves
+        const bool quad = (ISA == ISA_AVX2);
+        const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
+        const v4d sgn = make4(-1.0, -1.0, -1.0, 1.0);
+        v4d L4 = make4(0.0, 0.0, 0.0, 0.0), M4 = make4(0.0, 0.0, 0.0, 0.0);
+        v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
+        double Mxy = 0.0, dri = 0.0;
+        for (int k = 0; k < n; k++) {
+          const int j = cji[k];
+          const double *pj = P + (size_t) RR::N * j;
+          const v2d fr = splat2(cfri[k]);
+          const v2d d = xi2 - load2(pj + RR::X);    // x_i - x_j
+          const v2d g = fr * d;                     // grad_i W_ij
+          const v2d vji = load2(pj + RR::V) - vi2;  // v_j - v_i
+          const v2d vg = vji * g;
+          const double vdotg = -(vg[0] + vg[1]);    // v_ij . g
+          const double Vj = pj[RR::VOL], mj = pj[RR::M];
+          const v2d aV = splat2(Vj) * vji, dV = splat2(Vj) * d;
+          double *_noalias aj = a + (size_t) AR::N * j;
+          const bool to_j = NEWTON || j < nlocal;
+          const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
+          if (quad) {
+            const v4d gg = make4(g[0], g[1], g[0], g[1]), gm = make4(g[0], g[1], g[1], vdotg);
+            L4 += make4(aV[0], aV[0], aV[1], aV[1]) * gg;
+            M4 += sgn * (make4(dV[0], dV[1], dV[0], mj) * gm);
+            if (to_j) {
+              store4(aj + AR::L, load4(aj + AR::L) + make4(bV[0], bV[0], bV[1], bV[1]) * gg);
+              store4(aj + AR::M, load4(aj + AR::M) + sgn * (make4(eV[0], eV[1], eV[0], mi) * gm));
+            }
+          } else {
+            L0 += splat2(aV[0]) * g;
+            L1 += splat2(aV[1]) * g;
+            Md -= dV * g;
+            Mxy -= dV[0] * g[1];
+            dri += mj * vdotg;
+            if (to_j) {
+              store2(aj + AR::L, load2(aj + AR::L) + splat2(bV[0]) * g);
+              store2(aj + AR::L + 2, load2(aj + AR::L + 2) + splat2(bV[1]) * g);
+              store2(aj + AR::M, load2(aj + AR::M) - eV * g);
+              aj[AR::M + 2] -= eV[0] * g[1];
+              aj[AR::RHO] += mi * vdotg;
+            }
+          }
+        }
+        if (quad) {
+          store4(ai + AR::L, load4(ai + AR::L) + L4);
+          store4(ai + AR::M, load4(ai + AR::M) + M4);
+        } else {
+          store2(ai + AR::L, load2(ai + AR::L) + L0);
+          store2(ai + AR::L + 2, load2(ai + AR::L + 2) + L1);
+          store2(ai + AR::M, load2(ai + AR::M) + Md);
+          ai[AR::M + 2] += Mxy;
+          ai[AR::RHO] += dri;
+        }
+        continue;
+      }
+      // 3D: x and y on pairs of lanes, z apart; L row-major (p, q), M xx yy zz xy xz yz.  Per
+      // lane the same operations as the scalar sums
+      //   L_i += V_j (v_j - v_i) g^T,  M_i -= V_j (x_i - x_j) g^T (symmetric part kept),
+      //   drho_i += m_j (v_i - v_j) . g,  and the same with V_i, m_i for j.
+      const v2d xi01 = load2(pi + RR::X), vi01 = load2(pi + RR::V);
+      const double xi2 = pi[RR::X + 2], vi2 = pi[RR::V + 2];
+      v2d L0 = splat2(0.0), L1 = splat2(0.0), L2 = splat2(0.0), Lz = splat2(0.0);    // Lz = (L02, L12)
+      v2d Md = splat2(0.0), Mz = splat2(0.0);    // (xx, yy), (xz, yz)
+      double L22 = 0.0, Mzz = 0.0, Mxy = 0.0, dri = 0.0;
       for (int k = 0; k < n; k++) {
         const int j = cji[k];
         const double *pj = P + (size_t) RR::N * j;
-        const v2d fr = splat2(cfri[k]);
-        const v2d d = xi2 - load2(pj + RR::X);    // x_i - x_j
-        const v2d g = fr * d;                     // grad_i W_ij
-        const v2d vji = load2(pj + RR::V) - vi2;  // v_j - v_i
-        const v2d vg = vji * g;
-        const double vdotg = -(vg[0] + vg[1]);    // v_ij . g
+        const double fr = cfri[k];
+        const v2d d01 = xi01 - load2(pj + RR::X);
+        const double d2 = xi2 - pj[RR::X + 2];
+        const v2d g01 = splat2(fr) * d01;
+        const double g2 = fr * d2;
+        const v2d v01 = load2(pj + RR::V) - vi01;
+        const double v2 = pj[RR::V + 2] - vi2;
+        const v2d vg = v01 * g01;
+        const double vdotg = -((vg[0] + vg[1]) + v2 * g2);
         const double Vj = pj[RR::VOL], mj = pj[RR::M];
-        const v2d aV = splat2(Vj) * vji, dV = splat2(Vj) * d;
-        double *_noalias aj = a + (size_t) AR::N * j;
-        const bool to_j = NEWTON || j < nlocal;
-        const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
-        if (quad) {
-          const v4d gg = make4(g[0], g[1], g[0], g[1]), gm = make4(g[0], g[1], g[1], vdotg);
-          L4 += make4(aV[0], aV[0], aV[1], aV[1]) * gg;
-          M4 += sgn * (make4(dV[0], dV[1], dV[0], mj) * gm);
-          if (to_j) {
-            store4(aj + AR::L, load4(aj + AR::L) + make4(bV[0], bV[0], bV[1], bV[1]) * gg);
-            store4(aj + AR::M, load4(aj + AR::M) + sgn * (make4(eV[0], eV[1], eV[0], mi) * gm));
-          }
-        } else {
-          L0 += splat2(aV[0]) * g;
-          L1 += splat2(aV[1]) * g;
-          Md -= dV * g;
-          Mxy -= dV[0] * g[1];
-          dri += mj * vdotg;
-          if (to_j) {
-            store2(aj + AR::L, load2(aj + AR::L) + splat2(bV[0]) * g);
-            store2(aj + AR::L + 2, load2(aj + AR::L + 2) + splat2(bV[1]) * g);
-            store2(aj + AR::M, load2(aj + AR::M) - eV * g);
-            aj[AR::M + 2] -= eV[0] * g[1];
-            aj[AR::RHO] += mi * vdotg;
-          }
+        const v2d a01 = splat2(Vj) * v01, b01 = splat2(Vj) * d01;
+        const double a2 = Vj * v2, b2 = Vj * d2;
+        L0 += splat2(a01[0]) * g01;
+        L1 += splat2(a01[1]) * g01;
+        L2 += splat2(a2) * g01;
+        Lz += a01 * splat2(g2);
+        L22 += a2 * g2;
+        Md -= b01 * g01;
+        Mzz -= b2 * g2;
+        Mxy -= b01[0] * g01[1];
+        Mz -= b01 * splat2(g2);
+        dri += mj * vdotg;
+        if (NEWTON || j < nlocal) {
+          double *_noalias aj = a + (size_t) AR::N * j;
+          const v2d c01 = splat2(Vi) * v01, e01 = splat2(Vi) * d01;
+          const double c2 = Vi * v2, e2 = Vi * d2;
+          const v2d cz = c01 * splat2(g2), ez = e01 * splat2(g2);
+          store2(aj + AR::L + 0, load2(aj + AR::L + 0) + splat2(c01[0]) * g01);
+          store2(aj + AR::L + 3, load2(aj + AR::L + 3) + splat2(c01[1]) * g01);
+          store2(aj + AR::L + 6, load2(aj + AR::L + 6) + splat2(c2) * g01);
+          aj[AR::L + 2] += cz[0];
+          aj[AR::L + 5] += cz[1];
+          aj[AR::L + 8] += c2 * g2;
+          store2(aj + AR::M + 0, load2(aj + AR::M + 0) - e01 * g01);
+          aj[AR::M + 2] -= e2 * g2;
+          aj[AR::M + 3] -= e01[0] * g01[1];
+          store2(aj + AR::M + 4, load2(aj + AR::M + 4) - ez);
+          aj[AR::RHO] += mi * vdotg;
         }
       }
-      if (quad) {
-        store4(ai + AR::L, load4(ai + AR::L) + L4);
-        store4(ai + AR::M, load4(ai + AR::M) + M4);
-      } else {
-        store2(ai + AR::L, load2(ai + AR::L) + L0);
-        store2(ai + AR::L + 2, load2(ai + AR::L + 2) + L1);
-        store2(ai + AR::M, load2(ai + AR::M) + Md);
-        ai[AR::M + 2] += Mxy;
-        ai[AR::RHO] += dri;
-      }
-      continue;
+      store2(ai + AR::L + 0, load2(ai + AR::L + 0) + L0);
+      store2(ai + AR::L + 3, load2(ai + AR::L + 3) + L1);
+      store2(ai + AR::L + 6, load2(ai + AR::L + 6) + L2);
+      ai[AR::L + 2] += Lz[0];
+      ai[AR::L + 5] += Lz[1];
+      ai[AR::L + 8] += L22;
+      store2(ai + AR::M + 0, load2(ai + AR::M + 0) + Md);
+      ai[AR::M + 2] += Mzz;
+      ai[AR::M + 3] += Mxy;
+      store2(ai + AR::M + 4, load2(ai + AR::M + 4) + Mz);
+      ai[AR::RHO] += dri;
     }
-    // 3D: x and y on pairs of lanes, z apart; L row-major (p, q), M xx yy zz xy xz yz.  Per
-    // lane the same operations as the scalar sums
-    //   L_i += V_j (v_j - v_i) g^T,  M_i -= V_j (x_i - x_j) g^T (symmetric part kept),
-    //   drho_i += m_j (v_i - v_j) . g,  and the same with V_i, m_i for j.
-    const v2d xi01 = load2(pi + RR::X), vi01 = load2(pi + RR::V);
-    const double xi2 = pi[RR::X + 2], vi2 = pi[RR::V + 2];
-    v2d L0 = splat2(0.0), L1 = splat2(0.0), L2 = splat2(0.0), Lz = splat2(0.0);    // Lz = (L02, L12)
-    v2d Md = splat2(0.0), Mz = splat2(0.0);    // (xx, yy), (xz, yz)
-    double L22 = 0.0, Mzz = 0.0, Mxy = 0.0, dri = 0.0;
-    for (int k = 0; k < n; k++) {
-      const int j = cji[k];
-      const double *pj = P + (size_t) RR::N * j;
-      const double fr = cfri[k];
-      const v2d d01 = xi01 - load2(pj + RR::X);
-      const double d2 = xi2 - pj[RR::X + 2];
-      const v2d g01 = splat2(fr) * d01;
-      const double g2 = fr * d2;
-      const v2d v01 = load2(pj + RR::V) - vi01;
-      const double v2 = pj[RR::V + 2] - vi2;
-      const v2d vg = v01 * g01;
-      const double vdotg = -((vg[0] + vg[1]) + v2 * g2);
-      const double Vj = pj[RR::VOL], mj = pj[RR::M];
-      const v2d a01 = splat2(Vj) * v01, b01 = splat2(Vj) * d01;
-      const double a2 = Vj * v2, b2 = Vj * d2;
-      L0 += splat2(a01[0]) * g01;
-      L1 += splat2(a01[1]) * g01;
-      L2 += splat2(a2) * g01;
-      Lz += a01 * splat2(g2);
-      L22 += a2 * g2;
-      Md -= b01 * g01;
-      Mzz -= b2 * g2;
-      Mxy -= b01[0] * g01[1];
-      Mz -= b01 * splat2(g2);
-      dri += mj * vdotg;
-      if (NEWTON || j < nlocal) {
-        double *_noalias aj = a + (size_t) AR::N * j;
-        const v2d c01 = splat2(Vi) * v01, e01 = splat2(Vi) * d01;
-        const double c2 = Vi * v2, e2 = Vi * d2;
-        const v2d cz = c01 * splat2(g2), ez = e01 * splat2(g2);
-        store2(aj + AR::L + 0, load2(aj + AR::L + 0) + splat2(c01[0]) * g01);
-        store2(aj + AR::L + 3, load2(aj + AR::L + 3) + splat2(c01[1]) * g01);
-        store2(aj + AR::L + 6, load2(aj + AR::L + 6) + splat2(c2) * g01);
-        aj[AR::L + 2] += cz[0];
-        aj[AR::L + 5] += cz[1];
-        aj[AR::L + 8] += c2 * g2;
-        store2(aj + AR::M + 0, load2(aj + AR::M + 0) - e01 * g01);
-        aj[AR::M + 2] -= e2 * g2;
-        aj[AR::M + 3] -= e01[0] * g01[1];
-        store2(aj + AR::M + 4, load2(aj + AR::M + 4) - ez);
-        aj[AR::RHO] += mi * vdotg;
-      }
-    }
-    store2(ai + AR::L + 0, load2(ai + AR::L + 0) + L0);
-    store2(ai + AR::L + 3, load2(ai + AR::L + 3) + L1);
-    store2(ai + AR::L + 6, load2(ai + AR::L + 6) + L2);
-    ai[AR::L + 2] += Lz[0];
-    ai[AR::L + 5] += Lz[1];
-    ai[AR::L + 8] += L22;
-    store2(ai + AR::M + 0, load2(ai + AR::M + 0) + Md);
-    ai[AR::M + 2] += Mzz;
-    ai[AR::M + 3] += Mxy;
-    store2(ai + AR::M + 4, load2(ai + AR::M + 4) + Mz);
-    ai[AR::RHO] += dri;
-  }
   }
 }
-
 
 template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double *a, bool accumulate)
 {
@@ -313,7 +312,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const int nlocal = atom->nlocal;
   const double cut2 = 4.0 * h * h;
   const double eta2 = 0.01 * h * h;
-  // members as locals: the stores into f do not make the compiler reload them per pair
+  // members as locals for the pair loops
   const double hh = h, bet = beta, np = npow;
   const int evf = evflag;
   const int *ilist = list->ilist;
