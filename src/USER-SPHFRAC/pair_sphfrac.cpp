@@ -550,6 +550,11 @@ void PairSPHFrac::init_style()
   // failure criterion: per-type toughness and averaging radius of the non-local model
   sigt_min = 0.0;
   radius_max = 0.0;
+  mc_cs.clear();
+  if (fmodel->check == failure_check_mohr_coulomb) {
+    mc_cs.assign(2 * (atom->ntypes + 1), 0.0);
+    for (int t = 1; t <= atom->ntypes; t++) cos_sin_cached(fpar[t].phi, mc_cs[2 * t], mc_cs[2 * t + 1]);
+  }
   for (int t = 1; t <= atom->ntypes; t++) {
     if (!setflag[t][t]) continue;
     FailureParams &fp = fpar[t];

@@ -127,6 +127,9 @@ class PairSPHFrac : public Pair {
   double radius_max;      // largest averaging radius of all types
   double sigt_min;        // smallest tensile strength of all types
   std::vector<double> s1loc, s3loc;
+  // failure mohr/coulomb: cos and sin of each type's friction angle (2 per type), for the check
+  // inlined in the stress update; empty for the other models
+  std::vector<double> mc_cs;
   // intact atoms packed in bin order (CSR: bin b holds packed[binstart[b] .. binstart[b+1]-1])
   // s1 = largest principal stress, elig = may fail (failgroup), tag = tie-break of the localisation
   struct PackedAtom {

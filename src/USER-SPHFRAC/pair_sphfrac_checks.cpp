@@ -170,16 +170,20 @@ void PairSPHFrac::energy_sums(int from, int to, double loc[3])
   const double *mass = atom->mass;
   const int *type = atom->type;
   const int *mode = atom->ivector[idx_mode];
+  const double *rho = atom->dvector[idx_rho];
+  const double *sp[6];
+  for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
   double kin = 0.0, el = 0.0, mtot = 0.0;
   for (int i = from; i < to; i++) {
     const int t = type[i];
     const double m = mass[t];
-    kin += 0.5 * m * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double *vi = v[i];
+    kin += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
     mtot += m;
     if (mode[i] == MODE_INTACT) {
       double s[6];
-      for (int k = 0; k < 6; k++) s[k] = atom->dvector[idx_s[k]][i];
-      el += m / atom->dvector[idx_rho][i] * strain_energy_density(s, youngs[t], poisson[t]);
+      for (int k = 0; k < 6; k++) s[k] = sp[k][i];
+      el += m / rho[i] * strain_energy_density(s, youngs[t], poisson[t]);
     }
   }
   loc[0] += kin;

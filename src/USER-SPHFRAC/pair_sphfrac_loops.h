@@ -39,6 +39,8 @@ using namespace SPHFRAC_NS;
 namespace {
 // atoms per block of the rate loop's kernel stage (one vectorised kernel loop over all their pairs)
 constexpr int KBLOCK = 16;
+// pairs per chunk of the force loops' viscosity pre-pass
+constexpr int PVCHUNK = 32;
 
 // in place: wr[c] holds a squared distance on entry, W on exit, fr[c] (dW/dr)/r; both 0 where the
 // squared distance is >= cut2
@@ -411,32 +413,44 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       const v2d Adi = load2(pi + FR::A), Rdi = load2(pi + FR::R);
       const double Axyi = pi[FR::A + 2], Rxyi = pi[FR::R + 2];
       v2d fi2 = splat2(0.0);
-      for (int k = off; k < off + nbi; k++) {
-        const int j = cj[k];
-        if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
-        const double *pj = P + (size_t) FR::N * j;
-        const int jtype = type[j];
-        const double w = cw[k];
-        const v2d d = xi2 - load2(pj + FR::X);
-        const v2d dd = d * d;
-        const double r2 = dd[0] + dd[1];
-        const v2d g = splat2(cfr[k]) * d;
-        v2d Ad = Adi + load2(pj + FR::A);
-        double Axy = Axyi + pj[FR::A + 2];
-        if (AS && w > wdpi[jtype]) {
-          const double wr = w * iwdpi[jtype];
-          const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
-          Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
-          Axy += fw * (Rxyi + pj[FR::R + 2]);
+      for (int k0 = off; k0 < off + nbi; k0 += PVCHUNK) {
+        const int k1 = (off + nbi - k0 < PVCHUNK) ? off + nbi : k0 + PVCHUNK;
+        // pre-pass: the viscosity term of each pair (its division off the force's dependency
+        // chain, so the processor overlaps more pairs); same operations as in bond_force
+        double pvb[PVCHUNK];
+        for (int k = k0; k < k1; k++) {
+          const double *pj = P + (size_t) FR::N * cj[k];
+          const v2d d = xi2 - load2(pj + FR::X);
+          const v2d dd = d * d;
+          const double r2 = dd[0] + dd[1];
+          const v2d dv = (vi2 - load2(pj + FR::V)) * d;
+          const double vx = dv[0] + dv[1];
+          const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
+          pvb[k - k0] = 2.0 * t * (bet * t - acbari[type[cj[k]]] * D) / (D * D * (rhoi + pj[FR::RHO]));
         }
-        const v2d dv = (vi2 - load2(pj + FR::V)) * d;
-        const double vx = dv[0] + dv[1];
-        const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;    // as in bond_force
-        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
-        Ad -= splat2(pv);
-        const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
-        fi2 += fp;
-        if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
+        for (int k = k0; k < k1; k++) {
+          const int j = cj[k];
+          if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
+          const double *pj = P + (size_t) FR::N * j;
+          const double w = cw[k];
+          const v2d d = xi2 - load2(pj + FR::X);
+          const v2d g = splat2(cfr[k]) * d;
+          v2d Ad = Adi + load2(pj + FR::A);
+          double Axy = Axyi + pj[FR::A + 2];
+          if (AS) {
+            const int jtype = type[j];
+            if (w > wdpi[jtype]) {
+              const double wr = w * iwdpi[jtype];
+              const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+              Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
+              Axy += fw * (Rxyi + pj[FR::R + 2]);
+            }
+          }
+          Ad -= splat2(pvb[k - k0]);
+          const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
+          fi2 += fp;
+          if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
+        }
       }
       fi[0] = fi2[0];
       fi[DIM - 1] = fi2[1];
@@ -450,43 +464,56 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       const double Azzi = pi[FR::A + 2], Axyi = pi[FR::A + 3], Rzzi = pi[FR::R + 2], Rxyi = pi[FR::R + 3];
       v2d fi01 = splat2(0.0);
       double fi2 = 0.0;
-      for (int k = off; k < off + nbi; k++) {
-        const int j = cj[k];
-        if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
-        const double *pj = P + (size_t) FR::N * j;
-        const int jtype = type[j];
-        const double w = cw[k], fr = cfr[k];
-        const v2d d01 = xi01 - load2(pj + FR::X);
-        const double d2 = xi2 - pj[FR::X + 2];
-        const v2d dd = d01 * d01;
-        const double r2 = (dd[0] + dd[1]) + d2 * d2;
-        const v2d g01 = splat2(fr) * d01;
-        const double g2 = fr * d2;
-        v2d Ad = Adi + load2(pj + FR::A), Az = Azi + load2(pj + FR::A + 4);    // (xx, yy), (xz, yz)
-        double Azz = Azzi + pj[FR::A + 2], Axy = Axyi + pj[FR::A + 3];
-        if (AS && w > wdpi[jtype]) {
-          const double wr = w * iwdpi[jtype];
-          const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
-          Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
-          Azz += fw * (Rzzi + pj[FR::R + 2]);
-          Axy += fw * (Rxyi + pj[FR::R + 3]);
-          Az += splat2(fw) * (Rzi + load2(pj + FR::R + 4));
+      for (int k0 = off; k0 < off + nbi; k0 += PVCHUNK) {
+        const int k1 = (off + nbi - k0 < PVCHUNK) ? off + nbi : k0 + PVCHUNK;
+        // pre-pass: the viscosity term of each pair, as in 2D
+        double pvb[PVCHUNK];
+        for (int k = k0; k < k1; k++) {
+          const double *pj = P + (size_t) FR::N * cj[k];
+          const v2d d01 = xi01 - load2(pj + FR::X);
+          const double d2 = xi2 - pj[FR::X + 2];
+          const v2d dd = d01 * d01;
+          const double r2 = (dd[0] + dd[1]) + d2 * d2;
+          const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
+          const double vx = (dv[0] + dv[1]) + (vi2 - pj[FR::V + 2]) * d2;
+          const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
+          pvb[k - k0] = 2.0 * t * (bet * t - acbari[type[cj[k]]] * D) / (D * D * (rhoi + pj[FR::RHO]));
         }
-        const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
-        const double vx = (dv[0] + dv[1]) + (vi2 - pj[FR::V + 2]) * d2;
-        const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;    // as in bond_force
-        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
-        Ad -= splat2(pv);
-        Azz -= pv;
-        const double mm = mi * pj[FR::M];
-        const v2d fp01 = splat2(mm) * ((Ad * g01 + splat2(Axy) * swap2(g01)) + Az * splat2(g2));
-        const v2d tz = Az * g01;
-        const double fp2 = mm * ((tz[0] + tz[1]) + Azz * g2);
-        fi01 += fp01;
-        fi2 += fp2;
-        if (NEWTON || j < nlocal) {
-          store2(f + 3 * j, load2(f + 3 * j) - fp01);
-          f[3 * j + 2] -= fp2;
+        for (int k = k0; k < k1; k++) {
+          const int j = cj[k];
+          if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
+          const double *pj = P + (size_t) FR::N * j;
+          const double w = cw[k], fr = cfr[k];
+          const v2d d01 = xi01 - load2(pj + FR::X);
+          const double d2 = xi2 - pj[FR::X + 2];
+          const v2d g01 = splat2(fr) * d01;
+          const double g2 = fr * d2;
+          v2d Ad = Adi + load2(pj + FR::A), Az = Azi + load2(pj + FR::A + 4);    // (xx, yy), (xz, yz)
+          double Azz = Azzi + pj[FR::A + 2], Axy = Axyi + pj[FR::A + 3];
+          if (AS) {
+            const int jtype = type[j];
+            if (w > wdpi[jtype]) {
+              const double wr = w * iwdpi[jtype];
+              const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+              Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
+              Azz += fw * (Rzzi + pj[FR::R + 2]);
+              Axy += fw * (Rxyi + pj[FR::R + 3]);
+              Az += splat2(fw) * (Rzi + load2(pj + FR::R + 4));
+            }
+          }
+          const double pv = pvb[k - k0];
+          Ad -= splat2(pv);
+          Azz -= pv;
+          const double mm = mi * pj[FR::M];
+          const v2d fp01 = splat2(mm) * ((Ad * g01 + splat2(Axy) * swap2(g01)) + Az * splat2(g2));
+          const v2d tz = Az * g01;
+          const double fp2 = mm * ((tz[0] + tz[1]) + Azz * g2);
+          fi01 += fp01;
+          fi2 += fp2;
+          if (NEWTON || j < nlocal) {
+            store2(f + 3 * j, load2(f + 3 * j) - fp01);
+            f[3 * j + 2] -= fp2;
+          }
         }
       }
       fi[0] = fi01[0];
@@ -631,6 +658,8 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
   // the check needs them
   const bool store = (DIM == 3) && rstore_wanted() && rstore;
   const FailureIntactBound intact_bound = (DIM == 3 && failure_on) ? fmodel->intact_bound : nullptr;
+  // mohr/coulomb inlined (no call through the model's pointer; cos and sin of phi per type)
+  const double *mc = mc_cs.empty() ? nullptr : mc_cs.data();
 
   for (int i = from; i < to; i++) {
     if (store) rstore_ok[i] = 0;
@@ -689,7 +718,11 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
       // where bounds of the principal stresses prove the particle intact, the check is skipped
       // (the same decision, see FailureModel::intact_bound)
       double s1hi, s3lo;
-      if (!(intact_bound && sym3_eigen_bounds(s, s1hi, s3lo) && intact_bound(s1hi, s3lo, fpar[t]))) {
+      const FailureParams &fp = fpar[t];
+      const bool bounded = intact_bound && sym3_eigen_bounds(s, s1hi, s3lo) &&
+          (mc ? failure_intact_bound_mohr_coulomb_cs(s1hi, s3lo, fp, mc[2 * t], mc[2 * t + 1])
+              : intact_bound(s1hi, s3lo, fp));
+      if (!bounded) {
         FailureInput in;
         if (store) {
           principal_extremes_artificial(s, rho[i], eps_as, planar, in.s1, in.s3, ri);
@@ -698,7 +731,8 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
           principal_extremes(s, planar, in.s1, in.s3);
         }
         in.s1avg = in.s1;
-        newmode = fmodel->check(in, fpar[t]);
+        newmode = mc ? failure_mode_cs(in.s1, in.s3, fp.sigt, fp.coh, mc[2 * t], mc[2 * t + 1])
+                     : fmodel->check(in, fp);
       }
     }
     if (newmode != MODE_INTACT) {

@@ -108,13 +108,19 @@ inline bool nonlocal_chosen_fails(double s1, const FailureParams &p)
 // settles it; the shear function g = (s1 - s3)/2 + (s1 + s3)/2 sin(phi) - c cos(phi) (shear where
 // g >= 0) rises with s1 and falls with s3 (|sin(phi)| <= 1), so g(s1hi, s3lo) bounds it, and a
 // margin of 1e-12 (|s1hi| + |s3lo| + c) covers the round-off of both evaluations (a few ulps).
-inline bool failure_intact_bound_mohr_coulomb(double s1hi, double s3lo, const FailureParams &p)
+inline bool failure_intact_bound_mohr_coulomb_cs(double s1hi, double s3lo, const FailureParams &p, double cphi,
+                                                 double sphi)
 {
   if (!(s1hi < p.sigt)) return false;
-  double cphi, sphi;
-  cos_sin_cached(p.phi, cphi, sphi);
   const double g = 0.5 * (s1hi - s3lo) + 0.5 * (s1hi + s3lo) * sphi - p.coh * cphi;
   return g < -1e-12 * (std::fabs(s1hi) + std::fabs(s3lo) + std::fabs(p.coh));
+}
+
+inline bool failure_intact_bound_mohr_coulomb(double s1hi, double s3lo, const FailureParams &p)
+{
+  double cphi, sphi;
+  cos_sin_cached(p.phi, cphi, sphi);
+  return failure_intact_bound_mohr_coulomb_cs(s1hi, s3lo, p, cphi, sphi);
 }
 
 using FailureCheck = int (*)(const FailureInput &, const FailureParams &);

@@ -263,15 +263,21 @@ inline void cos_sin_cached(double phi, double &c, double &s)
   s = ls;
 }
 
-inline int failure_mode(double smax, double smin, double sigma_t, double coh, double phi)
+// the same check with cos(phi) and sin(phi) given (computed once per material by the caller)
+inline int failure_mode_cs(double smax, double smin, double sigma_t, double coh, double cphi, double sphi)
 {
   if (smax >= sigma_t) return MODE_TENSILE;
   const double s = -0.5 * (smax + smin);    // mean of extremes, compression positive
   const double r = 0.5 * (smax - smin);     // radius of the largest Mohr circle
-  double cphi, sphi;
-  cos_sin_cached(phi, cphi, sphi);
   if (r >= coh * cphi + s * sphi) return MODE_SHEAR;
   return MODE_INTACT;
+}
+
+inline int failure_mode(double smax, double smin, double sigma_t, double coh, double phi)
+{
+  double cphi, sphi;
+  cos_sin_cached(phi, cphi, sphi);
+  return failure_mode_cs(smax, smin, sigma_t, coh, cphi, sphi);
 }
 
 // uniaxial compressive strength implied by c and phi
