@@ -219,6 +219,51 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         }
         continue;
       }
+      if (ISA == ISA_AVX2) {
+        // 3D, AVX2: the 16 sums of the accumulator record as four quadruples in its layout,
+        //   (L00 L01 L02 L10) (L11 L12 L20 L21) (L22 Mxx Myy Mzz) (Mxy Mxz Myz drho),
+        // each the product of a left operand (components of v_j - v_i or of -(x_i - x_j) times
+        // the volume; drho: the mass) and a right one (components of g; drho: v_ij . g).  Per
+        // lane the operations of the sums below (a subtraction is the addition of the product
+        // with one factor negated: the same bits); the lanes of the records past x and v (the
+        // fourth lane of a load) enter no sum.  The right operands are shared by i and j.
+        const v4d xi4 = load4(pi + RR::X), vi4 = load4(pi + RR::V);
+        const v4d Vi4 = splat4(Vi), mi4 = splat4(mi);
+        v4d Q0 = splat4(0.0), Q1 = splat4(0.0), Q2 = splat4(0.0), Q3 = splat4(0.0);
+        for (int k = 0; k < n; k++) {
+          const int j = cji[k];
+          const double *pj = P + (size_t) RR::N * j;
+          const v4d d = xi4 - load4(pj + RR::X);    // x_i - x_j (lane 3: not used)
+          const v4d g = splat4(cfri[k]) * d;         // grad_i W_ij
+          const v4d vj4 = load4(pj + RR::V);         // (v_j, V_j)
+          const v4d v = vj4 - vi4;                   // v_j - v_i
+          const v4d vg = v * g;
+          const double vdotg = -((vg[0] + vg[1]) + vg[2]);    // v_ij . g
+          const v4d nd = -d;
+          const v4d Vj4 = perm4<3, 3, 3, 3>(vj4);
+          const v4d mj4 = splat4(pj[RR::M]);
+          const v4d r0 = perm4<0, 1, 2, 0>(g), r1 = perm4<1, 2, 0, 1>(g), r2 = perm4<2, 0, 1, 2>(g);
+          const v4d r3 = shuf4<1, 2, 2, 7>(g, splat4(vdotg));
+          const v4d l0 = perm4<0, 0, 0, 1>(v), l1 = perm4<1, 1, 2, 2>(v);
+          const v4d l2 = shuf4<2, 4, 5, 6>(v, nd), l3 = perm4<0, 0, 1, 1>(nd);
+          Q0 += (Vj4 * l0) * r0;
+          Q1 += (Vj4 * l1) * r1;
+          Q2 += (Vj4 * l2) * r2;
+          Q3 += shuf4<0, 1, 2, 7>(Vj4 * l3, mj4) * r3;
+          if (NEWTON || j < nlocal) {
+            double *_noalias aj = a + (size_t) AR::N * j;
+            store4(aj + 0, load4(aj + 0) + (Vi4 * l0) * r0);
+            store4(aj + 4, load4(aj + 4) + (Vi4 * l1) * r1);
+            store4(aj + 8, load4(aj + 8) + (Vi4 * l2) * r2);
+            store4(aj + 12, load4(aj + 12) + shuf4<0, 1, 2, 7>(Vi4 * l3, mi4) * r3);
+          }
+        }
+        store4(ai + 0, load4(ai + 0) + Q0);
+        store4(ai + 4, load4(ai + 4) + Q1);
+        store4(ai + 8, load4(ai + 8) + Q2);
+        store4(ai + 12, load4(ai + 12) + Q3);
+        continue;
+      }
       // 3D: x and y on pairs of lanes, z apart; L row-major (p, q), M xx yy zz xy xz yz.  Per
       // lane the same operations as the scalar sums
       //   L_i += V_j (v_j - v_i) g^T,  M_i -= V_j (x_i - x_j) g^T (symmetric part kept),

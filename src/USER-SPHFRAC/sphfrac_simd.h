@@ -59,6 +59,20 @@ SPHFRAC_SIMD_INLINE v4d make4(double a, double b, double c, double d)
 {
   return v4d{a, b, c, d};
 }
+SPHFRAC_SIMD_INLINE v4d splat4(double a)
+{
+  return v4d{a, a, a, a};
+}
+// (c[I0], c[I1], c[I2], c[I3]) of the eight lanes c = (a0 a1 a2 a3 b0 b1 b2 b3)
+typedef long long v4i_sphfrac __attribute__((vector_size(32)));
+template <int I0, int I1, int I2, int I3> SPHFRAC_SIMD_INLINE v4d shuf4(v4d a, v4d b)
+{
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, I0, I1, I2, I3);
+#else
+  return __builtin_shuffle(a, b, v4i_sphfrac{I0, I1, I2, I3});
+#endif
+}
 
 #pragma GCC diagnostic pop
 
@@ -153,7 +167,37 @@ inline v4d &operator+=(v4d &a, v4d b)
   a = a + b;
   return a;
 }
+inline v4d operator-(v4d a, v4d b)
+{
+  return make4(a.e[0] - b.e[0], a.e[1] - b.e[1], a.e[2] - b.e[2], a.e[3] - b.e[3]);
+}
+inline v4d operator-(v4d a)
+{
+  return make4(-a.e[0], -a.e[1], -a.e[2], -a.e[3]);
+}
+inline v4d splat4(double a)
+{
+  return make4(a, a, a, a);
+}
+template <int I0, int I1, int I2, int I3> inline v4d shuf4(v4d a, v4d b)
+{
+  const double c[8] = {a.e[0], a.e[1], a.e[2], a.e[3], b.e[0], b.e[1], b.e[2], b.e[3]};
+  return make4(c[I0], c[I1], c[I2], c[I3]);
+}
 
+#endif
+
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+// (a[I0], a[I1], a[I2], a[I3])
+template <int I0, int I1, int I2, int I3> SPHFRAC_SIMD_INLINE v4d perm4(v4d a)
+{
+  return shuf4<I0, I1, I2, I3>(a, a);
+}
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic pop
 #endif
 
 // (a1, a0): the lanes swapped
