@@ -67,7 +67,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
-    spacing_checked(0), energy_ref(0.0), work_ref(0.0)
+    spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
 {
   fmodel = find_failure_model("mohr/coulomb");
   single_enable = 0;
@@ -1007,22 +1007,13 @@ void PairSPHFrac::run_rate()
 {
   const int nall = atom->nlocal + atom->nghost;
   const int ntotal = force->newton_pair ? nall : atom->nlocal;
-  store_vh_range(0, atom->nlocal);
   rate_prepare();
-  rate_pack_range(0, nall);
-  rate_zero_range(acc, 0, ntotal);
+  // with the half-step velocities of this step (d_vh*, used at the setup of a restarted run) and
+  // the zeroed accumulators in one pass
+  rate_pack_range(0, nall, atom->nlocal, acc, ntotal);
   rate_range(0, list->inum, acc, true);
   if (force->newton_pair) reverse_comm_pair(comm, this);
   cache_valid = 1;
-}
-
-// the half-step velocities of this step (atoms from .. to-1), used at the setup of a restarted run
-void PairSPHFrac::store_vh_range(int from, int to)
-{
-  double **v = atom->v;
-  double *vh[3] = {atom->dvector[idx_vh[0]], atom->dvector[idx_vh[1]], atom->dvector[idx_vh[2]]};
-  for (int i = from; i < to; i++)
-    for (int k = 0; k < 3; k++) vh[k][i] = v[i][k];
 }
 
 void PairSPHFrac::accumulate_pairs(const std::function<void(int, int, double *)> &pairs)
@@ -1044,10 +1035,10 @@ void PairSPHFrac::rate_zero_range(double *a, int from, int to)
   if (to > from) memset(a + st * from, 0, sizeof(double) * st * (to - from));
 }
 
-void PairSPHFrac::rate_pack_range(int from, int to)
+void PairSPHFrac::rate_pack_range(int from, int to, int vh_to, double *zero, int zero_to)
 {
-  if (isa == ISA_AVX2) rate_pack_range_avx2(from, to);
-  else rate_pack_range_isa<ISA_GENERIC>(from, to);
+  if (isa == ISA_AVX2) rate_pack_range_avx2(from, to, vh_to, zero, zero_to);
+  else rate_pack_range_isa<ISA_GENERIC>(from, to, vh_to, zero, zero_to);
 }
 
 
@@ -1505,7 +1496,16 @@ void PairSPHFrac::run_force(double **v)
 {
   const int nall = atom->nlocal + atom->nghost;
   force_prepare();
-  force_pack_range(0, nall, v);
+  // the blow-up check's energy sums on the way (the same atoms, values and order as energy_sums;
+  // at setup the records take other velocities)
+  esum_ready = 0;
+  if (energycheck && v == atom->v) {
+    esum_pack[0] = esum_pack[1] = esum_pack[2] = 0.0;
+    force_pack_range(0, nall, v, esum_pack, atom->nlocal);
+    esum_ready = 1;
+  } else {
+    force_pack_range(0, nall, v);
+  }
   const int bad = force_range(0, list->inum, atom->f[0], nullptr);
   if (bad) nonfinite_error(bad - 1);
 }
@@ -1547,10 +1547,10 @@ void PairSPHFrac::nonfinite_error(int i)
              atom->tag[i], update->ntimestep, x[i][0], x[i][1], x[i][2]);
 }
 
-void PairSPHFrac::force_pack_range(int from, int to, double **v)
+void PairSPHFrac::force_pack_range(int from, int to, double **v, double *esum, int esum_to)
 {
-  if (isa == ISA_AVX2) force_pack_range_avx2(from, to, v);
-  else force_pack_range_isa<ISA_GENERIC>(from, to, v);
+  if (isa == ISA_AVX2) force_pack_range_avx2(from, to, v, esum, esum_to);
+  else force_pack_range_isa<ISA_GENERIC>(from, to, v, esum, esum_to);
 }
 
 

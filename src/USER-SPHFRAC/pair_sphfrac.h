@@ -166,6 +166,10 @@ class PairSPHFrac : public Pair {
   // particle spacing vs h and mass at the first setup, energy balance every step
   int spacing_checked;
   double energy_ref, work_ref;
+  // this step's energy sums (energy_sums of the local atoms), taken by the serial force pass on the
+  // way; esum_ready says they are this step's
+  double esum_pack[3];
+  int esum_ready;
   std::vector<class FixSPHFracPull *> pulls;
   std::vector<class FixSPHFracPlaten *> platens;
   void check_atoms();
@@ -197,10 +201,11 @@ class PairSPHFrac : public Pair {
   // the sums pairs(iifrom, iito, a) over the list entries into the accumulators acc (zeroed first,
   // ntotal atoms); here all entries on this thread, directly into acc
   virtual void accumulate_pairs(const std::function<void(int, int, double *)> &pairs);
-  void store_vh_range(int from, int to);
   int acc_stride() const;
   void rate_prepare();
-  void rate_pack_range(int from, int to);
+  // the rate records of atoms from .. to-1; in the same pass the half-step velocities of those
+  // below vh_to (d_vh*) and, with zero, the accumulator rows of those below zero_to
+  void rate_pack_range(int from, int to, int vh_to = 0, double *zero = nullptr, int zero_to = 0);
   void rate_zero_range(double *a, int from, int to);
   void rate_range(int iifrom, int iito, double *a, bool accumulate);
   void update_begin();
@@ -211,15 +216,17 @@ class PairSPHFrac : public Pair {
   void ensure_kernel_cache();
   template <int DIM> void correction_pass();
   template <int DIM> void correction_pairs(int iifrom, int iito, double *a);
-  void force_pack_range(int from, int to, double **v);
+  // records of atoms from .. to-1; with esum also energy_sums() of those below esum_to, added to
+  // esum in atom order (the same bits)
+  void force_pack_range(int from, int to, double **v, double *esum = nullptr, int esum_to = 0);
   int force_range(int iifrom, int iito, double *f, void *thr);
   void nonfinite_error(int i);
   virtual void tally_pair(int i, int j, int nlocal, int newton, double fx, double fy, double fz, double dx,
                           double dy, double dz, void *thr);
-  template <int DIM, int ISA> void rate_pack(int from, int to);
+  template <int DIM, int ISA> void rate_pack(int from, int to, int vh_to, double *zero, int zero_to);
   template <int DIM, int NEWTON, int CUTS, int ACC, int ISA> void rate_pairs(int iifrom, int iito, double *a);
   template <int DIM, int ISA> int update_state(int from, int to, double &lmax_bad);
-  template <int DIM, int FULL, int ISA> void force_pack(int from, int to, double **v);
+  template <int DIM, int FULL, int ISA> void force_pack(int from, int to, double **v, double *esum, int esum_to);
   template <int DIM, int NEWTON, int AS, int FULL, int ISA> int force_pairs(int iifrom, int iito, double *f, void *thr);
   // the pair loops for an instruction set (pair_sphfrac_loops.h): ISA_GENERIC is the build's
   // default, ISA_AVX2 the same code compiled for AVX2 (pair_sphfrac_avx2.cpp, x86-64 with GCC),
@@ -232,12 +239,12 @@ class PairSPHFrac : public Pair {
   template <int ISA> int force_range_isa(int iifrom, int iito, double *f, void *thr);
   void rate_range_avx2(int iifrom, int iito, double *a, bool accumulate);
   int force_range_avx2(int iifrom, int iito, double *f, void *thr);
-  template <int ISA> void rate_pack_range_isa(int from, int to);
+  template <int ISA> void rate_pack_range_isa(int from, int to, int vh_to, double *zero, int zero_to);
   template <int ISA> int update_range_isa(int from, int to, double &lmax_bad);
-  template <int ISA> void force_pack_range_isa(int from, int to, double **v);
-  void rate_pack_range_avx2(int from, int to);
+  template <int ISA> void force_pack_range_isa(int from, int to, double **v, double *esum, int esum_to);
+  void rate_pack_range_avx2(int from, int to, int vh_to, double *zero, int zero_to);
   int update_range_avx2(int from, int to, double &lmax_bad);
-  void force_pack_range_avx2(int from, int to, double **v);
+  void force_pack_range_avx2(int from, int to, double **v, double *esum, int esum_to);
 };
 
 }    // namespace LAMMPS_NS

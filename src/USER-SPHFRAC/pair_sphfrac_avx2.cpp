@@ -63,9 +63,9 @@ int PairSPHFrac::force_range_avx2(int iifrom, int iito, double *f, void *thr)
   return force_range_isa<SPHFRAC_THIS_ISA>(iifrom, iito, f, thr);
 }
 
-void PairSPHFrac::rate_pack_range_avx2(int from, int to)
+void PairSPHFrac::rate_pack_range_avx2(int from, int to, int vh_to, double *zero, int zero_to)
 {
-  rate_pack_range_isa<SPHFRAC_THIS_ISA>(from, to);
+  rate_pack_range_isa<SPHFRAC_THIS_ISA>(from, to, vh_to, zero, zero_to);
 }
 
 int PairSPHFrac::update_range_avx2(int from, int to, double &lmax_bad)
@@ -73,9 +73,9 @@ int PairSPHFrac::update_range_avx2(int from, int to, double &lmax_bad)
   return update_range_isa<SPHFRAC_THIS_ISA>(from, to, lmax_bad);
 }
 
-void PairSPHFrac::force_pack_range_avx2(int from, int to, double **v)
+void PairSPHFrac::force_pack_range_avx2(int from, int to, double **v, double *esum, int esum_to)
 {
-  force_pack_range_isa<SPHFRAC_THIS_ISA>(from, to, v);
+  force_pack_range_isa<SPHFRAC_THIS_ISA>(from, to, v, esum, esum_to);
 }
 
 #ifdef SPHFRAC_AVX2_LOOPS

@@ -194,6 +194,11 @@ void PairSPHFrac::energy_sums(int from, int to, double loc[3])
 // this rank's sums (the OpenMP style adds per-thread sums in thread order)
 void PairSPHFrac::energy_local(double loc[3])
 {
+  if (esum_ready) {
+    for (int k = 0; k < 3; k++) loc[k] = esum_pack[k];
+    esum_ready = 0;
+    return;
+  }
   loc[0] = loc[1] = loc[2] = 0.0;
   energy_sums(0, atom->nlocal, loc);
 }

@@ -17,6 +17,7 @@
 #include "force.h"
 #include "neigh_list.h"
 #include "update.h"
+#include "sphfrac_checks.h"
 #include "sphfrac_failure.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
@@ -643,10 +644,10 @@ template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double
    the stress update with the failure check, the force loop's packed records
 ------------------------------------------------------------------------- */
 
-template <int ISA> void PairSPHFrac::rate_pack_range_isa(int from, int to)
+template <int ISA> void PairSPHFrac::rate_pack_range_isa(int from, int to, int vh_to, double *zero, int zero_to)
 {
-  if (dim == 2) rate_pack<2, ISA>(from, to);
-  else rate_pack<3, ISA>(from, to);
+  if (dim == 2) rate_pack<2, ISA>(from, to, vh_to, zero, zero_to);
+  else rate_pack<3, ISA>(from, to, vh_to, zero, zero_to);
 }
 
 template <int ISA> int PairSPHFrac::update_range_isa(int from, int to, double &lmax_bad)
@@ -655,16 +656,22 @@ template <int ISA> int PairSPHFrac::update_range_isa(int from, int to, double &l
   return update_state<3, ISA>(from, to, lmax_bad);
 }
 
-template <int ISA> void PairSPHFrac::force_pack_range_isa(int from, int to, double **v)
+template <int ISA>
+void PairSPHFrac::force_pack_range_isa(int from, int to, double **v, double *esum, int esum_to)
 {
   const bool full = (correct == 2);
-  if (dim == 2) full ? force_pack<2, 1, ISA>(from, to, v) : force_pack<2, 0, ISA>(from, to, v);
-  else full ? force_pack<3, 1, ISA>(from, to, v) : force_pack<3, 0, ISA>(from, to, v);
+  if (dim == 2)
+    full ? force_pack<2, 1, ISA>(from, to, v, esum, esum_to) : force_pack<2, 0, ISA>(from, to, v, esum, esum_to);
+  else
+    full ? force_pack<3, 1, ISA>(from, to, v, esum, esum_to) : force_pack<3, 0, ISA>(from, to, v, esum, esum_to);
 }
 
-template <int DIM, int ISA> void PairSPHFrac::rate_pack(int from, int to)
+template <int DIM, int ISA> void PairSPHFrac::rate_pack(int from, int to, int vh_to, double *zero, int zero_to)
 {
   using RR = RateRec<DIM>;
+  using AR = AccRec<DIM>;
+  double *vh[3] = {atom->dvector[idx_vh[0]], atom->dvector[idx_vh[1]], atom->dvector[idx_vh[2]]};
+  if (!zero) zero_to = 0;
   double **x = atom->x;
   double **v = atom->v;
   const int *type = atom->type;
@@ -682,6 +689,12 @@ template <int DIM, int ISA> void PairSPHFrac::rate_pack(int from, int to)
     const double m = mass[type[i]];
     p[RR::VOL] = m / rho[i];
     p[RR::M] = m;
+    if (i < vh_to)
+      for (int k = 0; k < 3; k++) vh[k][i] = v[i][k];
+    if (i < zero_to) {
+      double *ai = zero + (size_t) AR::N * i;
+      for (int k = 0; k < AR::N; k++) ai[k] = 0.0;
+    }
   }
 }
 
@@ -792,8 +805,11 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
   return 0;
 }
 
-template <int DIM, int FULL, int ISA> void PairSPHFrac::force_pack(int from, int to, double **v)
+template <int DIM, int FULL, int ISA>
+void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esum_to)
 {
+  if (!esum) esum_to = 0;
+  double kin = 0.0, el = 0.0, mtot = 0.0;    // energy_sums of atoms below esum_to
   using FR = ForceRec<DIM, FULL>;
   double **x = atom->x;
   const int *type = atom->type;
@@ -818,9 +834,19 @@ template <int DIM, int FULL, int ISA> void PairSPHFrac::force_pack(int from, int
     p[FR::RHO] = rho[i];
     p[FR::M] = mass[type[i]];
     double A[6] = {0, 0, 0, 0, 0, 0}, R[6] = {0, 0, 0, 0, 0, 0}, T[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    if (mode[i] == MODE_INTACT) {
-      double s[6];
-      for (int k = 0; k < 6; k++) s[k] = sp[k][i];
+    const bool intact = (mode[i] == MODE_INTACT);
+    double s[6];
+    for (int k = 0; k < 6; k++) s[k] = sp[k][i];
+    if (i < esum_to) {
+      // as energy_sums()
+      const int t = type[i];
+      const double m = mass[t];
+      const double *vi = v[i];
+      kin += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
+      mtot += m;
+      if (intact) el += m / rho[i] * strain_energy_density(s, youngs[t], poisson[t]);
+    }
+    if (intact) {
       const double ir2 = 1.0 / (rho[i] * rho[i]);
       if (FULL) {
         double B[3][3];
@@ -846,6 +872,11 @@ template <int DIM, int FULL, int ISA> void PairSPHFrac::force_pack(int from, int
     } else {
       for (int k = 0; k < FR::NT; k++) p[FR::A + k] = A[(DIM == 2) ? comp2[k] : k];
     }
+  }
+  if (esum) {
+    esum[0] += kin;
+    esum[1] += el;
+    esum[2] += mtot;
   }
 }
 

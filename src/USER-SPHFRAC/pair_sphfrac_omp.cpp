@@ -204,8 +204,7 @@ void PairSPHFracOMP::run_rate()
   {
     int ifrom, ito, tid;
     loop_setup_thr(ifrom, ito, tid, nall, nthreads);
-    store_vh_range(ifrom, MIN(ito, nlocal));
-    rate_pack_range(ifrom, ito);
+    rate_pack_range(ifrom, ito, MIN(ito, nlocal));    // with the half-step velocities
     double *a = acc_zero_thr(tid);
     sync_threads();
     loop_setup_thr(ifrom, ito, tid, inum, nthreads);

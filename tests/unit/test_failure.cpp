@@ -162,6 +162,40 @@ TEST(FailureRegistry, MohrCoulombIntactBoundNeverHidesAFailure)
   EXPECT_TRUE(mc->intact_bound(0.0, -0.999 * mc_ucs(p.coh, p.phi), p));
 }
 
+TEST(FailureRegistry, MohrCoulombWithGivenCosSinIsTheSameCheck)
+{
+  // the pair style's stress update calls the Mohr-Coulomb check and its bound with cos(phi) and
+  // sin(phi) computed once per type: the same decision as the registry's functions, on inputs
+  // near the tension cut-off, the shear envelope and far from both, for several angles in turn
+  // (the cache of cos_sin_cached changes with each)
+  const FailureModel *mc = find_failure_model("mohr/coulomb");
+  Rnd11 rnd{4242};
+  int tensile = 0, shear = 0, intact = 0, bounded = 0;
+  for (int k = 0; k < 100000; k++) {
+    FailureParams p;
+    p.sigt = 1e6 * (1.0 + 0.9 * rnd());
+    p.coh = 3e6 * (1.0 + 0.9 * rnd());
+    p.phi = (k % 5 == 0) ? 0.0 : (30.0 + 25.0 * rnd()) * SPHFRAC_PI / 180.0;
+    const double cphi = std::cos(p.phi), sphi = std::sin(p.phi);
+    const double span = (k % 3 == 0) ? 2.0 * p.sigt : 4.0 * p.coh;
+    const double s1 = span * rnd(), s3 = s1 - span * (rnd() + 1.0);
+    FailureInput in{s1, s3, s1};
+    const int mode = failure_mode_cs(s1, s3, p.sigt, p.coh, cphi, sphi);
+    ASSERT_EQ(mode, mc->check(in, p)) << k;
+    ASSERT_EQ(mode, failure_mode(s1, s3, p.sigt, p.coh, p.phi)) << k;
+    tensile += (mode == MODE_TENSILE);
+    shear += (mode == MODE_SHEAR);
+    intact += (mode == MODE_INTACT);
+    const bool b = failure_intact_bound_mohr_coulomb_cs(s1, s3, p, cphi, sphi);
+    ASSERT_EQ(b, mc->intact_bound(s1, s3, p)) << k;
+    bounded += b;
+  }
+  EXPECT_GT(tensile, 1000);
+  EXPECT_GT(shear, 1000);
+  EXPECT_GT(intact, 1000);
+  EXPECT_GT(bounded, 1000);
+}
+
 TEST(FailureRegistry, NonlocalTensionFromTheAverageShearLocal)
 {
   FailureParams p;
