@@ -163,11 +163,10 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         // 2D on pairs of lanes (x, y): per lane the same operations as the scalar sums.  The AVX2
         // loops add them as quadruples, L (xx xy yx yy) and (M xx, M yy, M xy, drho), the
         // accumulator record's layout (L 0-3, M 4-6, drho 7; a subtraction is the addition of the
-        // product times -1); the default loops keep pairs (the rows of L, the diagonal of M): GCC
+        // product with one factor negated); the default loops keep pairs (the rows of L, the diagonal of M): GCC
         // splits quadruples through memory there, which costs more than it saves
         const bool quad = (ISA == ISA_AVX2);
         const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
-        const v4d sgn = make4(-1.0, -1.0, -1.0, 1.0);
         v4d L4 = make4(0.0, 0.0, 0.0, 0.0), M4 = make4(0.0, 0.0, 0.0, 0.0);
         v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
         double Mxy = 0.0, dri = 0.0;
@@ -186,12 +185,15 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
           const bool to_j = NEWTON || j < nlocal;
           const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
           if (quad) {
+            // M's lanes as products with the volume times -(x_i - x_j): the negated product, bit
+            // for bit
+            const v2d nd = -d, ndV = splat2(Vj) * nd, neV = splat2(Vi) * nd;
             const v4d gg = make4(g[0], g[1], g[0], g[1]), gm = make4(g[0], g[1], g[1], vdotg);
             L4 += make4(aV[0], aV[0], aV[1], aV[1]) * gg;
-            M4 += sgn * (make4(dV[0], dV[1], dV[0], mj) * gm);
+            M4 += make4(ndV[0], ndV[1], ndV[0], mj) * gm;
             if (to_j) {
               store4(aj + AR::L, load4(aj + AR::L) + make4(bV[0], bV[0], bV[1], bV[1]) * gg);
-              store4(aj + AR::M, load4(aj + AR::M) + sgn * (make4(eV[0], eV[1], eV[0], mi) * gm));
+              store4(aj + AR::M, load4(aj + AR::M) + make4(neV[0], neV[1], neV[0], mi) * gm);
             }
           } else {
             L0 += splat2(aV[0]) * g;
