@@ -921,6 +921,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
     pjx.resize(pairoff[inum]);
     ppos.resize(pairoff[inum]);
     pnb.assign(inum, 0);
+    pstart.assign(inum, 0);
     list_epoch++;
     if (!seg.empty()) build_pair_cuts();
     if (crackcut > 0.0) {
@@ -1463,8 +1464,8 @@ template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, doub
     const double xi[3] = {x[i][0], x[i][1], x[i][2]};
     const double Vi = mass[type[i]] / rho[i];
     double *Mi = a + (size_t) AR::N * i + AR::M;
-    const int off = pairoff[ii];
-    for (int k = off; k < off + pnb[ii]; k++) {
+    const int off = pairoff[ii], cs = pstart[ii];
+    for (int k = cs; k < cs + pnb[ii]; k++) {
       const int j = pjx[k];
       if (mode[j] != MODE_INTACT) continue;
       if (recheck && paircut[off + ppos[k]]) continue;
@@ -1870,7 +1871,7 @@ double PairSPHFrac::memory_usage()
   double bytes = (double) nmax * (AccRec<3>::N + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
   if (rstore_ok) bytes += (double) nmax;
   bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
-  bytes += (double) (pnb.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
+  bytes += (double) (pnb.capacity() + pstart.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
   return bytes;
 }

@@ -109,9 +109,10 @@ class PairSPHFrac : public Pair {
   std::vector<int> pairoff;
   std::vector<unsigned char> paircut;
   // the interacting (kernel) pairs of this step's rate loop, compacted per list entry ii at
-  // pairoff[ii] .. pairoff[ii] + pnb[ii] - 1 in list order: neighbour index, list position (kept only
-  // with cuts or contact), W, (dW/dr)/r
-  std::vector<int> pnb, pjx, ppos;
+  // pstart[ii] .. pstart[ii] + pnb[ii] - 1 in list order (pstart[ii] <= pairoff[ii]: the pairs of a
+  // block of entries follow each other): neighbour index, list position (kept only with cuts or
+  // contact), W, (dW/dr)/r
+  std::vector<int> pnb, pstart, pjx, ppos;
   std::vector<double> pw, pfr;
   // per-atom records (local + ghost) streamed by the pair loops, packed once per step:
   // rate loop x, v, m/rho, m; force loop x, v, rho, m, s/rho^2, artificial stress

@@ -85,17 +85,22 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
   const unsigned char *cut = paircut.data();
   double *_noalias cw = pw.data(), *_noalias cfr = pfr.data();
   int *_noalias cj = pjx.data(), *_noalias cpos = ppos.data(), *_noalias nb = pnb.data();
+  int *_noalias cstart = pstart.data();
   // list positions are read only with fissure/crack cuts (rechecked in the force loop) or contact
   const bool need_pos = CUTS || contact > 0.0;
 
   for (int ib = iifrom; ib < iito; ib += KBLOCK) {
     const int ie = (iito - ib < KBLOCK) ? iito : ib + KBLOCK;
-    // stage 1, on a block of atoms: the squared distances of all their list entries (in list
-    // order, at pairoff[ii]: contiguous over the block), then the kernel on all of them in one
-    // loop without branches that the compiler vectorises (square roots and divisions of several
-    // pairs at once); no kernel interaction (W = 0): outside the support (also every pair with a
-    // failed particle, FAR_AWAY, and every pair of a failed i) or cut by a fissure/crack.  nb
-    // counts the pairs inside for now.
+    // stage 1, on a block of atoms: the squared distances of their list entries, the pairs inside
+    // the support kept (compacted as they come, without branches: every entry written, the count
+    // advanced only for those inside; the pairs of the block follow each other from pairoff[ib],
+    // those of entry ii at cstart[ii] <= pairoff[ii]: no entry is written before it is read, as
+    // the list is read, not these arrays); then the kernel on all pairs of the block in one loop
+    // without branches that the compiler vectorises (square roots and divisions of several pairs
+    // at once).  Not kept: outside the support (also every pair with a failed particle, FAR_AWAY,
+    // and every pair of a failed i) or cut by a fissure/crack.  (A pair at the rim, r^2 < 4h^2
+    // with W rounded to 0, is kept: it adds exact zeros.)
+    int cur = pairoff[ib];
     for (int ii = ib; ii < ie; ii++) {
       const int i = ilist[ii];
       const int *jlist = firstneigh[i];
@@ -105,11 +110,11 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
       const bool intact = (mode[i] == MODE_INTACT);
       double xi[DIM];
       for (int d = 0; d < DIM; d++) xi[d] = pi[RR::X + d];
-      int inside = 0;
+      int n = 0;
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        cj[off + jj] = j;
-        if (need_pos) cpos[off + jj] = jj;
+        cj[cur + n] = j;
+        if (need_pos) cpos[cur + n] = jj;
         const double *pj = P + (size_t) RR::N * j;
         double r2 = 0.0;
         for (int k = 0; k < DIM; k++) {
@@ -117,47 +122,28 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
           r2 += dk * dk;
         }
         const double rc = ((CUTS && cut[off + jj]) || !intact) ? cut2 : r2;
-        cw[off + jj] = rc;
-        inside += (rc < cut2);
+        cw[cur + n] = rc;
+        n += (rc < cut2);
       }
-      nb[ii] = inside;
+      cstart[ii] = cur;
+      nb[ii] = n;
+      cur += n;
     }
     {
-      const int p0 = pairoff[ib], np = pairoff[ie] - p0;
+      const int p0 = pairoff[ib], np = cur - p0;
       if (kern == KERNEL_CUBIC) kernel_inplace<KERNEL_CUBIC>(cw + p0, cfr + p0, np, cut2, norm, hinv);
       else kernel_inplace<KERNEL_WENDLAND>(cw + p0, cfr + p0, np, cut2, norm, hinv);
     }
+    if (!ACC) continue;
     for (int ii = ib; ii < ie; ii++) {
       const int i = ilist[ii];
-      if (mode[i] != MODE_INTACT) {
-        nb[ii] = 0;
-        continue;
-      }
-      const int jnum = numneigh[i];
-      const int off = pairoff[ii];
+      if (mode[i] != MODE_INTACT) continue;    // (no pairs kept)
+      const int n = nb[ii];
       const double *pi = P + (size_t) RR::N * i;
-      // the interacting pairs compacted in place (without branches: every entry copied, the count
-      // advanced only for W > 0), if some are not.  (A pair at the rim, r^2 < 4h^2 with W rounded
-      // to 0, stays where all are inside: it adds exact zeros.)
-      int n = nb[ii];
-      if (n < jnum) {
-        n = 0;
-        for (int c = 0; c < jnum; c++) {
-          const int src = off + c, dst = off + n;    // dst <= src
-          const double w = cw[src];
-          cj[dst] = cj[src];
-          if (need_pos) cpos[dst] = cpos[src];
-          cw[dst] = w;
-          cfr[dst] = cfr[src];
-          n += (w != 0.0);
-        }
-        nb[ii] = n;
-      }
-      if (!ACC) continue;
       // stage 2: the sums over the interacting pairs
       const double Vi = pi[RR::VOL], mi = pi[RR::M];
-      const int *_noalias cji = cj + off;
-      const double *_noalias cfri = cfr + off;
+      const int *_noalias cji = cj + cstart[ii];
+      const double *_noalias cfri = cfr + cstart[ii];
       double *_noalias ai = a + (size_t) AR::N * i;
       if (DIM == 2) {
         // 2D on pairs of lanes (x, y): per lane the same operations as the scalar sums.  The AVX2
@@ -394,7 +380,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     const double rhoi = pi[FR::RHO], mi = pi[FR::M];
     const double *wdpi = wdp[itype], *iwdpi = iwdp[itype], *acbari = acbar[itype];
     double fi[DIM] = {};
-    const int off = pairoff[ii];
+    const int off = pairoff[ii];    // list-aligned arrays (cuts)
+    const int cs = pstart[ii];      // compacted pairs
     const int nbi = pnb[ii];
 
     // the force of a bonded pair (kernel values w, fr of this step's rate loop)
@@ -461,8 +448,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       const v2d Adi = load2(pi + FR::A), Rdi = load2(pi + FR::R);
       const double Axyi = pi[FR::A + 2], Rxyi = pi[FR::R + 2];
       v2d fi2 = splat2(0.0);
-      for (int k0 = off; k0 < off + nbi; k0 += PVCHUNK) {
-        const int k1 = (off + nbi - k0 < PVCHUNK) ? off + nbi : k0 + PVCHUNK;
+      for (int k0 = cs; k0 < cs + nbi; k0 += PVCHUNK) {
+        const int k1 = (cs + nbi - k0 < PVCHUNK) ? cs + nbi : k0 + PVCHUNK;
         // pre-pass: the viscosity term of each pair (its division off the force's dependency
         // chain, so the processor overlaps more pairs); same operations as in bond_force
         double pvb[PVCHUNK];
@@ -512,8 +499,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       const double Azzi = pi[FR::A + 2], Axyi = pi[FR::A + 3], Rzzi = pi[FR::R + 2], Rxyi = pi[FR::R + 3];
       v2d fi01 = splat2(0.0);
       double fi2 = 0.0;
-      for (int k0 = off; k0 < off + nbi; k0 += PVCHUNK) {
-        const int k1 = (off + nbi - k0 < PVCHUNK) ? off + nbi : k0 + PVCHUNK;
+      for (int k0 = cs; k0 < cs + nbi; k0 += PVCHUNK) {
+        const int k1 = (cs + nbi - k0 < PVCHUNK) ? cs + nbi : k0 + PVCHUNK;
         // pre-pass: the viscosity term of each pair, as in 2D
         double pvb[PVCHUNK];
         for (int k = k0; k < k1; k++) {
@@ -570,7 +557,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     } else if (!use_contact) {
       // the compacted interacting pairs of the rate loop; a pair bonded there is bonded here
       // unless j failed in between or a crack cut appeared
-      for (int k = off; k < off + nbi; k++) {
+      for (int k = cs; k < cs + nbi; k++) {
         const int j = cj[k];
         if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
         const double *pj = P + (size_t) FR::N * j;
@@ -587,9 +574,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       // list order), compression-only contact across failed particles and fissure cuts for the rest
       const int *jlist = firstneigh[i];
       const int jnum = numneigh[i];
-      int k = off;
+      int k = cs;
       for (int jj = 0; jj < jnum; jj++) {
-        const bool listed = (k < off + nbi) && cpos[k] == jj;
+        const bool listed = (k < cs + nbi) && cpos[k] == jj;
         const int kk = k;
         if (listed) k++;
         const int j = jlist[jj] & NEIGHMASK;
