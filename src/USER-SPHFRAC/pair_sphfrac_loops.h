@@ -833,10 +833,19 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
       const double *vi = v[i];
       kin += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
       mtot += m;
-      if (intact) el += m / rho[i] * strain_energy_density(s, youngs[t], poisson[t]);
+      if (intact) {
+        // m / rho and the energy density's division as one pair of lanes (the same two divisions)
+        double num, den;
+        strain_energy_parts(s, youngs[t], poisson[t], num, den);
+        const v2d q = make2(m, num) / make2(rho[i], den);
+        el += q[0] * q[1];
+      }
     }
     if (intact) {
-      const double ir2 = 1.0 / (rho[i] * rho[i]);
+      // 1 / rho^2 and the artificial stress's factor -eps / rho^2 as one pair of lanes
+      const double rr = rho[i] * rho[i];
+      const v2d q = make2(1.0, -eps_as) / splat2(rr);
+      const double ir2 = q[0];
       if (FULL) {
         double B[3][3];
         for (int a = 0; a < 3; a++)
@@ -850,7 +859,7 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
           const double *ri = rstore + 6 * (size_t) i;
           for (int k = 0; k < 6; k++) R[k] = ri[k];
         } else {
-          artificial_stress(s, rho[i], eps_as, planar, R);
+          artificial_stress_f(s, q[1], planar, R);
         }
       }
     }

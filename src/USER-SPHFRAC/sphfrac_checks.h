@@ -23,11 +23,20 @@ static constexpr double MASS_RATIO_MAX = 2.0;
 
 // elastic strain energy density of stress s (xx yy zz xy xz yz) in an isotropic linear elastic
 // material: ((1 + nu) s:s - nu (tr s)^2) / (2E); plane stress has szz = 0, plane strain its szz
-inline double strain_energy_density(const double s[6], double E, double nu)
+// its numerator and denominator (strain_energy_density = num / den)
+inline void strain_energy_parts(const double s[6], double E, double nu, double &num, double &den)
 {
   const double ss = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
   const double tr = s[0] + s[1] + s[2];
-  return ((1.0 + nu) * ss - nu * tr * tr) / (2.0 * E);
+  num = (1.0 + nu) * ss - nu * tr * tr;
+  den = 2.0 * E;
+}
+
+inline double strain_energy_density(const double s[6], double E, double nu)
+{
+  double num, den;
+  strain_energy_parts(s, E, nu, num, den);
+  return num / den;
 }
 
 // true if the mechanical energy e (kinetic + elastic) is more than ENERGY_BLOWUP_FACTOR times the

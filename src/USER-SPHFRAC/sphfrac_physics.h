@@ -385,11 +385,16 @@ inline void artificial_stress_3d(const double s[6], double f, double r[6])
   artificial_stress_sym3(s, ev, f, r);
 }
 
-inline void artificial_stress(const double s[6], double rho, double eps, int planar, double r[6])
+// the same with f = -eps / rho^2 given
+inline void artificial_stress_f(const double s[6], double f, int planar, double r[6])
 {
-  const double f = -eps / (rho * rho);
   if (planar != SOLID_3D) artificial_stress_2d(s, f, r);
   else artificial_stress_3d(s, f, r);
+}
+
+inline void artificial_stress(const double s[6], double rho, double eps, int planar, double r[6])
+{
+  artificial_stress_f(s, -eps / (rho * rho), planar, r);
 }
 
 // principal_extremes() and artificial_stress() of the same stress, in 3D from one

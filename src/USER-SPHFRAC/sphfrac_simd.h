@@ -117,6 +117,10 @@ inline v2d operator*(v2d a, v2d b)
 {
   return make2(a.e[0] * b.e[0], a.e[1] * b.e[1]);
 }
+inline v2d operator/(v2d a, v2d b)
+{
+  return make2(a.e[0] / b.e[0], a.e[1] / b.e[1]);
+}
 inline v2d operator-(v2d a)
 {
   return make2(-a.e[0], -a.e[1]);
