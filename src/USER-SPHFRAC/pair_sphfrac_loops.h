@@ -739,13 +739,16 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
       return i + 1;
     }
     double s[6], ds[6];
-    for (int k = 0; k < 6; k++) s[k] = sp[k][i];
+    // 2D: xz and yz stay 0 (no rate, unused by the update): neither read nor written
+    constexpr int NS = (DIM == 2) ? 4 : 6;
+    s[4] = s[5] = 0.0;
+    for (int k = 0; k < NS; k++) s[k] = sp[k][i];
     Elastic el;
     el.lambda = lam[t];
     el.G = shear[t];
     el.cp = cp[t];
     stress_rate(L, s, el, planar, ds);
-    for (int k = 0; k < 6; k++) s[k] += dt * ds[k];
+    for (int k = 0; k < NS; k++) s[k] += dt * ds[k];
     rho[i] += dt * ai[AR::RHO];
 
     int newmode = MODE_INTACT;
@@ -785,7 +788,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
     if (newmode != MODE_INTACT) {
       fail_atom(i, newmode, s, time);
     } else {
-      for (int k = 0; k < 6; k++) sp[k][i] = s[k];
+      for (int k = 0; k < NS; k++) sp[k][i] = s[k];
       // elsewhere the force pass computes it (cheaper than storing it for a definite stress, and
       // still one eigen-decomposition at most)
       if (haveR) rstore_ok[i] = 1;
@@ -824,8 +827,11 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
     p[FR::M] = mass[type[i]];
     double A[6] = {0, 0, 0, 0, 0, 0}, R[6] = {0, 0, 0, 0, 0, 0}, T[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const bool intact = (mode[i] == MODE_INTACT);
+    // 2D: xz and yz enter only the energy sums (the records take xx yy zz xy)
+    constexpr int NS = (DIM == 2) ? 4 : 6;
     double s[6];
-    for (int k = 0; k < 6; k++) s[k] = sp[k][i];
+    s[4] = s[5] = 0.0;
+    for (int k = 0; k < NS; k++) s[k] = sp[k][i];
     if (i < esum_to) {
       // as energy_sums()
       const int t = type[i];
@@ -836,6 +842,7 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
       if (intact) {
         // m / rho and the energy density's division as one pair of lanes (the same two divisions)
         double num, den;
+        for (int k = NS; k < 6; k++) s[k] = sp[k][i];
         strain_energy_parts(s, youngs[t], poisson[t], num, den);
         const v2d q = make2(m, num) / make2(rho[i], den);
         el += q[0] * q[1];
