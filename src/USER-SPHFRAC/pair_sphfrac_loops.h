@@ -693,7 +693,8 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
 {
   using AR = AccRec<DIM>;
   const int *type = atom->type;
-  const int *amask = atom->mask;
+  // failgroup all (group bit 1, which every atom has): no look at the masks
+  const int *amask = (failbit == 1) ? nullptr : atom->mask;
   int *mode = atom->ivector[idx_mode];
   double *rho = atom->dvector[idx_rho];
   double *sp[6];
@@ -764,7 +765,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
       } else {
         principal_extremes(s, planar, s1loc[i], s3loc[i]);
       }
-    } else if (failure_on && (amask[i] & failbit)) {
+    } else if (failure_on && (!amask || (amask[i] & failbit))) {
       // where bounds of the principal stresses prove the particle intact, the check is skipped
       // (the same decision, see FailureModel::intact_bound)
       double s1hi, s3lo;
