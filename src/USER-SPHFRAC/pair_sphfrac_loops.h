@@ -43,6 +43,40 @@ constexpr int KBLOCK = 16;
 // pairs per chunk of the force loops' viscosity pre-pass
 constexpr int PVCHUNK = 32;
 
+// Monaghan viscosity for approaching pairs only (v_ij . x_ij = vx < 0), without a branch (its sign
+// is no branch the processor can predict): t = h min(vx, 0) is 0 for the others, and so is Pi.
+// With D = r^2 + eta^2, mu = t / D and Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division
+// (ac = alpha c, rhosum = rho_i + rho_j):
+inline double viscous_term(double vx, double r2, double hh, double bet, double ac, double eta2, double rhosum)
+{
+  const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
+  return 2.0 * t * (bet * t - ac * D) / (D * D * rhosum);
+}
+
+// viscous_term of the compacted pairs k0 .. k1-1 of atom i (position xi, velocity vi, density
+// rhoi) into pv[0 ..]: the distance and v_ij . x_ij with x and y on a pair of lanes, z apart (the
+// sums of the general loop: (x + y) + z)
+template <int DIM, class FR>
+inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, const double *xi, const double *vi,
+                            double rhoi, const int *type, const double *acbari, double hh, double bet,
+                            double eta2, double *_noalias pv)
+{
+  const v2d xi01 = load2(xi), vi01 = load2(vi);
+  for (int k = k0; k < k1; k++) {
+    const double *pj = P + (size_t) FR::N * cj[k];
+    const v2d d01 = xi01 - load2(pj + FR::X);
+    const v2d dd = d01 * d01;
+    const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
+    double r2 = dd[0] + dd[1], vx = dv[0] + dv[1];
+    if (DIM == 3) {
+      const double d2 = xi[2] - pj[FR::X + 2];
+      r2 = r2 + d2 * d2;
+      vx = vx + (vi[2] - pj[FR::V + 2]) * d2;
+    }
+    pv[k - k0] = viscous_term(vx, r2, hh, bet, acbari[type[cj[k]]], eta2, rhoi + pj[FR::RHO]);
+  }
+}
+
 // in place: wr[c] holds a squared distance on entry, W on exit, fr[c] (dW/dr)/r; both 0 where the
 // squared distance is >= cut2
 template <int KERN>
@@ -383,6 +417,13 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     const int off = pairoff[ii];    // list-aligned arrays (cuts)
     const int cs = pstart[ii];      // compacted pairs
     const int nbi = pnb[ii];
+    // a compacted pair k (neighbour j) that is no longer bonded: j failed since the rate loop, or
+    // a crack cut appeared
+    auto unbonded = [&](int k, int j) {
+      return checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]));
+    };
+    // end of the chunk of the viscosity pre-pass that starts at k0
+    auto chunk_end = [&](int k0) { return (cs + nbi - k0 < PVCHUNK) ? cs + nbi : k0 + PVCHUNK; };
 
     // the force of a bonded pair (kernel values w, fr of this step's rate loop)
     auto bond_force = [&](const double *pj, int jtype, double w, double fr, const double *d, double r2,
@@ -401,12 +442,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       double vx = 0.0;
       for (int k = 0; k < DIM; k++) vx += (vi[k] - pj[FR::V + k]) * d[k];
       {
-        // Monaghan viscosity for approaching pairs only (v_ij . x_ij < 0), without a branch (its
-        // sign is no branch the processor can predict): t = h min(v_ij . x_ij, 0) is 0 for the
-        // others, and so is Pi.  With D = r^2 + eta^2, mu = t / D and
-        // Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division:
-        const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
-        const double pv = 2.0 * t * (bet * t - acbari[jtype] * D) / (D * D * (rhoi + pj[FR::RHO]));
+        const double pv = viscous_term(vx, r2, hh, bet, acbari[jtype], eta2, rhoi + pj[FR::RHO]);
         A[XX] -= pv;
         A[YY] -= pv;
         if (DIM == 3) A[ZZ] -= pv;
@@ -444,28 +480,19 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     if (DIM == 2 && !FULL && !use_contact && !evf) {
       // as the general loop below, on pairs of lanes (x, y; the xx and yy components of the
       // tensors): per lane the same operations
-      const v2d xi2 = load2(pi + FR::X), vi2 = load2(pi + FR::V);
+      const v2d xi2 = load2(pi + FR::X);
       const v2d Adi = load2(pi + FR::A), Rdi = load2(pi + FR::R);
       const double Axyi = pi[FR::A + 2], Rxyi = pi[FR::R + 2];
       v2d fi2 = splat2(0.0);
       for (int k0 = cs; k0 < cs + nbi; k0 += PVCHUNK) {
-        const int k1 = (cs + nbi - k0 < PVCHUNK) ? cs + nbi : k0 + PVCHUNK;
+        const int k1 = chunk_end(k0);
         // pre-pass: the viscosity term of each pair (its division off the force's dependency
-        // chain, so the processor overlaps more pairs); same operations as in bond_force
+        // chain, so the processor overlaps more pairs)
         double pvb[PVCHUNK];
-        for (int k = k0; k < k1; k++) {
-          const double *pj = P + (size_t) FR::N * cj[k];
-          const v2d d = xi2 - load2(pj + FR::X);
-          const v2d dd = d * d;
-          const double r2 = dd[0] + dd[1];
-          const v2d dv = (vi2 - load2(pj + FR::V)) * d;
-          const double vx = dv[0] + dv[1];
-          const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
-          pvb[k - k0] = 2.0 * t * (bet * t - acbari[type[cj[k]]] * D) / (D * D * (rhoi + pj[FR::RHO]));
-        }
+        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
-          if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
+          if (unbonded(k, j)) continue;
           const double *pj = P + (size_t) FR::N * j;
           const double w = cw[k];
           const v2d d = xi2 - load2(pj + FR::X);
@@ -492,31 +519,21 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     } else if (DIM == 3 && !FULL && !use_contact && !evf) {
       // 3D: x and y (and the tensor pairs xx yy, xz yz) on pairs of lanes, z apart; per lane the
       // same operations as the general loop below
-      const v2d xi01 = load2(pi + FR::X), vi01 = load2(pi + FR::V);
-      const double xi2 = pi[FR::X + 2], vi2 = pi[FR::V + 2];
+      const v2d xi01 = load2(pi + FR::X);
+      const double xi2 = pi[FR::X + 2];
       const v2d Adi = load2(pi + FR::A), Azi = load2(pi + FR::A + 4);
       const v2d Rdi = load2(pi + FR::R), Rzi = load2(pi + FR::R + 4);
       const double Azzi = pi[FR::A + 2], Axyi = pi[FR::A + 3], Rzzi = pi[FR::R + 2], Rxyi = pi[FR::R + 3];
       v2d fi01 = splat2(0.0);
       double fi2 = 0.0;
       for (int k0 = cs; k0 < cs + nbi; k0 += PVCHUNK) {
-        const int k1 = (cs + nbi - k0 < PVCHUNK) ? cs + nbi : k0 + PVCHUNK;
+        const int k1 = chunk_end(k0);
         // pre-pass: the viscosity term of each pair, as in 2D
         double pvb[PVCHUNK];
-        for (int k = k0; k < k1; k++) {
-          const double *pj = P + (size_t) FR::N * cj[k];
-          const v2d d01 = xi01 - load2(pj + FR::X);
-          const double d2 = xi2 - pj[FR::X + 2];
-          const v2d dd = d01 * d01;
-          const double r2 = (dd[0] + dd[1]) + d2 * d2;
-          const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
-          const double vx = (dv[0] + dv[1]) + (vi2 - pj[FR::V + 2]) * d2;
-          const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
-          pvb[k - k0] = 2.0 * t * (bet * t - acbari[type[cj[k]]] * D) / (D * D * (rhoi + pj[FR::RHO]));
-        }
+        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
-          if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
+          if (unbonded(k, j)) continue;
           const double *pj = P + (size_t) FR::N * j;
           const double w = cw[k], fr = cfr[k];
           const v2d d01 = xi01 - load2(pj + FR::X);
@@ -559,7 +576,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       // unless j failed in between or a crack cut appeared
       for (int k = cs; k < cs + nbi; k++) {
         const int j = cj[k];
-        if (checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]))) continue;
+        if (unbonded(k, j)) continue;
         const double *pj = P + (size_t) FR::N * j;
         double d[DIM], r2 = 0.0, fp[DIM];
         for (int q = 0; q < DIM; q++) {
