@@ -995,7 +995,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
 
 int PairSPHFrac::acc_stride() const
 {
-  return dim * dim + dim * (dim + 1) / 2 + 1;
+  return (dim == 2) ? AccRec<2>::N : AccRec<3>::N;
 }
 
 /* ----------------------------------------------------------------------

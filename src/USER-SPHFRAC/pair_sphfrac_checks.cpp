@@ -177,13 +177,12 @@ void PairSPHFrac::energy_sums(int from, int to, double loc[3])
   for (int i = from; i < to; i++) {
     const int t = type[i];
     const double m = mass[t];
-    const double *vi = v[i];
-    kin += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
+    kin += particle_kinetic_energy(m, v[i]);
     mtot += m;
     if (mode[i] == MODE_INTACT) {
       double s[6];
       for (int k = 0; k < 6; k++) s[k] = sp[k][i];
-      el += m / rho[i] * strain_energy_density(s, youngs[t], poisson[t]);
+      el += particle_elastic_energy(m, rho[i], s, youngs[t], poisson[t]);
     }
   }
   loc[0] += kin;

@@ -77,28 +77,25 @@ inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, cons
   }
 }
 
-// in place: wr[c] holds a squared distance on entry, W on exit, fr[c] (dW/dr)/r; both 0 where the
-// squared distance is >= cut2
+// in place: wr[c] holds a squared distance inside the support on entry (the rate loop keeps only
+// those), W on exit, fr[c] (dW/dr)/r
 template <int KERN>
-inline void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double cut2, double norm, double hinv)
+inline void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double norm, double hinv)
 {
   for (int c = 0; c < n; c++) {
-    const double r2 = wr[c];
-    const double r = sqrt(r2);
+    const double r = sqrt(wr[c]);
     const double q0 = r * hinv;
-    const double q = (q0 < 2.0) ? q0 : 2.0;
+    const double q = (q0 < 2.0) ? q0 : 2.0;    // r * (1/h) may round above 2 at the rim
     double w, dw;
     kernel_eval_inside(KERN, q, norm, hinv, w, dw);
-    const double f = dw / r;
-    const bool inside = r2 < cut2;
-    wr[c] = inside ? w : 0.0;
-    fr[c] = inside ? f : 0.0;
+    wr[c] = w;
+    fr[c] = dw / r;
   }
 }
 }    // namespace
 
 // pairs of list entries iifrom .. iito-1: the interacting pairs of each i compacted in list order
-// (pnb[ii] of them at pairoff[ii] ..: neighbour pjx, list position ppos, W pw, (dW/dr)/r pfr) and,
+// (pnb[ii] of them at pstart[ii] ..: neighbour pjx, list position ppos, W pw, (dW/dr)/r pfr) and,
 // with ACC, the sums of L, M and drho into a (stride AccRec<DIM>::N, i's own sums in registers,
 // j's scattered; with NEWTON also into ghost atoms)
 template <int DIM, int NEWTON, int CUTS, int ACC, int ISA>
@@ -165,8 +162,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
     }
     {
       const int p0 = pairoff[ib], np = cur - p0;
-      if (kern == KERNEL_CUBIC) kernel_inplace<KERNEL_CUBIC>(cw + p0, cfr + p0, np, cut2, norm, hinv);
-      else kernel_inplace<KERNEL_WENDLAND>(cw + p0, cfr + p0, np, cut2, norm, hinv);
+      if (kern == KERNEL_CUBIC) kernel_inplace<KERNEL_CUBIC>(cw + p0, cfr + p0, np, norm, hinv);
+      else kernel_inplace<KERNEL_WENDLAND>(cw + p0, cfr + p0, np, norm, hinv);
     }
     if (!ACC) continue;
     for (int ii = ib; ii < ie; ii++) {
@@ -854,16 +851,11 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
       // as energy_sums()
       const int t = type[i];
       const double m = mass[t];
-      const double *vi = v[i];
-      kin += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
+      kin += particle_kinetic_energy(m, v[i]);
       mtot += m;
       if (intact) {
-        // m / rho and the energy density's division as one pair of lanes (the same two divisions)
-        double num, den;
         for (int k = NS; k < 6; k++) s[k] = sp[k][i];
-        strain_energy_parts(s, youngs[t], poisson[t], num, den);
-        const v2d q = make2(m, num) / make2(rho[i], den);
-        el += q[0] * q[1];
+        el += particle_elastic_energy(m, rho[i], s, youngs[t], poisson[t]);
       }
     }
     if (intact) {

@@ -6,6 +6,8 @@
 #ifndef LMP_SPHFRAC_CHECKS_H
 #define LMP_SPHFRAC_CHECKS_H
 
+#include "sphfrac_simd.h"
+
 #include <cmath>
 
 namespace SPHFRAC_NS {
@@ -21,9 +23,7 @@ static constexpr double ENERGY_BLOWUP_FACTOR = 2.0;
 static constexpr double MASS_RATIO_MIN = 0.5;
 static constexpr double MASS_RATIO_MAX = 2.0;
 
-// elastic strain energy density of stress s (xx yy zz xy xz yz) in an isotropic linear elastic
-// material: ((1 + nu) s:s - nu (tr s)^2) / (2E); plane stress has szz = 0, plane strain its szz
-// its numerator and denominator (strain_energy_density = num / den)
+// numerator and denominator of strain_energy_density (below)
 inline void strain_energy_parts(const double s[6], double E, double nu, double &num, double &den)
 {
   const double ss = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
@@ -32,11 +32,30 @@ inline void strain_energy_parts(const double s[6], double E, double nu, double &
   den = 2.0 * E;
 }
 
+// elastic strain energy density of stress s (xx yy zz xy xz yz) in an isotropic linear elastic
+// material: ((1 + nu) s:s - nu (tr s)^2) / (2E); plane stress has szz = 0, plane strain its szz
 inline double strain_energy_density(const double s[6], double E, double nu)
 {
   double num, den;
   strain_energy_parts(s, E, nu, num, den);
   return num / den;
+}
+
+// one particle's terms of the blow-up check's energy balance (energy_sums and the serial force
+// pass both take these): kinetic energy m |v|^2 / 2
+inline double particle_kinetic_energy(double m, const double v[3])
+{
+  return 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+// elastic energy m / rho * strain_energy_density(s), its two divisions on one pair of lanes (the
+// same two IEEE divisions, so the same bits as the scalar expression)
+inline double particle_elastic_energy(double m, double rho, const double s[6], double E, double nu)
+{
+  double num, den;
+  strain_energy_parts(s, E, nu, num, den);
+  const v2d q = make2(m, num) / make2(rho, den);
+  return q[0] * q[1];
 }
 
 // true if the mechanical energy e (kinetic + elastic) is more than ENERGY_BLOWUP_FACTOR times the

@@ -375,6 +375,24 @@ TEST(Checks, PureFunctions)
   EXPECT_DOUBLE_EQ(strain_energy_density(su, 1e10, 0.2), 1e12 / 2e10);
   EXPECT_DOUBLE_EQ(strain_energy_density(ss, 1e10, 0.2), 1e12 / (2 * 1e10 / 2.4));
   EXPECT_DOUBLE_EQ(strain_energy_density(sh, 1e10, 0.2), 3e12 * 0.6 / 2e10);
+  // a particle's energy terms: the same bits as the scalar expressions, on stresses, densities,
+  // masses and moduli over many decades
+  unsigned long long st = 88172645463325252ULL;
+  auto rnd = [&]() {    // xorshift64, uniform in [0, 1)
+    st ^= st << 13;
+    st ^= st >> 7;
+    st ^= st << 17;
+    return (double) (st >> 11) * (1.0 / 9007199254740992.0);
+  };
+  for (int k = 0; k < 20000; k++) {
+    double s[6], v[3];
+    for (int q = 0; q < 6; q++) s[q] = (rnd() - 0.5) * std::pow(10.0, 2.0 + 8.0 * rnd());
+    for (int q = 0; q < 3; q++) v[q] = (rnd() - 0.5) * std::pow(10.0, -4.0 + 5.0 * rnd());
+    const double m = std::pow(10.0, -8.0 + 6.0 * rnd()), rho = 1000.0 + 3000.0 * rnd();
+    const double E = std::pow(10.0, 8.0 + 4.0 * rnd()), nu = 0.45 * rnd();
+    ASSERT_EQ(particle_elastic_energy(m, rho, s, E, nu), m / rho * strain_energy_density(s, E, nu)) << k;
+    ASSERT_EQ(particle_kinetic_energy(m, v), 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])) << k;
+  }
   EXPECT_FALSE(energy_blowup(1.99, 1.0));
   EXPECT_TRUE(energy_blowup(2.01, 1.0));
   EXPECT_TRUE(energy_blowup(std::nan(""), 1.0));
