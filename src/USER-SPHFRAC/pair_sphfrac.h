@@ -230,22 +230,20 @@ class PairSPHFrac : public Pair {
   template <int DIM, int FULL, int ISA> void force_pack(int from, int to, double **v, double *esum, int esum_to);
   template <int DIM, int NEWTON, int AS, int FULL, int ISA> int force_pairs(int iifrom, int iito, double *f, void *thr);
   // the pair loops for an instruction set (pair_sphfrac_loops.h): ISA_GENERIC is the build's
-  // default, ISA_AVX2 the same code compiled for AVX2 (pair_sphfrac_avx2.cpp, x86-64 with GCC),
-  // chosen at init where the processor has it (environment SPHFRAC_ISA=generic turns it off)
-  enum { ISA_GENERIC = 0, ISA_AVX2 = 1 };
+  // default; ISA_AVX2 the same code compiled for AVX2 without FMA (pair_sphfrac_avx2.cpp: the
+  // same bits as the default loops); ISA_AVX2FMA compiled for AVX2 with FMA (pair_sphfrac_fma.cpp:
+  // multiplies and adds fused, results differ from the others in the last bits).  x86-64 with
+  // GCC; chosen at init from what the processor has and the environment variable SPHFRAC_ISA
+  enum { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2 };
   int isa;
   void choose_isa();
   static bool avx2_compiled();
+  static bool fma_compiled();
   template <int ISA> void rate_range_isa(int iifrom, int iito, double *a, bool accumulate);
   template <int ISA> int force_range_isa(int iifrom, int iito, double *f, void *thr);
-  void rate_range_avx2(int iifrom, int iito, double *a, bool accumulate);
-  int force_range_avx2(int iifrom, int iito, double *f, void *thr);
   template <int ISA> void rate_pack_range_isa(int from, int to, int vh_to, double *zero, int zero_to);
   template <int ISA> int update_range_isa(int from, int to, double &lmax_bad);
   template <int ISA> void force_pack_range_isa(int from, int to, double **v, double *esum, int esum_to);
-  void rate_pack_range_avx2(int from, int to, int vh_to, double *zero, int zero_to);
-  int update_range_avx2(int from, int to, double &lmax_bad);
-  void force_pack_range_avx2(int from, int to, double **v, double *esum, int esum_to);
 };
 
 }    // namespace LAMMPS_NS

@@ -2,10 +2,13 @@
    USER-SPHFRAC: the pair loops of pair sphfrac (velocity gradient /
    correction / density rate sums, and forces), as member templates.
    Included by pair_sphfrac.cpp (ISA_GENERIC: the default instruction set
-   of the build) and by pair_sphfrac_avx2.cpp (ISA_AVX2: the same source
-   compiled for AVX2 without FMA, chosen at run time where the processor has
-   it; the template argument keeps the two sets of functions apart).  Every
-   operation is the same IEEE operation in both, so results are the same bits.
+   of the build), by pair_sphfrac_avx2.cpp (ISA_AVX2: the same source
+   compiled for AVX2 without FMA) and by pair_sphfrac_fma.cpp (ISA_AVX2FMA:
+   compiled for AVX2 with FMA), chosen at run time from what the processor
+   has; the template argument keeps the sets of functions apart.  The
+   default and AVX2 loops execute the same IEEE operations, so their results
+   are the same bits; the FMA loops fuse multiplies and adds (one rounding
+   instead of two), so theirs differ in the last bits.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_PAIR_SPHFRAC_LOOPS_H
@@ -78,9 +81,13 @@ inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, cons
 }
 
 // in place: wr[c] holds a squared distance inside the support on entry (the rate loop keeps only
-// those), W on exit, fr[c] (dW/dr)/r
+// those), W on exit, fr[c] (dW/dr)/r.  Not inlined: one copy per instruction set serves every
+// instance of the rate loop (with FMA the compiler could fuse differently in each)
 template <int KERN>
-inline void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double norm, double hinv)
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
+void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double norm, double hinv)
 {
   for (int c = 0; c < n; c++) {
     const double r = sqrt(wr[c]);
@@ -182,7 +189,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         // accumulator record's layout (L 0-3, M 4-6, drho 7; a subtraction is the addition of the
         // product with one factor negated); the default loops keep pairs (the rows of L, the diagonal of M): GCC
         // splits quadruples through memory there, which costs more than it saves
-        const bool quad = (ISA == ISA_AVX2);
+        const bool quad = (ISA != ISA_GENERIC);
         const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
         v4d L4 = make4(0.0, 0.0, 0.0, 0.0), M4 = make4(0.0, 0.0, 0.0, 0.0);
         v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
@@ -239,7 +246,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         }
         continue;
       }
-      if (ISA == ISA_AVX2) {
+      if (ISA != ISA_GENERIC) {
         // 3D, AVX2: the 16 sums of the accumulator record as four quadruples in its layout,
         //   (L00 L01 L02 L10) (L11 L12 L20 L21) (L22 Mxx Myy Mzz) (Mxy Mxz Myz drho),
         // each the product of a left operand (components of v_j - v_i or of -(x_i - x_j) times
@@ -472,9 +479,11 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
                    (DIM == 3) ? d[DIM - 1] : 0.0, thr);
     };
 
-    // the loops on pairs of lanes give the same bits as the general loop, which also tallies the
-    // virial and energy (evflag: thermo and pressure steps only)
-    if (DIM == 2 && !FULL && !use_contact && !evf) {
+    // the loops on pairs of lanes give the same bits as the general loop in the default and AVX2
+    // loops; with FMA the compiler may fuse other operations in each, so the lane loops also tally
+    // the virial and energy (evflag: thermo and pressure steps only) and every step of a run takes
+    // the same loop (the general one: correct full, contact)
+    if (DIM == 2 && !FULL && !use_contact) {
       // as the general loop below, on pairs of lanes (x, y; the xx and yy components of the
       // tensors): per lane the same operations
       const v2d xi2 = load2(pi + FR::X);
@@ -509,11 +518,12 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
           const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
           fi2 += fp;
           if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
+          if (evf) tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], 0.0, d[0], d[1], 0.0, thr);
         }
       }
       fi[0] = fi2[0];
       fi[DIM - 1] = fi2[1];
-    } else if (DIM == 3 && !FULL && !use_contact && !evf) {
+    } else if (DIM == 3 && !FULL && !use_contact) {
       // 3D: x and y (and the tensor pairs xx yy, xz yz) on pairs of lanes, z apart; per lane the
       // same operations as the general loop below
       const v2d xi01 = load2(pi + FR::X);
@@ -563,6 +573,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
             store2(f + 3 * j, load2(f + 3 * j) - fp01);
             f[3 * j + 2] -= fp2;
           }
+          if (evf) tally_pair(i, j, nlocal, NEWTON, fp01[0], fp01[1], fp2, d01[0], d01[1], d2, thr);
         }
       }
       fi[0] = fi01[0];
@@ -896,5 +907,14 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
 }
 
 }    // namespace LAMMPS_NS
+
+// explicit instantiation definitions (EXT empty, in the unit compiled for the instruction set) or
+// declarations (EXT extern, where the dispatch calls them) of the range functions for one ISA
+#define SPHFRAC_LOOPS_INSTANTIATE(EXT, ISA)                                                            \
+  EXT template void LAMMPS_NS::PairSPHFrac::rate_range_isa<ISA>(int, int, double *, bool);              \
+  EXT template int LAMMPS_NS::PairSPHFrac::force_range_isa<ISA>(int, int, double *, void *);            \
+  EXT template void LAMMPS_NS::PairSPHFrac::rate_pack_range_isa<ISA>(int, int, int, double *, int);     \
+  EXT template int LAMMPS_NS::PairSPHFrac::update_range_isa<ISA>(int, int, double &);                   \
+  EXT template void LAMMPS_NS::PairSPHFrac::force_pack_range_isa<ISA>(int, int, double **, double *, int);
 
 #endif

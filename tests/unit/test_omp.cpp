@@ -84,7 +84,7 @@ State run_deck(const std::vector<std::string> &args, const std::string &deck, MP
   return s;
 }
 
-void expect_same(const State &a, const State &b, bool failures = true)
+void expect_same(const State &a, const State &b, bool failures = true, const char *what = "serial vs threads")
 {
   if (failures) {
     EXPECT_EQ(a.mode, b.mode);
@@ -96,8 +96,8 @@ void expect_same(const State &a, const State &b, bool failures = true)
   EXPECT_LT(max_abs_diff(a.sxx, b.sxx), 1e-8 * max_abs(a.sxx));
   EXPECT_LT(max_abs_diff(a.syy, b.syy), 1e-8 * max_abs(a.syy));
   EXPECT_LT(max_abs_diff(a.fy, b.fy), 1e-8 * max_abs(a.fy));
-  printf("[ measured ] largest differences serial vs threads: y %.3g m, vy %.3g (of %.3g), syy %.3g (of %.3g) "
-         "Pa, fy %.3g (of %.3g) N\n", max_abs_diff(a.y, b.y), max_abs_diff(a.vy, b.vy), max_abs(a.vy),
+  printf("[ measured ] largest differences %s: y %.3g m, vy %.3g (of %.3g), syy %.3g (of %.3g) "
+         "Pa, fy %.3g (of %.3g) N\n", what, max_abs_diff(a.y, b.y), max_abs_diff(a.vy, b.vy), max_abs(a.vy),
          max_abs_diff(a.syy, b.syy), max_abs(a.syy), max_abs_diff(a.fy, b.fy), max_abs(a.fy));
 }
 
@@ -234,29 +234,70 @@ TEST(PairLoops, VirialStepsGiveTheSameBits)
   }
 }
 
-// the pair loops compiled for AVX2 (chosen where the processor has it) against the default ones:
-// the same bits (no FMA); where AVX2 is not available both runs take the default loops
+namespace {
+
+// which optimised pair loops this build and processor run (pair_sphfrac_avx2.cpp, pair_sphfrac_fma.cpp:
+// x86-64 with GCC)
+bool cpu_has(const char *feature)
+{
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__INTEL_LLVM_COMPILER) && defined(__x86_64__)
+  __builtin_cpu_init();
+  if (strcmp(feature, "avx2") == 0) return __builtin_cpu_supports("avx2");
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  (void) feature;
+  return false;
+#endif
+}
+
+State run_with_isa(const char *isa, const std::string &deck)
+{
+  setenv("SPHFRAC_ISA", isa, 1);
+  const State s = run_deck({}, deck);
+  unsetenv("SPHFRAC_ISA");
+  return s;
+}
+
+std::vector<std::string> isa_decks()
+{
+  return {plate_2d("sphfrac", "crackcut yes") + "run 300\n",
+          plate_2d("sphfrac", "failure nonlocal correct full", KIC_EXTRA) + "run 300\n",
+          plate_2d("sphfrac", "contact 0.1") + "run 300\n",
+          "package omp 2\n" + plate_2d("sphfrac/omp", "crackcut yes") + "run 300\n",
+          block_3d("sphfrac", true) + "run 200\n", block_3d("sphfrac", false) + "run 200\n",
+          "package omp 2\n" + block_3d("sphfrac/omp", true) + "run 200\n"};
+}
+
+}    // namespace
+
+// the pair loops compiled for AVX2 without FMA (SPHFRAC_ISA=avx2) against the default ones: the same
+// bits; where AVX2 is not available both runs take the default loops
 TEST(PairLoops, AvxAndGenericLoopsGiveTheSameBits)
 {
-  const auto with_isa = [](const char *isa, const std::string &deck) {
-    setenv("SPHFRAC_ISA", isa, 1);
-    const State s = run_deck({}, deck);
-    unsetenv("SPHFRAC_ISA");
-    return s;
-  };
-  const std::vector<std::string> decks = {
-      plate_2d("sphfrac", "crackcut yes") + "run 300\n",
-      plate_2d("sphfrac", "failure nonlocal correct full", KIC_EXTRA) + "run 300\n",
-      plate_2d("sphfrac", "contact 0.1") + "run 300\n",
-      "package omp 2\n" + plate_2d("sphfrac/omp", "crackcut yes") + "run 300\n",
-      block_3d("sphfrac", true) + "run 200\n", block_3d("sphfrac", false) + "run 200\n",
-      "package omp 2\n" + block_3d("sphfrac/omp", true) + "run 200\n"};
-  for (const std::string &deck : decks) {
-    const State a = with_isa("generic", deck), b = with_isa("auto", deck);
-    expect_identical(a, b);
-  }
+  const char *isa = cpu_has("avx2") ? "avx2" : "generic";
+  const std::vector<std::string> decks = isa_decks();
+  for (const std::string &deck : decks) expect_identical(run_with_isa("generic", deck), run_with_isa(isa, deck));
   printf("[ measured ] %zu decks (2D local/crackcut, nonlocal + correct full, contact, omp; 3D newton on/off, omp): "
-         "default and AVX2 loops identical\n", decks.size());
+         "default and %s loops identical\n", decks.size(), isa);
+}
+
+// the AVX2 + FMA loops (SPHFRAC_ISA=fma; auto where the processor has both) fuse multiplies and adds:
+// the same failures and the other fields within round-off of the default loops
+TEST(PairLoops, FmaLoopsAgreeWithGenericLoopsWithinRoundoff)
+{
+  if (!cpu_has("fma")) GTEST_SKIP() << "no AVX2 + FMA loops on this build or processor";
+  const std::vector<std::string> decks = isa_decks();
+  int nfailed = 0;
+  for (const std::string &deck : decks) {
+    const State a = run_with_isa("generic", deck), b = run_with_isa("fma", deck);
+    nfailed += count_failed(a.mode);
+    expect_same(a, b, true, "default vs FMA loops");
+    const State c = run_with_isa("auto", deck);
+    expect_identical(b, c);
+  }
+  EXPECT_GT(nfailed, 20);
+  printf("[ measured ] %zu decks, %d failed particles in all: AVX2 + FMA loops within round-off of the default "
+         "loops, the same failures; auto takes them\n", decks.size(), nfailed);
 }
 
 TEST(PairLoops, BadInstructionSetNameIsRejected)
@@ -266,7 +307,7 @@ TEST(PairLoops, BadInstructionSetNameIsRejected)
   const std::string msg = error_of(lmp, plate_2d("sphfrac", "") + "run 0\n");
   close_lammps(lmp);
   unsetenv("SPHFRAC_ISA");
-  EXPECT_NE(msg.find("SPHFRAC_ISA = 'sse9' is not one of auto, generic, avx2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("SPHFRAC_ISA = 'sse9' is not one of auto, generic, avx2, fma"), std::string::npos) << msg;
 }
 
 TEST(OpenMP, SuffixSwitchSelectsTheThreadedStyle)

@@ -1,0 +1,40 @@
+/* ----------------------------------------------------------------------
+   USER-SPHFRAC: the pair loops of pair sphfrac compiled for AVX2 with FMA
+   (x86-64, GCC), the loops chosen by default where the processor has both.
+   The compiler fuses a multiply and the add that uses it into one
+   operation with one rounding (floating-point contraction: GCC's default
+   for C++, also set for this file by the build; SPHFRAC_ISA=avx2 runs the
+   unfused loops): results differ from the default and AVX2 loops in the
+   last bits, and are the same bits on any number of MPI ranks and threads
+   (every rank and thread runs these instances).  Other compilers and
+   processors compile the same instances for the default target
+   (fma_compiled() is false, they are never chosen).
+------------------------------------------------------------------------- */
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"    // see pair_sphfrac_loops.h
+#endif
+
+#include "sphfrac_isa_unit.h"
+
+#ifdef SPHFRAC_AVX2_LOOPS
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+#endif
+
+#include "pair_sphfrac_loops.h"
+
+SPHFRAC_LOOPS_INSTANTIATE(, LAMMPS_NS::PairSPHFrac::ISA_AVX2FMA)
+
+#ifdef SPHFRAC_AVX2_LOOPS
+#pragma GCC pop_options
+#endif
+
+bool LAMMPS_NS::PairSPHFrac::fma_compiled()
+{
+#ifdef SPHFRAC_AVX2_LOOPS
+  return true;
+#else
+  return false;
+#endif
+}
