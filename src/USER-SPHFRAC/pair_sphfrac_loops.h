@@ -80,6 +80,25 @@ inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, cons
   }
 }
 
+// a chunk's virial/energy tallies (evflag steps), kept in the lane loops and made after them, so
+// that no call sits inside the loops (it would cost registers on every step)
+struct ChunkTally {
+  int n = 0;
+  int j[PVCHUNK];
+  double v[PVCHUNK][6];
+  void add(int jj, double fx, double fy, double fz, double dx, double dy, double dz)
+  {
+    j[n] = jj;
+    v[n][0] = fx;
+    v[n][1] = fy;
+    v[n][2] = fz;
+    v[n][3] = dx;
+    v[n][4] = dy;
+    v[n][5] = dz;
+    n++;
+  }
+};
+
 // in place: wr[c] holds a squared distance inside the support on entry (the rate loop keeps only
 // those), W on exit, fr[c] (dW/dr)/r.  Not inlined: one copy per instruction set serves every
 // instance of the rate loop (with FMA the compiler could fuse differently in each)
@@ -376,7 +395,7 @@ template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double
 
 // pairs of list entries iifrom .. iito-1 into the force array f (3 per atom); returns 1 + the
 // first atom with a non-finite force, else 0
-template <int DIM, int NEWTON, int AS, int FULL, int ISA>
+template <int DIM, int NEWTON, int AS, int FULL, int EVF, int ISA>
 int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr)
 {
   using FR = ForceRec<DIM, FULL>;
@@ -388,7 +407,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const double eta2 = 0.01 * h * h;
   // members as locals for the pair loops
   const double hh = h, bet = beta, np = npow;
-  const int evf = evflag;
+  const bool evf = EVF;    // (evflag)
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
@@ -470,6 +489,10 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         }
       }
     };
+    auto flush = [&](ChunkTally &t) {
+      for (int q = 0; q < t.n; q++)
+        tally_pair(i, t.j[q], nlocal, NEWTON, t.v[q][0], t.v[q][1], t.v[q][2], t.v[q][3], t.v[q][4], t.v[q][5], thr);
+    };
     auto apply = [&](int j, const double *fp, const double *d) {
       for (int k = 0; k < DIM; k++) fi[k] += fp[k];
       if (NEWTON || j < nlocal)
@@ -496,6 +519,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         // chain, so the processor overlaps more pairs)
         double pvb[PVCHUNK];
         viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
+        ChunkTally tl;
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
           if (unbonded(k, j)) continue;
@@ -518,8 +542,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
           const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
           fi2 += fp;
           if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
-          if (evf) tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], 0.0, d[0], d[1], 0.0, thr);
+          if (evf) tl.add(j, fp[0], fp[1], 0.0, d[0], d[1], 0.0);
         }
+        if (evf) flush(tl);
       }
       fi[0] = fi2[0];
       fi[DIM - 1] = fi2[1];
@@ -538,6 +563,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         // pre-pass: the viscosity term of each pair, as in 2D
         double pvb[PVCHUNK];
         viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
+        ChunkTally tl;
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
           if (unbonded(k, j)) continue;
@@ -573,8 +599,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
             store2(f + 3 * j, load2(f + 3 * j) - fp01);
             f[3 * j + 2] -= fp2;
           }
-          if (evf) tally_pair(i, j, nlocal, NEWTON, fp01[0], fp01[1], fp2, d01[0], d01[1], d2, thr);
+          if (evf) tl.add(j, fp01[0], fp01[1], fp2, d01[0], d01[1], d2);
         }
+        if (evf) flush(tl);
       }
       fi[0] = fi01[0];
       fi[1] = fi01[1];
@@ -641,8 +668,11 @@ template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double
   const bool newton = force->newton_pair;
   const bool as = eps_as > 0.0;
   const bool full = (correct == 2);
-#define SPHFRAC_FORCE(D, N, S)                                                                    \
-  (full ? force_pairs<D, N, S, 1, ISA>(iifrom, iito, f, thr) : force_pairs<D, N, S, 0, ISA>(iifrom, iito, f, thr))
+  const bool ev = evflag;
+  // the instances with the virial/energy tallies (EVF) run on thermo and pressure steps only
+#define SPHFRAC_FORCE_EV(D, N, S, F)                                                              \
+  (ev ? force_pairs<D, N, S, F, 1, ISA>(iifrom, iito, f, thr) : force_pairs<D, N, S, F, 0, ISA>(iifrom, iito, f, thr))
+#define SPHFRAC_FORCE(D, N, S) (full ? SPHFRAC_FORCE_EV(D, N, S, 1) : SPHFRAC_FORCE_EV(D, N, S, 0))
   if (dim == 2) {
     if (newton) return as ? SPHFRAC_FORCE(2, 1, 1) : SPHFRAC_FORCE(2, 1, 0);
     return as ? SPHFRAC_FORCE(2, 0, 1) : SPHFRAC_FORCE(2, 0, 0);
@@ -650,6 +680,7 @@ template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double
   if (newton) return as ? SPHFRAC_FORCE(3, 1, 1) : SPHFRAC_FORCE(3, 1, 0);
   return as ? SPHFRAC_FORCE(3, 0, 1) : SPHFRAC_FORCE(3, 0, 0);
 #undef SPHFRAC_FORCE
+#undef SPHFRAC_FORCE_EV
 }
 
 
