@@ -228,8 +228,9 @@ class PairSPHFrac : public Pair {
   template <int DIM, int NEWTON, int CUTS, int ACC, int ISA> void rate_pairs(int iifrom, int iito, double *a);
   template <int DIM, int ISA> int update_state(int from, int to, double &lmax_bad);
   template <int DIM, int FULL, int ISA> void force_pack(int from, int to, double **v, double *esum, int esum_to);
-  template <int DIM, int NEWTON, int AS, int FULL, int EVF, int ISA>
+  template <int DIM, int NEWTON, int AS, int FULL, int TALLY, int ISA>
   int force_pairs(int iifrom, int iito, double *f, void *thr);
+  template <int DIM, int NEWTON, int AS, int FULL, int ISA> int force_pass(int iifrom, int iito, double *f, void *thr);
   // the pair loops for an instruction set (pair_sphfrac_loops.h): ISA_GENERIC is the build's
   // default; ISA_AVX2 the same code compiled for AVX2 without FMA (pair_sphfrac_avx2.cpp: the
   // same bits as the default loops); ISA_AVX2FMA compiled for AVX2 with FMA (pair_sphfrac_fma.cpp:

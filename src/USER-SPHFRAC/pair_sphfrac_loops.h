@@ -80,25 +80,6 @@ inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, cons
   }
 }
 
-// a chunk's virial/energy tallies (evflag steps), kept in the lane loops and made after them, so
-// that no call sits inside the loops (it would cost registers on every step)
-struct ChunkTally {
-  int n = 0;
-  int j[PVCHUNK];
-  double v[PVCHUNK][6];
-  void add(int jj, double fx, double fy, double fz, double dx, double dy, double dz)
-  {
-    j[n] = jj;
-    v[n][0] = fx;
-    v[n][1] = fy;
-    v[n][2] = fz;
-    v[n][3] = dx;
-    v[n][4] = dy;
-    v[n][5] = dz;
-    n++;
-  }
-};
-
 // in place: wr[c] holds a squared distance inside the support on entry (the rate loop keeps only
 // those), W on exit, fr[c] (dW/dr)/r.  Not inlined: one copy per instruction set serves every
 // instance of the rate loop (with FMA the compiler could fuse differently in each)
@@ -394,8 +375,11 @@ template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double
 }
 
 // pairs of list entries iifrom .. iito-1 into the force array f (3 per atom); returns 1 + the
-// first atom with a non-finite force, else 0
-template <int DIM, int NEWTON, int AS, int FULL, int EVF, int ISA>
+// first atom with a non-finite force, else 0.  TALLY: the virial tallies of the same pairs
+// (tally_pair) instead, f untouched: on the steps that need them (evflag) a pass after the force
+// pass, so that the forces of every step come from the same instance (with FMA the compiler may
+// fuse differently in another one, and the results would depend on the thermo output)
+template <int DIM, int NEWTON, int AS, int FULL, int TALLY, int ISA>
 int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr)
 {
   using FR = ForceRec<DIM, FULL>;
@@ -407,7 +391,6 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const double eta2 = 0.01 * h * h;
   // members as locals for the pair loops
   const double hh = h, bet = beta, np = npow;
-  const bool evf = EVF;    // (evflag)
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
@@ -489,24 +472,20 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         }
       }
     };
-    auto flush = [&](ChunkTally &t) {
-      for (int q = 0; q < t.n; q++)
-        tally_pair(i, t.j[q], nlocal, NEWTON, t.v[q][0], t.v[q][1], t.v[q][2], t.v[q][3], t.v[q][4], t.v[q][5], thr);
-    };
     auto apply = [&](int j, const double *fp, const double *d) {
+      if (TALLY) {
+        tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], (DIM == 3) ? fp[DIM - 1] : 0.0, d[0], d[1],
+                   (DIM == 3) ? d[DIM - 1] : 0.0, thr);
+        return;
+      }
       for (int k = 0; k < DIM; k++) fi[k] += fp[k];
       if (NEWTON || j < nlocal)
         for (int k = 0; k < DIM; k++) f[3 * j + k] -= fp[k];
-      if (evf)
-        tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], (DIM == 3) ? fp[DIM - 1] : 0.0, d[0], d[1],
-                   (DIM == 3) ? d[DIM - 1] : 0.0, thr);
     };
 
-    // the loops on pairs of lanes give the same bits as the general loop in the default and AVX2
-    // loops; with FMA the compiler may fuse other operations in each, so the lane loops also tally
-    // the virial and energy (evflag: thermo and pressure steps only) and every step of a run takes
-    // the same loop (the general one: correct full, contact)
-    if (DIM == 2 && !FULL && !use_contact) {
+    // the loops on pairs of lanes (the forces of every step where neither correct full nor contact
+    // is on; the general loop below gives the same bits in the default and AVX2 loops)
+    if (!TALLY && DIM == 2 && !FULL && !use_contact) {
       // as the general loop below, on pairs of lanes (x, y; the xx and yy components of the
       // tensors): per lane the same operations
       const v2d xi2 = load2(pi + FR::X);
@@ -519,7 +498,6 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         // chain, so the processor overlaps more pairs)
         double pvb[PVCHUNK];
         viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
-        ChunkTally tl;
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
           if (unbonded(k, j)) continue;
@@ -542,13 +520,11 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
           const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
           fi2 += fp;
           if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
-          if (evf) tl.add(j, fp[0], fp[1], 0.0, d[0], d[1], 0.0);
         }
-        if (evf) flush(tl);
       }
       fi[0] = fi2[0];
       fi[DIM - 1] = fi2[1];
-    } else if (DIM == 3 && !FULL && !use_contact) {
+    } else if (!TALLY && DIM == 3 && !FULL && !use_contact) {
       // 3D: x and y (and the tensor pairs xx yy, xz yz) on pairs of lanes, z apart; per lane the
       // same operations as the general loop below
       const v2d xi01 = load2(pi + FR::X);
@@ -563,7 +539,6 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         // pre-pass: the viscosity term of each pair, as in 2D
         double pvb[PVCHUNK];
         viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
-        ChunkTally tl;
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
           if (unbonded(k, j)) continue;
@@ -599,9 +574,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
             store2(f + 3 * j, load2(f + 3 * j) - fp01);
             f[3 * j + 2] -= fp2;
           }
-          if (evf) tl.add(j, fp01[0], fp01[1], fp2, d01[0], d01[1], d2);
         }
-        if (evf) flush(tl);
       }
       fi[0] = fi01[0];
       fi[1] = fi01[1];
@@ -654,6 +627,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         apply(j, fp, d);
       }
     }
+    if (TALLY) continue;
     for (int k = 0; k < DIM; k++) f[3 * i + k] += fi[k];
     bool finite = true;
     for (int k = 0; k < DIM; k++) finite = finite && std::isfinite(fi[k]);
@@ -663,16 +637,22 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
 }
 
 
+// the forces of the pairs, then on thermo and pressure steps (evflag) the tallies of the same pairs
+template <int DIM, int NEWTON, int AS, int FULL, int ISA>
+int PairSPHFrac::force_pass(int iifrom, int iito, double *f, void *thr)
+{
+  const int bad = force_pairs<DIM, NEWTON, AS, FULL, 0, ISA>(iifrom, iito, f, thr);
+  if (evflag) force_pairs<DIM, NEWTON, AS, FULL, 1, ISA>(iifrom, iito, f, thr);
+  return bad;
+}
+
 template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double *f, void *thr)
 {
   const bool newton = force->newton_pair;
   const bool as = eps_as > 0.0;
   const bool full = (correct == 2);
-  const bool ev = evflag;
-  // the instances with the virial/energy tallies (EVF) run on thermo and pressure steps only
-#define SPHFRAC_FORCE_EV(D, N, S, F)                                                              \
-  (ev ? force_pairs<D, N, S, F, 1, ISA>(iifrom, iito, f, thr) : force_pairs<D, N, S, F, 0, ISA>(iifrom, iito, f, thr))
-#define SPHFRAC_FORCE(D, N, S) (full ? SPHFRAC_FORCE_EV(D, N, S, 1) : SPHFRAC_FORCE_EV(D, N, S, 0))
+#define SPHFRAC_FORCE(D, N, S)                                                                    \
+  (full ? force_pass<D, N, S, 1, ISA>(iifrom, iito, f, thr) : force_pass<D, N, S, 0, ISA>(iifrom, iito, f, thr))
   if (dim == 2) {
     if (newton) return as ? SPHFRAC_FORCE(2, 1, 1) : SPHFRAC_FORCE(2, 1, 0);
     return as ? SPHFRAC_FORCE(2, 0, 1) : SPHFRAC_FORCE(2, 0, 0);
@@ -680,7 +660,6 @@ template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double
   if (newton) return as ? SPHFRAC_FORCE(3, 1, 1) : SPHFRAC_FORCE(3, 1, 0);
   return as ? SPHFRAC_FORCE(3, 0, 1) : SPHFRAC_FORCE(3, 0, 0);
 #undef SPHFRAC_FORCE
-#undef SPHFRAC_FORCE_EV
 }
 
 
