@@ -69,7 +69,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
-    rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), idx_rho(-1),
+    rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
     spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
@@ -534,6 +534,12 @@ void PairSPHFrac::init_style()
 {
   dim = domain->dimension;
   choose_isa();
+  // diagnostic: SPHFRAC_NEARLIST=off makes the rate loop read the whole neighbor list (the same
+  // results, for checks)
+  const char *near_env = getenv("SPHFRAC_NEARLIST");
+  const int want_near = !(near_env && strcmp(near_env, "off") == 0);
+  if (want_near != near_enabled) near_epoch = -1;
+  near_enabled = want_near;
   planar = (dim == 3) ? SOLID_3D : (plane_strain ? PLANE_STRAIN : PLANE_STRESS);
   sync_clock(update->ntimestep);
   if (plane_strain && dim == 3)
@@ -916,6 +922,67 @@ void PairSPHFrac::build_crack_cuts()
   }
 }
 
+/* ----------------------------------------------------------------------
+   the near list of the rate loop (see pair_sphfrac.h)
+------------------------------------------------------------------------- */
+
+// margin beyond the support, as a fraction of 2h: a narrow shell, so that the list entries of the
+// neighbor skin (0.3 spacings and more) mostly stay out, and builds are rare (an intact particle
+// moving 1 % of 2h since the last one)
+static constexpr double NEAR_MARGIN = 0.02;
+
+bool PairSPHFrac::near_moved() const
+{
+  const double half = 0.5 * NEAR_MARGIN * 2.0 * h, lim2 = half * half;
+  double **x = atom->x;
+  const int *mode = atom->ivector[idx_mode];
+  const int nall = atom->nlocal + atom->nghost;
+  if ((int) near_x0.size() < 3 * nall) return true;
+  bool moved = false;
+  // (failed particles enter no pair of the rate loop: their motion does not matter)
+  for (int i = 0; i < nall; i++) {
+    const double dx = x[i][0] - near_x0[3 * i], dy = x[i][1] - near_x0[3 * i + 1], dz = x[i][2] - near_x0[3 * i + 2];
+    moved |= (mode[i] == MODE_INTACT) & (dx * dx + dy * dy + dz * dz > lim2);
+  }
+  return moved;
+}
+
+void PairSPHFrac::update_near_list()
+{
+  if (near_epoch == list_epoch && (near_all || !near_moved())) return;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  double **x = atom->x;
+  const int nall = atom->nlocal + atom->nghost;
+  const double rn = 2.0 * h * (1.0 + NEAR_MARGIN), rn2 = near_enabled ? rn * rn : INFINITY;
+  near_off.assign(inum + 1, 0);
+  near_j.resize(pairoff[inum]);
+  near_pos.resize(pairoff[inum]);
+  int n = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      near_j[n] = j;
+      near_pos[n] = jj;
+      n += (dx * dx + dy * dy + dz * dz < rn2);
+    }
+    near_off[ii + 1] = n;
+  }
+  near_all = (n == pairoff[inum]);
+  if (!near_all) {
+    near_x0.resize(3 * (size_t) nall);
+    for (int i = 0; i < nall; i++)
+      for (int k = 0; k < 3; k++) near_x0[3 * i + k] = x[i][k];
+  }
+  near_epoch = list_epoch;
+  near_builds++;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairSPHFrac::compute(int eflag, int vflag)
@@ -945,6 +1012,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
       time_crackcut += MPI_Wtime() - t0;
     }
   }
+  update_near_list();
   cache_valid = 0;
   recheck_cuts = 0;
 
@@ -1881,6 +1949,7 @@ void *PairSPHFrac::extract(const char *str, int &dim_out)
   if (strcmp(str, "time_compute") == 0) return (void *) &time_compute;
   if (strcmp(str, "time_nonlocal") == 0) return (void *) &time_nonlocal;
   if (strcmp(str, "time_crackcut") == 0) return (void *) &time_crackcut;
+  if (strcmp(str, "near_builds") == 0) return (void *) &near_builds;
   return nullptr;
 }
 
@@ -1893,5 +1962,7 @@ double PairSPHFrac::memory_usage()
   bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
   bytes += (double) (pnb.capacity() + pstart.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
+  bytes += (double) (near_off.capacity() + near_j.capacity() + near_pos.capacity()) * sizeof(int);
+  bytes += (double) near_x0.capacity() * sizeof(double);
   return bytes;
 }

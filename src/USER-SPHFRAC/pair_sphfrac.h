@@ -120,6 +120,17 @@ class PairSPHFrac : public Pair {
   int cache_valid;                // pw/pfr hold this step's values
   int bonds_stale;                // a particle of the compacted pairs failed since the rate loop
   int list_epoch;                 // counts the rebuilds of the per-pair arrays (new neighbor list)
+  // the list entries the rate loop looks at: those closer than the support 2h plus a margin at
+  // the last build, near_j (index) and near_pos (list position) at near_off[ii] ..; built again
+  // with the neighbor list and when an intact particle moved more than half the margin since
+  // (then no entry left out can have come inside the support).  Where the margin leaves nothing
+  // out (near_all) it is the list itself and the positions are not watched.
+  std::vector<int> near_off, near_j, near_pos;
+  std::vector<double> near_x0;
+  int near_epoch, near_all, near_enabled;    // near_enabled 0: environment SPHFRAC_NEARLIST=off
+  double near_builds;    // (count; extract("near_builds"))
+  void update_near_list();
+  bool near_moved() const;
 
   // indices of custom per-atom fields
   int idx_rho, idx_s[6], idx_mode, idx_tfail, idx_kappa, idx_vh[3], idx_cn[3];

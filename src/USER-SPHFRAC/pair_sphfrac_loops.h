@@ -118,8 +118,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
   const double cut2 = 4.0 * h * h;
   const int kern = kernel;
   const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  const int *noff = near_off.data(), *nj = near_j.data(), *npos = near_pos.data();
   const unsigned char *cut = paircut.data();
   double *_noalias cw = pw.data(), *_noalias cfr = pfr.data();
   int *_noalias cj = pjx.data(), *_noalias cpos = ppos.data(), *_noalias nb = pnb.data();
@@ -141,16 +140,15 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
     int cur = pairoff[ib];
     for (int ii = ib; ii < ie; ii++) {
       const int i = ilist[ii];
-      const int *jlist = firstneigh[i];
-      const int jnum = numneigh[i];
       const int off = pairoff[ii];
       const double *pi = P + (size_t) RR::N * i;
       const bool intact = (mode[i] == MODE_INTACT);
       double xi[DIM];
       for (int d = 0; d < DIM; d++) xi[d] = pi[RR::X + d];
       int n = 0;
-      for (int jj = 0; jj < jnum; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
+      // the near list's entries of i (update_near_list: every entry that can be inside the support)
+      for (int q = noff[ii]; q < noff[ii + 1]; q++) {
+        const int j = nj[q], jj = npos[q];
         cj[cur + n] = j;
         if (need_pos) cpos[cur + n] = jj;
         const double *pj = P + (size_t) RR::N * j;

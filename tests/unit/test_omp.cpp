@@ -9,6 +9,7 @@
 
 #include "comm.h"
 #include "force.h"
+#include "pair.h"
 #include "lammps.h"
 
 #include <gtest/gtest.h>
@@ -298,6 +299,51 @@ TEST(PairLoops, FmaLoopsAgreeWithGenericLoopsWithinRoundoff)
   EXPECT_GT(nfailed, 20);
   printf("[ measured ] %zu decks, %d failed particles in all: AVX2 + FMA loops within round-off of the default "
          "loops, the same failures; auto takes them\n", decks.size(), nfailed);
+}
+
+// the rate loop reads a near list (the list entries within the support plus a 2 % margin), built
+// again when an intact particle has moved half the margin: the same bits as the whole list
+// (SPHFRAC_NEARLIST=off), with builds between neighbor list builds (a block pulled fast, no
+// reneighboring) and across a crack
+TEST(PairLoops, NearListGivesTheSameBitsAsTheWholeList)
+{
+  const auto run = [](bool near, const std::string &deck, double *builds) {
+    if (!near) setenv("SPHFRAC_NEARLIST", "off", 1);
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, deck);
+    const State s = snapshot(lmp);
+    int dim = 0;
+    *builds = *static_cast<double *>(lmp->force->pair->extract("near_builds", dim));
+    close_lammps(lmp);
+    unsetenv("SPHFRAC_NEARLIST");
+    return s;
+  };
+  // 300x the grip speed of block_3d: the grips move a tenth of a spacing in 300 steps
+  const auto fast = [](std::string deck) {
+    for (const char *key : {"sphfrac/pull 0 0.01 ", "sphfrac/pull 0 -0.01 "}) {
+      const size_t p = deck.find(key);
+      const std::string rep = (key[15] == '-') ? "sphfrac/pull 0 -3 " : "sphfrac/pull 0 3 ";
+      deck.replace(p, strlen(key), rep);
+    }
+    return deck + "neigh_modify every 1000 delay 1000 check no\n";
+  };
+  const std::vector<std::string> decks = {fast(block_3d("sphfrac", true)) + "run 300\n",
+                                          fast(block_3d("sphfrac", false)) + "run 300\n",
+                                          plate_2d("sphfrac", "crackcut yes") + "run 300\n"};
+  double built_3d = 0.0;
+  for (size_t d = 0; d < decks.size(); d++) {
+    double bn = 0.0, bf = 0.0;
+    const State a = run(true, decks[d], &bn), b = run(false, decks[d], &bf);
+    expect_identical(a, b);
+    EXPECT_EQ(bf, 1.0);    // (the whole list: built with the neighbor list only)
+    if (d < 2) {
+      EXPECT_GT(count_failed(a.mode), 0);
+      EXPECT_GE(bn, 3.0);
+      built_3d = bn;
+    }
+  }
+  printf("[ measured ] 3D block pulled fast (near list built %.0f times in 300 steps, one neighbor list) and 2D "
+         "plate with crack cuts: near list and whole list identical\n", built_3d);
 }
 
 TEST(PairLoops, BadInstructionSetNameIsRejected)
