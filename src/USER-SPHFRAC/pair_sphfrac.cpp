@@ -1000,7 +1000,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
     for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + list->numneigh[list->ilist[ii]];
     pw.resize(pairoff[inum]);
     pfr.resize(pairoff[inum]);
-    pjx.resize(pairoff[inum]);
+    pjx.resize(pairoff[inum] + PREFETCH_PAIRS);    // (the 3D loops prefetch this far ahead)
     ppos.resize(pairoff[inum]);
     pnb.assign(inum, 0);
     pstart.assign(inum, 0);

@@ -45,6 +45,20 @@ namespace {
 constexpr int KBLOCK = 16;
 // pairs per chunk of the force loops' viscosity pre-pass
 constexpr int PVCHUNK = 32;
+// 3D: the records of the neighbour this many pairs ahead are prefetched (the compacted pair
+// arrays have as many entries of padding); measured on the 40^3 block: 2-5 % less time (2D: slower)
+constexpr int PREFETCH_PAIRS = 16;
+
+// a hint to bring the 128 bytes at p into the cache (no fault, no effect on results)
+SPHFRAC_SIMD_INLINE void prefetch_128(const double *p)
+{
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p);
+  __builtin_prefetch(p + 8);
+#else
+  (void) p;
+#endif
+}
 
 // Monaghan viscosity for approaching pairs only (v_ij . x_ij = vx < 0), without a branch (its sign
 // is no branch the processor can predict): t = h min(vx, 0) is 0 for the others, and so is Pi.
@@ -66,6 +80,7 @@ inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, cons
 {
   const v2d xi01 = load2(xi), vi01 = load2(vi);
   for (int k = k0; k < k1; k++) {
+    if (DIM == 3) prefetch_128(P + (size_t) FR::N * cj[k + PREFETCH_PAIRS]);
     const double *pj = P + (size_t) FR::N * cj[k];
     const v2d d01 = xi01 - load2(pj + FR::X);
     const v2d dd = d01 * d01;
@@ -256,6 +271,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         const v4d Vi4 = splat4(Vi), mi4 = splat4(mi);
         v4d Q0 = splat4(0.0), Q1 = splat4(0.0), Q2 = splat4(0.0), Q3 = splat4(0.0);
         for (int k = 0; k < n; k++) {
+          prefetch_128(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
+          prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
           const int j = cji[k];
           const double *pj = P + (size_t) RR::N * j;
           const v4d d = xi4 - load4(pj + RR::X);    // x_i - x_j (lane 3: not used)
@@ -299,6 +316,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
       v2d Md = splat2(0.0), Mz = splat2(0.0);    // (xx, yy), (xz, yz)
       double L22 = 0.0, Mzz = 0.0, Mxy = 0.0, dri = 0.0;
       for (int k = 0; k < n; k++) {
+        prefetch_128(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
+        prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
         const int j = cji[k];
         const double *pj = P + (size_t) RR::N * j;
         const double fr = cfri[k];
