@@ -13,26 +13,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"    // see pair_sphfrac_loops.h
 #endif
 
+#define SPHFRAC_UNIT_ISA ISA_AVX2
+#define SPHFRAC_UNIT_TARGET _Pragma("GCC target(\"avx2\")")
+#define SPHFRAC_UNIT_COMPILED avx2_compiled
 #include "sphfrac_isa_unit.h"
-
-#ifdef SPHFRAC_AVX2_LOOPS
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
-
-#include "pair_sphfrac_loops.h"
-
-SPHFRAC_LOOPS_INSTANTIATE(, LAMMPS_NS::PairSPHFrac::ISA_AVX2)
-
-#ifdef SPHFRAC_AVX2_LOOPS
-#pragma GCC pop_options
-#endif
-
-bool LAMMPS_NS::PairSPHFrac::avx2_compiled()
-{
-#ifdef SPHFRAC_AVX2_LOOPS
-  return true;
-#else
-  return false;
-#endif
-}

@@ -15,26 +15,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"    // see pair_sphfrac_loops.h
 #endif
 
+#define SPHFRAC_UNIT_ISA ISA_AVX2FMA
+#define SPHFRAC_UNIT_TARGET _Pragma("GCC target(\"avx2,fma\")")
+#define SPHFRAC_UNIT_COMPILED fma_compiled
 #include "sphfrac_isa_unit.h"
-
-#ifdef SPHFRAC_AVX2_LOOPS
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
-#endif
-
-#include "pair_sphfrac_loops.h"
-
-SPHFRAC_LOOPS_INSTANTIATE(, LAMMPS_NS::PairSPHFrac::ISA_AVX2FMA)
-
-#ifdef SPHFRAC_AVX2_LOOPS
-#pragma GCC pop_options
-#endif
-
-bool LAMMPS_NS::PairSPHFrac::fma_compiled()
-{
-#ifdef SPHFRAC_AVX2_LOOPS
-  return true;
-#else
-  return false;
-#endif
-}
