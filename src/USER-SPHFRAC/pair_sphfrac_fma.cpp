@@ -5,8 +5,9 @@
    operation with one rounding (floating-point contraction: GCC's default
    for C++, also set for this file by the build; SPHFRAC_ISA=avx2 runs the
    unfused loops): results differ from the default and AVX2 loops in the
-   last bits, and are the same bits on any number of MPI ranks and threads
-   (every rank and thread runs these instances).  Other compilers and
+   last bits.  Every rank and thread runs these same instances, so ranks
+   and threads change the results no more than with the other loops, and
+   thermo output not at all (force_pass).  Other compilers and
    processors compile the same instances for the default target
    (fma_compiled() is false, they are never chosen).
 ------------------------------------------------------------------------- */

@@ -20,6 +20,7 @@
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace sphfrac_test;
@@ -320,11 +321,9 @@ TEST(PairLoops, NearListGivesTheSameBitsAsTheWholeList)
   };
   // 300x the grip speed of block_3d: the grips move a tenth of a spacing in 300 steps
   const auto fast = [](std::string deck) {
-    for (const char *key : {"sphfrac/pull 0 0.01 ", "sphfrac/pull 0 -0.01 "}) {
-      const size_t p = deck.find(key);
-      const std::string rep = (key[15] == '-') ? "sphfrac/pull 0 -3 " : "sphfrac/pull 0 3 ";
-      deck.replace(p, strlen(key), rep);
-    }
+    const std::vector<std::pair<std::string, std::string>> speeds = {
+        {"sphfrac/pull 0 0.01 ", "sphfrac/pull 0 3 "}, {"sphfrac/pull 0 -0.01 ", "sphfrac/pull 0 -3 "}};
+    for (const auto &sp : speeds) deck.replace(deck.find(sp.first), sp.first.size(), sp.second);
     return deck + "neigh_modify every 1000 delay 1000 check no\n";
   };
   const std::vector<std::string> decks = {fast(block_3d("sphfrac", true)) + "run 300\n",
