@@ -107,7 +107,7 @@ add_library(sphfrac_core STATIC
   ${PKG_DIR}/pair_sphfrac.cpp ${PKG_DIR}/fix_sphfrac_pull.cpp ${PKG_DIR}/fix_sphfrac_print.cpp
   ${PKG_DIR}/fix_sphfrac_platen.cpp ${PKG_DIR}/pair_sphfrac_checks.cpp
   ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/sphfrac_register.cpp ${PKG_DIR}/pair_sphfrac_avx2.cpp
-  ${PKG_DIR}/pair_sphfrac_fma.cpp)
+  ${PKG_DIR}/pair_sphfrac_fma.cpp ${PKG_DIR}/pair_sphfrac_avx512.cpp)
 target_include_directories(sphfrac_core PUBLIC "${PKG_DIR}")
 target_link_libraries(sphfrac_core PUBLIC lammps_headers)
 target_compile_options(sphfrac_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
@@ -117,14 +117,15 @@ target_compile_options(sphfrac_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # instead of branches.  Portable (GCC, Clang, Intel), no instruction-set flags.
 target_compile_options(sphfrac_core PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang,IntelLLVM>:-fno-math-errno -fno-trapping-math>)
-# the AVX2 + FMA loops: multiplies and adds fused (GCC's default for C++, stated here so that it
-# holds whatever flags come with the build), see pair_sphfrac_fma.cpp
+# the AVX2 + FMA and AVX-512 loops: multiplies and adds fused (GCC's default for C++, stated here
+# so that it holds whatever flags come with the build), see pair_sphfrac_fma.cpp
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_property(SOURCE ${PKG_DIR}/pair_sphfrac_fma.cpp APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=fast)
+  set_property(SOURCE ${PKG_DIR}/pair_sphfrac_fma.cpp ${PKG_DIR}/pair_sphfrac_avx512.cpp APPEND PROPERTY
+    COMPILE_OPTIONS -ffp-contract=fast)
   # GCC's note that 32-byte vectors would be passed differently with AVX: the loops pass none
   # out of line (sphfrac_simd.h)
-  set_property(SOURCE ${PKG_DIR}/pair_sphfrac_avx2.cpp ${PKG_DIR}/pair_sphfrac_fma.cpp APPEND PROPERTY COMPILE_OPTIONS
-    -Wno-psabi)
+  set_property(SOURCE ${PKG_DIR}/pair_sphfrac_avx2.cpp ${PKG_DIR}/pair_sphfrac_fma.cpp
+    ${PKG_DIR}/pair_sphfrac_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS -Wno-psabi)
 endif()
 
 # pair_style sphfrac/omp: only where LAMMPS was built with its OPENMP package (ThrOMP, FixOMP are

@@ -10,6 +10,7 @@ target_sources(lammps PRIVATE
   ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp
   ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
   ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp
   ${SPHFRAC_PKG_DIR}/fix_sphfrac_pull.cpp
   ${SPHFRAC_PKG_DIR}/fix_sphfrac_print.cpp
   ${SPHFRAC_PKG_DIR}/fix_sphfrac_platen.cpp
@@ -29,7 +30,8 @@ endif()
 include(${CMAKE_CURRENT_LIST_DIR}/LAMMPSVersionNumber.cmake)
 sphfrac_lammps_version_number("${LAMMPS_SOURCE_DIR}/version.h" _sphfrac_num)
 set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
-  ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp ${SPHFRAC_PKG_DIR}/fix_sphfrac_pull.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp
+  ${SPHFRAC_PKG_DIR}/fix_sphfrac_pull.cpp
   ${SPHFRAC_PKG_DIR}/fix_sphfrac_print.cpp ${SPHFRAC_PKG_DIR}/fix_sphfrac_platen.cpp
   ${SPHFRAC_PKG_DIR}/pair_sphfrac_checks.cpp
   ${SPHFRAC_PKG_DIR}/compute_sphfrac_status.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_omp.cpp
@@ -37,17 +39,19 @@ set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_
 # as in this project's own build: no errno from sqrt, no trapping FP (vectorised kernel stage)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang|IntelLLVM")
   set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
-    ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_omp.cpp APPEND
+    ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp
+    ${SPHFRAC_PKG_DIR}/pair_sphfrac_omp.cpp APPEND
     PROPERTY COMPILE_OPTIONS -fno-math-errno -fno-trapping-math)
 endif()
-# the AVX2 + FMA loops: multiplies and adds fused (GCC's default for C++, stated here so that it
-# holds whatever flags come with the build), see pair_sphfrac_fma.cpp
+# the AVX2 + FMA and AVX-512 loops: multiplies and adds fused (GCC's default for C++, stated here
+# so that it holds whatever flags come with the build), see pair_sphfrac_fma.cpp
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=fast)
+  set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp APPEND
+    PROPERTY COMPILE_OPTIONS -ffp-contract=fast)
   # GCC's note that 32-byte vectors would be passed differently with AVX: the loops pass none
   # out of line (sphfrac_simd.h)
-  set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp APPEND PROPERTY COMPILE_OPTIONS
-    -Wno-psabi)
+  set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp
+    ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS -Wno-psabi)
 endif()
 
 RegisterStyles(${SPHFRAC_PKG_DIR})

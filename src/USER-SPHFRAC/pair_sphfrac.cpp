@@ -44,10 +44,11 @@
 #include <cmath>
 #include <cstring>
 
-// the AVX2 and AVX2 + FMA instances are compiled in their own units (pair_sphfrac_avx2.cpp,
-// pair_sphfrac_fma.cpp), never here
+// the AVX2, AVX2 + FMA and AVX-512 instances are compiled in their own units
+// (pair_sphfrac_avx2.cpp, pair_sphfrac_fma.cpp, pair_sphfrac_avx512.cpp), never here
 SPHFRAC_LOOPS_INSTANTIATE(extern, LAMMPS_NS::PairSPHFrac::ISA_AVX2)
 SPHFRAC_LOOPS_INSTANTIATE(extern, LAMMPS_NS::PairSPHFrac::ISA_AVX2FMA)
+SPHFRAC_LOOPS_INSTANTIATE(extern, LAMMPS_NS::PairSPHFrac::ISA_AVX512)
 
 using namespace LAMMPS_NS;
 using namespace SPHFRAC_NS;
@@ -496,35 +497,46 @@ double PairSPHFrac::init_one(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
-// the pair loops' instruction set: SPHFRAC_ISA = auto (default: AVX2 + FMA where compiled in and
-// the processor has both, else AVX2 where it has that, else the default loops), generic, avx2
-// (AVX2 without FMA: the default loops' bits) or fma
+// the pair loops' instruction set: SPHFRAC_ISA = auto (default: the widest one compiled in that the
+// processor has: AVX-512 (F, VL, DQ, BW) with FMA, else AVX2 + FMA, else AVX2, else the default
+// loops), generic, avx2 (AVX2 without FMA: the default loops' bits), fma or avx512
 void PairSPHFrac::choose_isa()
 {
   const char *env = getenv("SPHFRAC_ISA");
   const std::string want = (env && *env) ? env : "auto";
-  if (want != "auto" && want != "generic" && want != "avx2" && want != "fma")
-    error->all(FLERR, "pair sphfrac: environment variable SPHFRAC_ISA = '{}' is not one of auto, generic, avx2, fma",
+  if (want != "auto" && want != "generic" && want != "avx2" && want != "fma" && want != "avx512")
+    error->all(FLERR,
+               "pair sphfrac: environment variable SPHFRAC_ISA = '{}' is not one of auto, generic, avx2, fma, avx512",
                want);
-  bool cpu_avx2 = false, cpu_fma = false;
+  bool cpu_avx2 = false, cpu_fma = false, cpu_avx512 = false;
 #if defined(__GNUC__) && defined(__x86_64__)
   __builtin_cpu_init();
   cpu_avx2 = __builtin_cpu_supports("avx2");
   cpu_fma = cpu_avx2 && __builtin_cpu_supports("fma");
+  cpu_avx512 = cpu_fma && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
 #endif
   const bool avx2 = avx2_compiled() && cpu_avx2, fma = fma_compiled() && cpu_fma;
-  const char *why = avx2_compiled() ? "not supported by this processor" : "not compiled in (x86-64 with GCC only)";
-  if (want == "avx2" && !avx2) error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = avx2, but the AVX2 pair loops are {}", why);
+  const bool avx512 = avx512_compiled() && cpu_avx512;
+  const auto why = [](bool compiled) {
+    return compiled ? "not supported by this processor" : "not compiled in (x86-64 with GCC only)";
+  };
+  if (want == "avx2" && !avx2)
+    error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = avx2, but the AVX2 pair loops are {}", why(avx2_compiled()));
   if (want == "fma" && !fma)
-    error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = fma, but the AVX2 + FMA pair loops are {}",
-               fma_compiled() ? "not supported by this processor" : why);
+    error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = fma, but the AVX2 + FMA pair loops are {}", why(fma_compiled()));
+  if (want == "avx512" && !avx512)
+    error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = avx512, but the AVX-512 pair loops (F, VL, DQ, BW and FMA) are {}",
+               why(avx512_compiled()));
   int chosen = ISA_GENERIC;
-  if (want == "fma" || (want == "auto" && fma)) chosen = ISA_AVX2FMA;
+  if (want == "avx512" || (want == "auto" && avx512)) chosen = ISA_AVX512;
+  else if (want == "fma" || (want == "auto" && fma)) chosen = ISA_AVX2FMA;
   else if (want == "avx2" || (want == "auto" && avx2)) chosen = ISA_AVX2;
   if (chosen != isa && comm->me == 0) {
     const char *what[] = {"of the default instruction set",
                           "compiled for AVX2 without FMA (the default loops' bits)",
-                          "compiled for AVX2 with FMA (this processor has both)"};
+                          "compiled for AVX2 with FMA",
+                          "compiled for AVX-512 with FMA"};
     utils::logmesg(lmp, "pair sphfrac: pair loops {}\n", what[chosen]);
   }
   isa = chosen;
@@ -1121,7 +1133,8 @@ void PairSPHFrac::rate_zero_range(double *a, int from, int to)
 
 void PairSPHFrac::rate_pack_range(int from, int to, int vh_to, double *zero, int zero_to)
 {
-  if (isa == ISA_AVX2FMA) rate_pack_range_isa<ISA_AVX2FMA>(from, to, vh_to, zero, zero_to);
+  if (isa == ISA_AVX512) rate_pack_range_isa<ISA_AVX512>(from, to, vh_to, zero, zero_to);
+  else if (isa == ISA_AVX2FMA) rate_pack_range_isa<ISA_AVX2FMA>(from, to, vh_to, zero, zero_to);
   else if (isa == ISA_AVX2) rate_pack_range_isa<ISA_AVX2>(from, to, vh_to, zero, zero_to);
   else rate_pack_range_isa<ISA_GENERIC>(from, to, vh_to, zero, zero_to);
 }
@@ -1129,7 +1142,8 @@ void PairSPHFrac::rate_pack_range(int from, int to, int vh_to, double *zero, int
 
 void PairSPHFrac::rate_range(int iifrom, int iito, double *a, bool accumulate)
 {
-  if (isa == ISA_AVX2FMA) rate_range_isa<ISA_AVX2FMA>(iifrom, iito, a, accumulate);
+  if (isa == ISA_AVX512) rate_range_isa<ISA_AVX512>(iifrom, iito, a, accumulate);
+  else if (isa == ISA_AVX2FMA) rate_range_isa<ISA_AVX2FMA>(iifrom, iito, a, accumulate);
   else if (isa == ISA_AVX2) rate_range_isa<ISA_AVX2>(iifrom, iito, a, accumulate);
   else rate_range_isa<ISA_GENERIC>(iifrom, iito, a, accumulate);
 }
@@ -1169,6 +1183,7 @@ void PairSPHFrac::update_finish()
 
 int PairSPHFrac::update_range(int from, int to, double &lmax_bad)
 {
+  if (isa == ISA_AVX512) return update_range_isa<ISA_AVX512>(from, to, lmax_bad);
   if (isa == ISA_AVX2FMA) return update_range_isa<ISA_AVX2FMA>(from, to, lmax_bad);
   if (isa == ISA_AVX2) return update_range_isa<ISA_AVX2>(from, to, lmax_bad);
   return update_range_isa<ISA_GENERIC>(from, to, lmax_bad);
@@ -1636,7 +1651,8 @@ void PairSPHFrac::nonfinite_error(int i)
 
 void PairSPHFrac::force_pack_range(int from, int to, double **v, double *esum, int esum_to)
 {
-  if (isa == ISA_AVX2FMA) force_pack_range_isa<ISA_AVX2FMA>(from, to, v, esum, esum_to);
+  if (isa == ISA_AVX512) force_pack_range_isa<ISA_AVX512>(from, to, v, esum, esum_to);
+  else if (isa == ISA_AVX2FMA) force_pack_range_isa<ISA_AVX2FMA>(from, to, v, esum, esum_to);
   else if (isa == ISA_AVX2) force_pack_range_isa<ISA_AVX2>(from, to, v, esum, esum_to);
   else force_pack_range_isa<ISA_GENERIC>(from, to, v, esum, esum_to);
 }
@@ -1644,6 +1660,7 @@ void PairSPHFrac::force_pack_range(int from, int to, double **v, double *esum, i
 
 int PairSPHFrac::force_range(int iifrom, int iito, double *f, void *thr)
 {
+  if (isa == ISA_AVX512) return force_range_isa<ISA_AVX512>(iifrom, iito, f, thr);
   if (isa == ISA_AVX2FMA) return force_range_isa<ISA_AVX2FMA>(iifrom, iito, f, thr);
   if (isa == ISA_AVX2) return force_range_isa<ISA_AVX2>(iifrom, iito, f, thr);
   return force_range_isa<ISA_GENERIC>(iifrom, iito, f, thr);

@@ -245,13 +245,16 @@ class PairSPHFrac : public Pair {
   // the pair loops for an instruction set (pair_sphfrac_loops.h): ISA_GENERIC is the build's
   // default; ISA_AVX2 the same code compiled for AVX2 without FMA (pair_sphfrac_avx2.cpp: the
   // same bits as the default loops); ISA_AVX2FMA compiled for AVX2 with FMA (pair_sphfrac_fma.cpp:
-  // multiplies and adds fused, results differ from the others in the last bits).  x86-64 with
-  // GCC; chosen at init from what the processor has and the environment variable SPHFRAC_ISA
-  enum { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2 };
+  // multiplies and adds fused, results differ from the others in the last bits); ISA_AVX512 the
+  // same as ISA_AVX2FMA compiled for AVX-512 (pair_sphfrac_avx512.cpp: 32 vector registers, its
+  // own last bits).  x86-64 with GCC; chosen at init from what the processor has and the
+  // environment variable SPHFRAC_ISA
+  enum { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
   int isa;
   void choose_isa();
   static bool avx2_compiled();
   static bool fma_compiled();
+  static bool avx512_compiled();
   template <int ISA> void rate_range_isa(int iifrom, int iito, double *a, bool accumulate);
   template <int ISA> int force_range_isa(int iifrom, int iito, double *f, void *thr);
   template <int ISA> void rate_pack_range_isa(int from, int to, int vh_to, double *zero, int zero_to);

@@ -3,12 +3,13 @@
    correction / density rate sums, and forces), as member templates.
    Included by pair_sphfrac.cpp (ISA_GENERIC: the default instruction set
    of the build), by pair_sphfrac_avx2.cpp (ISA_AVX2: the same source
-   compiled for AVX2 without FMA) and by pair_sphfrac_fma.cpp (ISA_AVX2FMA:
-   compiled for AVX2 with FMA), chosen at run time from what the processor
-   has; the template argument keeps the sets of functions apart.  The
-   default and AVX2 loops execute the same IEEE operations, so their results
-   are the same bits; the FMA loops fuse multiplies and adds (one rounding
-   instead of two), so theirs differ in the last bits.
+   compiled for AVX2 without FMA), by pair_sphfrac_fma.cpp (ISA_AVX2FMA:
+   compiled for AVX2 with FMA) and by pair_sphfrac_avx512.cpp (ISA_AVX512:
+   compiled for AVX-512 with FMA), chosen at run time from what the
+   processor has; the template argument keeps the sets of functions apart.
+   The default and AVX2 loops execute the same IEEE operations, so their
+   results are the same bits; the FMA and AVX-512 loops fuse multiplies and
+   adds (one rounding instead of two), so theirs differ in the last bits.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_PAIR_SPHFRAC_LOOPS_H

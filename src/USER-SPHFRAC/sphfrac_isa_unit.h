@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    USER-SPHFRAC: the body of a unit that compiles the pair loops for one
-   instruction set (pair_sphfrac_avx2.cpp, pair_sphfrac_fma.cpp), which
-   defines before including it
+   instruction set (pair_sphfrac_avx2.cpp, pair_sphfrac_fma.cpp,
+   pair_sphfrac_avx512.cpp), which defines before including it
      SPHFRAC_UNIT_ISA       the PairSPHFrac::ISA_* value,
      SPHFRAC_UNIT_TARGET    the target switch, as _Pragma("GCC target(...)"),
      SPHFRAC_UNIT_COMPILED  the name of the PairSPHFrac member that says
@@ -33,7 +33,7 @@
 #include <cmath>
 #include <cstring>
 
-// GCC on x86-64: the units switch the target to AVX2 (with or without FMA); elsewhere they compile
+// GCC on x86-64: the units switch the target (AVX2, AVX2 + FMA, AVX-512); elsewhere they compile
 // the same instances for the default target, which choose_isa() never selects
 #if defined(__GNUC__) && !defined(__clang__) && !defined(__INTEL_LLVM_COMPILER) && defined(__x86_64__)
 #define SPHFRAC_AVX2_LOOPS 1

@@ -238,14 +238,18 @@ TEST(PairLoops, VirialStepsGiveTheSameBits)
 
 namespace {
 
-// which optimised pair loops this build and processor run (pair_sphfrac_avx2.cpp, pair_sphfrac_fma.cpp:
-// x86-64 with GCC)
+// which optimised pair loops this build and processor run (pair_sphfrac_avx2.cpp, pair_sphfrac_fma.cpp,
+// pair_sphfrac_avx512.cpp: x86-64 with GCC); the features pair sphfrac checks (choose_isa)
 bool cpu_has(const char *feature)
 {
 #if defined(__GNUC__) && !defined(__clang__) && !defined(__INTEL_LLVM_COMPILER) && defined(__x86_64__)
   __builtin_cpu_init();
-  if (strcmp(feature, "avx2") == 0) return __builtin_cpu_supports("avx2");
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx2 = __builtin_cpu_supports("avx2");
+  const bool fma = avx2 && __builtin_cpu_supports("fma");
+  if (strcmp(feature, "avx2") == 0) return avx2;
+  if (strcmp(feature, "fma") == 0) return fma;
+  return fma && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
 #else
   (void) feature;
   return false;
@@ -283,11 +287,13 @@ TEST(PairLoops, AvxAndGenericLoopsGiveTheSameBits)
          "default and %s loops identical\n", decks.size(), isa);
 }
 
-// the AVX2 + FMA loops (SPHFRAC_ISA=fma; auto where the processor has both) fuse multiplies and adds:
-// the same failures and the other fields within round-off of the default loops
-TEST(PairLoops, FmaLoopsAgreeWithGenericLoopsWithinRoundoff)
+// the AVX2 + FMA loops (SPHFRAC_ISA=fma) and the AVX-512 loops (SPHFRAC_ISA=avx512) fuse multiplies
+// and adds: the same failures and the other fields within round-off of the default loops; auto takes
+// the widest set the processor has
+TEST(PairLoops, FusedLoopsAgreeWithGenericLoopsWithinRoundoff)
 {
   if (!cpu_has("fma")) GTEST_SKIP() << "no AVX2 + FMA loops on this build or processor";
+  const bool avx512 = cpu_has("avx512");
   const std::vector<std::string> decks = isa_decks();
   int nfailed = 0;
   for (const std::string &deck : decks) {
@@ -295,11 +301,18 @@ TEST(PairLoops, FmaLoopsAgreeWithGenericLoopsWithinRoundoff)
     nfailed += count_failed(a.mode);
     expect_same(a, b, true, "default vs FMA loops");
     const State c = run_with_isa("auto", deck);
-    expect_identical(b, c);
+    if (avx512) {
+      const State d = run_with_isa("avx512", deck);
+      expect_same(a, d, true, "default vs AVX-512 loops");
+      expect_identical(d, c);
+    } else {
+      expect_identical(b, c);
+    }
   }
   EXPECT_GT(nfailed, 20);
-  printf("[ measured ] %zu decks, %d failed particles in all: AVX2 + FMA loops within round-off of the default "
-         "loops, the same failures; auto takes them\n", decks.size(), nfailed);
+  printf("[ measured ] %zu decks, %d failed particles in all: AVX2 + FMA loops%s within round-off of the default "
+         "loops, the same failures; auto takes %s\n",
+         decks.size(), nfailed, avx512 ? " and AVX-512 loops" : "", avx512 ? "AVX-512" : "AVX2 + FMA");
 }
 
 // the rate loop reads a near list (the list entries within the support plus a 2 % margin), built
@@ -352,7 +365,7 @@ TEST(PairLoops, BadInstructionSetNameIsRejected)
   const std::string msg = error_of(lmp, plate_2d("sphfrac", "") + "run 0\n");
   close_lammps(lmp);
   unsetenv("SPHFRAC_ISA");
-  EXPECT_NE(msg.find("SPHFRAC_ISA = 'sse9' is not one of auto, generic, avx2, fma"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("SPHFRAC_ISA = 'sse9' is not one of auto, generic, avx2, fma, avx512"), std::string::npos) << msg;
 }
 
 TEST(OpenMP, SuffixSwitchSelectsTheThreadedStyle)
