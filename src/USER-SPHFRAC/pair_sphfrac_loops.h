@@ -260,6 +260,45 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         }
         continue;
       }
+      if (ISA == ISA_AVX512) {
+        // 3D, AVX-512: the four quadruples below as two octuples, (Q0 Q1) and (Q2 Q3), per lane the
+        // same operations.  One load of j's record (x, v, V, m) and one subtraction give
+        // s = (x_i - x_j, v_i - v_j, ..), so every left operand is the negated one of the
+        // quadruples (components of v_j - v_i and of -(x_i - x_j); negation is exact) and the
+        // products are subtracted: a - (-p) r is a + p r with the same rounding.  The drho lane keeps
+        // the mass as its left operand and takes -(v_ij . g) as its right one
+        // (broadcasts as lane shuffles and scalar operands, not splat8: a helper of the default
+        // target that GCC would expand lane by lane here)
+        const v8d pi8 = load8(pi), Vi8 = shuf8<6, 6, 6, 6, 6, 6, 6, 6>(pi8, pi8);
+        v8d QA = {}, QB = {};
+        for (int k = 0; k < n; k++) {
+          prefetch_128(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
+          prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
+          const int j = cji[k];
+          const v8d pj8 = load8(P + (size_t) RR::N * j);
+          const v8d sd = pi8 - pj8;                               // (x_i - x_j, v_i - v_j, V, m)
+          const v8d g = cfri[k] * sd;                             // lanes 0-2: grad_i W_ij
+          const v8d vg = shuf8<3, 4, 5, 3, 4, 5, 3, 4>(sd, sd) * g;
+          const double vdotg = (vg[0] + vg[1]) + vg[2];           // v_ij . g
+          v8d nv = g;
+          nv[0] = -vdotg;
+          const v8d rA = shuf8<0, 1, 2, 0, 1, 2, 0, 1>(g, g);
+          const v8d rB = shuf8<2, 0, 1, 2, 1, 2, 2, 8>(g, nv);
+          const v8d lA = shuf8<3, 3, 3, 4, 4, 4, 5, 5>(sd, sd);
+          const v8d lB = shuf8<5, 0, 1, 2, 0, 0, 1, 1>(sd, sd);
+          const v8d Vj8 = shuf8<6, 6, 6, 6, 6, 6, 6, 6>(pj8, pj8);
+          QA -= (Vj8 * lA) * rA;
+          QB -= shuf8<0, 1, 2, 3, 4, 5, 6, 15>(Vj8 * lB, pj8) * rB;
+          if (NEWTON || j < nlocal) {
+            double *_noalias aj = a + (size_t) AR::N * j;
+            store8(aj, load8(aj) - (Vi8 * lA) * rA);
+            store8(aj + 8, load8(aj + 8) - shuf8<0, 1, 2, 3, 4, 5, 6, 15>(Vi8 * lB, pi8) * rB);
+          }
+        }
+        store8(ai, load8(ai) + QA);
+        store8(ai + 8, load8(ai + 8) + QB);
+        continue;
+      }
       if (ISA != ISA_GENERIC) {
         // 3D, AVX2: the 16 sums of the accumulator record as four quadruples in its layout,
         //   (L00 L01 L02 L10) (L11 L12 L20 L21) (L22 Mxx Myy Mzz) (Mxy Mxz Myz drho),

@@ -1,5 +1,5 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   USER-SPHFRAC: a pair (and a quadruple) of doubles as one value (x and y
+   USER-SPHFRAC: a pair (a quadruple, an octuple) of doubles as one value (x and y
    of a vector, components of a tensor) for the pair loops.
 
    With GCC, Clang and the Intel LLVM compilers this is a generic vector
@@ -71,6 +71,34 @@ template <int I0, int I1, int I2, int I3> SPHFRAC_SIMD_INLINE v4d shuf4(v4d a, v
   return __builtin_shufflevector(a, b, I0, I1, I2, I3);
 #else
   return __builtin_shuffle(a, b, v4i_sphfrac{I0, I1, I2, I3});
+#endif
+}
+
+// eight lanes (the AVX-512 loops; elsewhere the compiler splits them)
+typedef double v8d __attribute__((vector_size(64)));
+typedef double v8d_u __attribute__((vector_size(64), aligned(8), may_alias));
+typedef long long v8i_sphfrac __attribute__((vector_size(64)));
+
+SPHFRAC_SIMD_INLINE v8d load8(const double *p)
+{
+  return *(const v8d_u *) p;
+}
+SPHFRAC_SIMD_INLINE void store8(double *p, v8d a)
+{
+  *(v8d_u *) p = a;
+}
+SPHFRAC_SIMD_INLINE v8d splat8(double a)
+{
+  return v8d{a, a, a, a, a, a, a, a};
+}
+// (c[I0], ..., c[I7]) of the sixteen lanes c = (a0 .. a7 b0 .. b7)
+template <int I0, int I1, int I2, int I3, int I4, int I5, int I6, int I7>
+SPHFRAC_SIMD_INLINE v8d shuf8(v8d a, v8d b)
+{
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, I0, I1, I2, I3, I4, I5, I6, I7);
+#else
+  return __builtin_shuffle(a, b, v8i_sphfrac{I0, I1, I2, I3, I4, I5, I6, I7});
 #endif
 }
 
@@ -191,6 +219,65 @@ template <int I0, int I1, int I2, int I3> inline v4d shuf4(v4d a, v4d b)
 {
   const double c[8] = {a.e[0], a.e[1], a.e[2], a.e[3], b.e[0], b.e[1], b.e[2], b.e[3]};
   return make4(c[I0], c[I1], c[I2], c[I3]);
+}
+
+struct v8d {
+  double e[8];
+  double operator[](int k) const { return e[k]; }
+  double &operator[](int k) { return e[k]; }
+};
+inline v8d load8(const double *p)
+{
+  v8d r;
+  for (int k = 0; k < 8; k++) r.e[k] = p[k];
+  return r;
+}
+inline void store8(double *p, v8d a)
+{
+  for (int k = 0; k < 8; k++) p[k] = a.e[k];
+}
+inline v8d splat8(double a)
+{
+  v8d r;
+  for (int k = 0; k < 8; k++) r.e[k] = a;
+  return r;
+}
+inline v8d operator+(v8d a, v8d b)
+{
+  for (int k = 0; k < 8; k++) a.e[k] += b.e[k];
+  return a;
+}
+inline v8d operator-(v8d a, v8d b)
+{
+  for (int k = 0; k < 8; k++) a.e[k] -= b.e[k];
+  return a;
+}
+inline v8d operator*(v8d a, v8d b)
+{
+  for (int k = 0; k < 8; k++) a.e[k] *= b.e[k];
+  return a;
+}
+inline v8d &operator-=(v8d &a, v8d b)
+{
+  a = a - b;
+  return a;
+}
+inline v8d operator*(double a, v8d b)
+{
+  for (int k = 0; k < 8; k++) b.e[k] *= a;
+  return b;
+}
+template <int I0, int I1, int I2, int I3, int I4, int I5, int I6, int I7> inline v8d shuf8(v8d a, v8d b)
+{
+  double c[16];
+  for (int k = 0; k < 8; k++) {
+    c[k] = a.e[k];
+    c[8 + k] = b.e[k];
+  }
+  v8d r;
+  const int idx[8] = {I0, I1, I2, I3, I4, I5, I6, I7};
+  for (int k = 0; k < 8; k++) r.e[k] = c[idx[k]];
+  return r;
 }
 
 #endif
