@@ -824,9 +824,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
           for (int b = 0; b < DIM; b++) L[a][b] = Lc[a][b];
       }
     }
-    double lmax = 0.0;
-    for (int a = 0; a < DIM; a++)
-      for (int b = 0; b < DIM; b++) lmax = MAX(lmax, fabs(L[a][b]));
+    const double lmax = max_abs_entry(DIM, L);
     if (!(lmax * dt < 0.01)) {
       lmax_bad = lmax;
       return i + 1;

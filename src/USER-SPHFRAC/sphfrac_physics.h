@@ -79,6 +79,25 @@ inline void stress_rate(const double L[3][3], const double s[6], const Elastic &
   ds[3] = R[0][1]; ds[4] = R[0][2]; ds[5] = R[1][2];
 }
 
+// largest |L_ab| of the dim x dim block of L (the blow-up check's measure of the velocity gradient),
+// NaN if any entry is NaN.  A tree of maxima (no chain through all entries) and a sum that carries
+// a NaN wherever it is
+inline double max_abs_entry(int dim, const double L[3][3])
+{
+  const auto mx = [](double a, double b) { return (a > b) ? a : b; };
+  double e[9];
+  const int n = dim * dim;
+  for (int a = 0; a < dim; a++)
+    for (int b = 0; b < dim; b++) e[dim * a + b] = std::fabs(L[a][b]);
+  double m = mx(mx(e[0], e[1]), mx(e[2], e[3]));
+  double sum = (e[0] + e[1]) + (e[2] + e[3]);
+  if (n == 9) {
+    m = mx(m, mx(mx(mx(e[4], e[5]), mx(e[6], e[7])), e[8]));
+    sum += ((e[4] + e[5]) + (e[6] + e[7])) + e[8];
+  }
+  return (sum == sum) ? m : sum;
+}
+
 // in-plane principal stresses s1 >= s2
 inline void principal_2d_values(double sxx, double syy, double sxy, double &s1, double &s2)
 {

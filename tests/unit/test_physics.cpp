@@ -587,3 +587,27 @@ TEST(Loading, CompressionOnlyContact)
   EXPECT_DOUBLE_EQ(SPHFRAC_NS::contact_damping(1.0, 4.0, 1.0), 4.0);       // critical: 2 sqrt(k m)
   EXPECT_DOUBLE_EQ(SPHFRAC_NS::contact_omega_dt(4.0, 1.0, 0.5), 1.0);
 }
+
+// the blow-up check's measure of the velocity gradient: the largest |L_ab| of the block, a NaN
+// anywhere reported (the chain of maxima it replaced lost a NaN that a finite entry followed)
+TEST(BlowupCheck, MaxAbsEntryFindsTheLargestAndEveryNaN)
+{
+  double L[3][3] = {{1.0, -7.5, 2.0}, {0.5, 3.0, -1.0}, {4.0, 0.25, -6.0}};
+  EXPECT_EQ(max_abs_entry(3, L), 7.5);
+  EXPECT_EQ(max_abs_entry(2, L), 7.5);
+  L[0][1] = 0.0;
+  EXPECT_EQ(max_abs_entry(3, L), 6.0);
+  EXPECT_EQ(max_abs_entry(2, L), 3.0);    // only the 2x2 block
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+      M[a][b] = -1e300;
+      EXPECT_EQ(max_abs_entry(3, M), 1e300) << a << " " << b;
+      M[a][b] = std::nan("");
+      EXPECT_TRUE(std::isnan(max_abs_entry(3, M))) << a << " " << b;
+      M[a][b] = -INFINITY;
+      EXPECT_EQ(max_abs_entry(3, M), INFINITY) << a << " " << b;
+    }
+  double Z[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(max_abs_entry(3, Z), 0.0);
+}
