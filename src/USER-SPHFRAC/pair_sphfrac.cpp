@@ -87,6 +87,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   comm_chosen = 0;
   isa = -1;    // chosen at init (choose_isa)
   bonds_stale = 1;
+  rpk = fpk = nullptr;    // (rate_prepare, force_prepare)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
   for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
 }
@@ -1122,7 +1123,8 @@ void PairSPHFrac::accumulate_pairs(const std::function<void(int, int, double *)>
 void PairSPHFrac::rate_prepare()
 {
   const int nall = atom->nlocal + atom->nghost;
-  rpack.resize((size_t) (dim == 2 ? RateRec<2>::N : RateRec<3>::N) * (nall > 0 ? nall : 1));
+  rpack.resize((size_t) (dim == 2 ? RateRec<2>::N : RateRec<3>::N) * (nall > 0 ? nall : 1) + 8);
+  rpk = align64(rpack.data());
 }
 
 void PairSPHFrac::rate_zero_range(double *a, int from, int to)
@@ -1615,13 +1617,14 @@ void PairSPHFrac::run_force(double **v)
 void PairSPHFrac::force_prepare()
 {
   const int nall = atom->nlocal + atom->nghost;
-  fpack.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1));
+  fpack.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1) + 8);
+  fpk = align64(fpack.data());
   ensure_kernel_cache();
   // a particle (local or ghost) that failed since the rate loop (this step's update, the
   // non-local step, another rank's update through the forward comm) still has its pairs in the
   // compacted lists (its rate record is not FAR_AWAY): then the force loop checks the modes
   const int *mode = atom->ivector[idx_mode];
-  const double *P = rpack.data();
+  const double *P = rpk;
   const size_t nrec = (dim == 2) ? RateRec<2>::N : RateRec<3>::N;
   bonds_stale = 0;
   for (int i = 0; i < nall; i++)

@@ -116,7 +116,9 @@ class PairSPHFrac : public Pair {
   std::vector<double> pw, pfr;
   // per-atom records (local + ghost) streamed by the pair loops, packed once per step:
   // rate loop x, v, m/rho, m; force loop x, v, rho, m, s/rho^2, artificial stress
+  // (rpk, fpk: the first 64-byte aligned element of each, where the records start)
   std::vector<double> rpack, fpack;
+  double *rpk, *fpk;
   int cache_valid;                // pw/pfr hold this step's values
   int bonds_stale;                // a particle of the compacted pairs failed since the rate loop
   int list_epoch;                 // counts the rebuilds of the per-pair arrays (new neighbor list)

@@ -50,15 +50,21 @@ constexpr int PVCHUNK = 32;
 // arrays have as many entries of padding); measured on the 40^3 block: 2-5 % less time (2D: slower)
 constexpr int PREFETCH_PAIRS = 16;
 
-// a hint to bring the 128 bytes at p into the cache (no fault, no effect on results)
-SPHFRAC_SIMD_INLINE void prefetch_128(const double *p)
+// hints to bring the 64 (128) bytes at p into the cache (no fault, no effect on results); the
+// records are 64-byte aligned (align64): a 3D rate record is one line, an accumulator record and
+// the part of a 3D force record the force loop reads (x to A) two
+SPHFRAC_SIMD_INLINE void prefetch_64(const double *p)
 {
 #if defined(__GNUC__) || defined(__clang__)
   __builtin_prefetch(p);
-  __builtin_prefetch(p + 8);
 #else
   (void) p;
 #endif
+}
+SPHFRAC_SIMD_INLINE void prefetch_128(const double *p)
+{
+  prefetch_64(p);
+  prefetch_64(p + 8);
 }
 
 // Monaghan viscosity for approaching pairs only (v_ij . x_ij = vx < 0), without a branch (its sign
@@ -126,7 +132,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
 {
   using RR = RateRec<DIM>;
   using AR = AccRec<DIM>;
-  const double *_noalias P = rpack.data();
+  const double *_noalias P = rpk;
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
   const double norm = kernel_norm(kernel, DIM, h);
@@ -272,7 +278,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         const v8d pi8 = load8(pi), Vi8 = shuf8<6, 6, 6, 6, 6, 6, 6, 6>(pi8, pi8);
         v8d QA = {}, QB = {};
         for (int k = 0; k < n; k++) {
-          prefetch_128(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
+          prefetch_64(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
           prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
           const int j = cji[k];
           const v8d pj8 = load8(P + (size_t) RR::N * j);
@@ -311,7 +317,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         const v4d Vi4 = splat4(Vi), mi4 = splat4(mi);
         v4d Q0 = splat4(0.0), Q1 = splat4(0.0), Q2 = splat4(0.0), Q3 = splat4(0.0);
         for (int k = 0; k < n; k++) {
-          prefetch_128(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
+          prefetch_64(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
           prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
           const int j = cji[k];
           const double *pj = P + (size_t) RR::N * j;
@@ -356,7 +362,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
       v2d Md = splat2(0.0), Mz = splat2(0.0);    // (xx, yy), (xz, yz)
       double L22 = 0.0, Mzz = 0.0, Mxy = 0.0, dri = 0.0;
       for (int k = 0; k < n; k++) {
-        prefetch_128(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
+        prefetch_64(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
         prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
         const int j = cji[k];
         const double *pj = P + (size_t) RR::N * j;
@@ -440,7 +446,7 @@ template <int DIM, int NEWTON, int AS, int FULL, int TALLY, int ISA>
 int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr)
 {
   using FR = ForceRec<DIM, FULL>;
-  const double *_noalias P = fpack.data();
+  const double *_noalias P = fpk;
   const int *type = atom->type;
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
@@ -759,7 +765,7 @@ template <int DIM, int ISA> void PairSPHFrac::rate_pack(int from, int to, int vh
   const double *mass = atom->mass;
   const int *mode = atom->ivector[idx_mode];
   const double *rho = atom->dvector[idx_rho];
-  double *P = rpack.data();
+  double *P = rpk;
   for (int i = from; i < to; i++) {
     double *p = P + (size_t) RR::N * i;
     const bool intact = (mode[i] == MODE_INTACT);
@@ -907,7 +913,7 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
   // the same stress and density); ghosts, setup steps and the rest compute it here
   const bool stored = (DIM == 3) && rstore_on;
   const int nlocal = atom->nlocal;
-  double *P = fpack.data();
+  double *P = fpk;
   for (int i = from; i < to; i++) {
     double *p = P + (size_t) FR::N * i;
     for (int a = 0; a < DIM; a++) {

@@ -8,6 +8,8 @@
 #ifndef LMP_SPHFRAC_RECORDS_H
 #define LMP_SPHFRAC_RECORDS_H
 
+#include <cstddef>
+
 namespace SPHFRAC_NS {
 
 // rate loop: position, velocity, volume m/rho, mass; a failed particle gets a far-away position,
@@ -40,9 +42,19 @@ template <int DIM> inline void sym_to_full(const double *m, double M3[3][3])
 template <int DIM, int FULL = 0> struct ForceRec {
   static constexpr int NT = (DIM == 2) ? 3 : 6;
   static constexpr int NA = FULL ? DIM * DIM : NT;
+  // 3D: records padded to a multiple of 64 bytes, so that x to A (the force loop's fields) lie in
+  // the first two cache lines of each (the arrays are 64-byte aligned)
   static constexpr int X = 0, V = DIM, RHO = 2 * DIM, M = 2 * DIM + 1, A = 2 * DIM + 2, R = A + NA,
-                       N = R + NT;
+                       N = (DIM == 3) ? (R + NT + 7) / 8 * 8 : R + NT;
 };
+// the first element at or after p on a 64-byte boundary (the packed records start there: a 64-byte
+// rate record is one cache line, a 128-byte accumulator record two; the array has 8 spare
+// elements)
+inline double *align64(double *p)
+{
+  const unsigned long long u = (unsigned long long) (size_t) p;
+  return p + ((64 - (u & 63)) & 63) / sizeof(double);
+}
 // smallest eigenvalue of the correction matrix for which the correction is applied
 constexpr double CORRECTION_MIN_EIGEN = 0.2;
 // far-away position of failed particles in the rate record (squares stay finite in 3D)
