@@ -269,12 +269,15 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
       if (ISA == ISA_AVX512) {
         // 3D, AVX-512: the four quadruples below as two octuples, (Q0 Q1) and (Q2 Q3), per lane the
         // same operations.  One load of j's record (x, v, V, m) and one subtraction give
-        // s = (x_i - x_j, v_i - v_j, ..), so every left operand is the negated one of the
+        // sd = (x_i - x_j, v_i - v_j, ..), so every left operand is the negated one of the
         // quadruples (components of v_j - v_i and of -(x_i - x_j); negation is exact) and the
         // products are subtracted: a - (-p) r is a + p r with the same rounding.  The drho lane keeps
         // the mass as its left operand and takes -(v_ij . g) as its right one
         // (broadcasts as lane shuffles and scalar operands, not splat8: a helper of the default
         // target that GCC would expand lane by lane here)
+        static_assert(DIM != 3 || (RR::X == 0 && RR::V == 3 && RR::VOL == 6 && RR::M == 7 && RR::N == 8 &&
+                                   AR::N == 16),
+                      "the octuples follow the 3D rate and accumulator record layouts");
         const v8d pi8 = load8(pi), Vi8 = shuf8<6, 6, 6, 6, 6, 6, 6, 6>(pi8, pi8);
         v8d QA = {}, QB = {};
         for (int k = 0; k < n; k++) {
