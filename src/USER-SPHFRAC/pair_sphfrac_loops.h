@@ -273,8 +273,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
         // quadruples (components of v_j - v_i and of -(x_i - x_j); negation is exact) and the
         // products are subtracted: a - (-p) r is a + p r with the same rounding.  The drho lane keeps
         // the mass as its left operand and takes -(v_ij . g) as its right one
-        // (broadcasts as lane shuffles and scalar operands, not splat8: a helper of the default
-        // target that GCC would expand lane by lane here)
+        // (broadcasts as lane shuffles and scalar operands, see sphfrac_simd.h)
         static_assert(DIM != 3 || (RR::X == 0 && RR::V == 3 && RR::VOL == 6 && RR::M == 7 && RR::N == 8 &&
                                    AR::N == 16),
                       "the octuples follow the 3D rate and accumulator record layouts");

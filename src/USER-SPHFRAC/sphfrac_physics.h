@@ -86,12 +86,11 @@ inline double max_abs_entry(int dim, const double L[3][3])
 {
   const auto mx = [](double a, double b) { return (a > b) ? a : b; };
   double e[9];
-  const int n = dim * dim;
   for (int a = 0; a < dim; a++)
     for (int b = 0; b < dim; b++) e[dim * a + b] = std::fabs(L[a][b]);
   double m = mx(mx(e[0], e[1]), mx(e[2], e[3]));
   double sum = (e[0] + e[1]) + (e[2] + e[3]);
-  if (n == 9) {
+  if (dim == 3) {
     m = mx(m, mx(mx(mx(e[4], e[5]), mx(e[6], e[7])), e[8]));
     sum += ((e[4] + e[5]) + (e[6] + e[7])) + e[8];
   }

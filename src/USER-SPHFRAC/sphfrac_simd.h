@@ -74,7 +74,9 @@ template <int I0, int I1, int I2, int I3> SPHFRAC_SIMD_INLINE v4d shuf4(v4d a, v
 #endif
 }
 
-// eight lanes (the AVX-512 loops; elsewhere the compiler splits them)
+// eight lanes (the AVX-512 loops; elsewhere the compiler splits them).  No broadcast helper: built
+// here, for the default target, GCC expands it lane by lane in the AVX-512 loops (they broadcast
+// with lane shuffles and scalar operands instead)
 typedef double v8d __attribute__((vector_size(64)));
 typedef double v8d_u __attribute__((vector_size(64), aligned(8), may_alias));
 typedef long long v8i_sphfrac __attribute__((vector_size(64)));
@@ -86,10 +88,6 @@ SPHFRAC_SIMD_INLINE v8d load8(const double *p)
 SPHFRAC_SIMD_INLINE void store8(double *p, v8d a)
 {
   *(v8d_u *) p = a;
-}
-SPHFRAC_SIMD_INLINE v8d splat8(double a)
-{
-  return v8d{a, a, a, a, a, a, a, a};
 }
 // (c[I0], ..., c[I7]) of the sixteen lanes c = (a0 .. a7 b0 .. b7)
 template <int I0, int I1, int I2, int I3, int I4, int I5, int I6, int I7>
@@ -235,12 +233,6 @@ inline v8d load8(const double *p)
 inline void store8(double *p, v8d a)
 {
   for (int k = 0; k < 8; k++) p[k] = a.e[k];
-}
-inline v8d splat8(double a)
-{
-  v8d r;
-  for (int k = 0; k < 8; k++) r.e[k] = a;
-  return r;
 }
 inline v8d operator+(v8d a, v8d b)
 {
