@@ -44,12 +44,6 @@
 #include <cmath>
 #include <cstring>
 
-// the AVX2, AVX2 + FMA and AVX-512 instances are compiled in their own units
-// (pair_sphfrac_avx2.cpp, pair_sphfrac_fma.cpp, pair_sphfrac_avx512.cpp), never here
-SPHFRAC_LOOPS_INSTANTIATE(extern, LAMMPS_NS::PairSPHFrac::ISA_AVX2)
-SPHFRAC_LOOPS_INSTANTIATE(extern, LAMMPS_NS::PairSPHFrac::ISA_AVX2FMA)
-SPHFRAC_LOOPS_INSTANTIATE(extern, LAMMPS_NS::PairSPHFrac::ISA_AVX512)
-
 using namespace LAMMPS_NS;
 using namespace SPHFRAC_NS;
 
@@ -85,7 +79,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   comm_forward = 11;
   comm_reverse = AccRec<3>::N;    // 3D accumulators: L 9, M 6, drho 1
   comm_chosen = 0;
-  isa = -1;    // chosen at init (choose_isa)
+  loops = nullptr;    // chosen at init (choose_isa)
   bonds_stale = 1;
   rpk = fpk = nullptr;    // (rate_prepare, force_prepare)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
@@ -498,49 +492,49 @@ double PairSPHFrac::init_one(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
-// the pair loops' instruction set: SPHFRAC_ISA = auto (default: the widest one compiled in that the
-// processor has: AVX-512 (F, VL, DQ, BW) with FMA, else AVX2 + FMA, else AVX2, else the default
-// loops), generic, avx2 (AVX2 without FMA: the default loops' bits), fma or avx512
+// the loops of the build's default target (the other sets are compiled in their own units,
+// sphfrac_isa_unit.h)
+const PairSPHFrac::LoopSet &PairSPHFrac::loops_generic()
+{
+  static const LoopSet set = make_loop_set<ISA_GENERIC>(
+      "generic", "of the default instruction set", "default", true, []() { return true; });
+  return set;
+}
+
+// every set of pair loops, least preferred first: adding an instruction set is one unit
+// (pair_sphfrac_<name>.cpp over sphfrac_isa_unit.h), its line here and its ISA_* value
+const std::vector<const PairSPHFrac::LoopSet *> &PairSPHFrac::loop_sets()
+{
+  static const std::vector<const LoopSet *> sets = {&loops_generic(), &loops_avx2(), &loops_fma(),
+                                                    &loops_avx512()};
+  return sets;
+}
+
+// the pair loops' instruction set: SPHFRAC_ISA = auto (default: the most preferred set that is
+// compiled in and that the processor runs) or the name of a set
 void PairSPHFrac::choose_isa()
 {
   const char *env = getenv("SPHFRAC_ISA");
   const std::string want = (env && *env) ? env : "auto";
-  if (want != "auto" && want != "generic" && want != "avx2" && want != "fma" && want != "avx512")
-    error->all(FLERR,
-               "pair sphfrac: environment variable SPHFRAC_ISA = '{}' is not one of auto, generic, avx2, fma, avx512",
-               want);
-  bool cpu_avx2 = false, cpu_fma = false, cpu_avx512 = false;
-#if defined(__GNUC__) && defined(__x86_64__)
-  __builtin_cpu_init();
-  cpu_avx2 = __builtin_cpu_supports("avx2");
-  cpu_fma = cpu_avx2 && __builtin_cpu_supports("fma");
-  cpu_avx512 = cpu_fma && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
-#endif
-  const bool avx2 = avx2_compiled() && cpu_avx2, fma = fma_compiled() && cpu_fma;
-  const bool avx512 = avx512_compiled() && cpu_avx512;
-  const auto why = [](bool compiled) {
-    return compiled ? "not supported by this processor" : "not compiled in (x86-64 with GCC only)";
-  };
-  if (want == "avx2" && !avx2)
-    error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = avx2, but the AVX2 pair loops are {}", why(avx2_compiled()));
-  if (want == "fma" && !fma)
-    error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = fma, but the AVX2 + FMA pair loops are {}", why(fma_compiled()));
-  if (want == "avx512" && !avx512)
-    error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = avx512, but the AVX-512 pair loops (F, VL, DQ, BW and FMA) are {}",
-               why(avx512_compiled()));
-  int chosen = ISA_GENERIC;
-  if (want == "avx512" || (want == "auto" && avx512)) chosen = ISA_AVX512;
-  else if (want == "fma" || (want == "auto" && fma)) chosen = ISA_AVX2FMA;
-  else if (want == "avx2" || (want == "auto" && avx2)) chosen = ISA_AVX2;
-  if (chosen != isa && comm->me == 0) {
-    const char *what[] = {"of the default instruction set",
-                          "compiled for AVX2 without FMA (the default loops' bits)",
-                          "compiled for AVX2 with FMA",
-                          "compiled for AVX-512 with FMA"};
-    utils::logmesg(lmp, "pair sphfrac: pair loops {}\n", what[chosen]);
+  const std::vector<const LoopSet *> &sets = loop_sets();
+  const LoopSet *chosen = nullptr;
+  std::string names = "auto";
+  for (const LoopSet *s : sets) {
+    names += std::string(", ") + s->name;
+    if (want == s->name) chosen = s;
   }
-  isa = chosen;
+  if (want != "auto" && !chosen)
+    error->all(FLERR, "pair sphfrac: environment variable SPHFRAC_ISA = '{}' is not one of {}", want, names);
+  if (chosen) {
+    if (!chosen->compiled || !chosen->cpu_has())
+      error->all(FLERR, "pair sphfrac: SPHFRAC_ISA = {}, but the {} pair loops are {}", want, chosen->needs,
+                 chosen->compiled ? "not supported by this processor" : "not compiled in (x86-64 with GCC only)");
+  } else {
+    for (const LoopSet *s : sets)
+      if (s->compiled && s->cpu_has()) chosen = s;
+  }
+  if (chosen != loops && comm->me == 0) utils::logmesg(lmp, "pair sphfrac: pair loops {}\n", chosen->log);
+  loops = chosen;
 }
 
 void PairSPHFrac::init_style()
@@ -1135,19 +1129,13 @@ void PairSPHFrac::rate_zero_range(double *a, int from, int to)
 
 void PairSPHFrac::rate_pack_range(int from, int to, int vh_to, double *zero, int zero_to)
 {
-  if (isa == ISA_AVX512) rate_pack_range_isa<ISA_AVX512>(from, to, vh_to, zero, zero_to);
-  else if (isa == ISA_AVX2FMA) rate_pack_range_isa<ISA_AVX2FMA>(from, to, vh_to, zero, zero_to);
-  else if (isa == ISA_AVX2) rate_pack_range_isa<ISA_AVX2>(from, to, vh_to, zero, zero_to);
-  else rate_pack_range_isa<ISA_GENERIC>(from, to, vh_to, zero, zero_to);
+  (this->*loops->rate_pack_range)(from, to, vh_to, zero, zero_to);
 }
 
 
 void PairSPHFrac::rate_range(int iifrom, int iito, double *a, bool accumulate)
 {
-  if (isa == ISA_AVX512) rate_range_isa<ISA_AVX512>(iifrom, iito, a, accumulate);
-  else if (isa == ISA_AVX2FMA) rate_range_isa<ISA_AVX2FMA>(iifrom, iito, a, accumulate);
-  else if (isa == ISA_AVX2) rate_range_isa<ISA_AVX2>(iifrom, iito, a, accumulate);
-  else rate_range_isa<ISA_GENERIC>(iifrom, iito, a, accumulate);
+  (this->*loops->rate_range)(iifrom, iito, a, accumulate);
 }
 
 /* ----------------------------------------------------------------------
@@ -1185,10 +1173,7 @@ void PairSPHFrac::update_finish()
 
 int PairSPHFrac::update_range(int from, int to, double &lmax_bad)
 {
-  if (isa == ISA_AVX512) return update_range_isa<ISA_AVX512>(from, to, lmax_bad);
-  if (isa == ISA_AVX2FMA) return update_range_isa<ISA_AVX2FMA>(from, to, lmax_bad);
-  if (isa == ISA_AVX2) return update_range_isa<ISA_AVX2>(from, to, lmax_bad);
-  return update_range_isa<ISA_GENERIC>(from, to, lmax_bad);
+  return (this->*loops->update_range)(from, to, lmax_bad);
 }
 
 // a strain increment of 1 % in one step is no physics but a blow-up: stop with a clear message
@@ -1654,19 +1639,13 @@ void PairSPHFrac::nonfinite_error(int i)
 
 void PairSPHFrac::force_pack_range(int from, int to, double **v, double *esum, int esum_to)
 {
-  if (isa == ISA_AVX512) force_pack_range_isa<ISA_AVX512>(from, to, v, esum, esum_to);
-  else if (isa == ISA_AVX2FMA) force_pack_range_isa<ISA_AVX2FMA>(from, to, v, esum, esum_to);
-  else if (isa == ISA_AVX2) force_pack_range_isa<ISA_AVX2>(from, to, v, esum, esum_to);
-  else force_pack_range_isa<ISA_GENERIC>(from, to, v, esum, esum_to);
+  (this->*loops->force_pack_range)(from, to, v, esum, esum_to);
 }
 
 
 int PairSPHFrac::force_range(int iifrom, int iito, double *f, void *thr)
 {
-  if (isa == ISA_AVX512) return force_range_isa<ISA_AVX512>(iifrom, iito, f, thr);
-  if (isa == ISA_AVX2FMA) return force_range_isa<ISA_AVX2FMA>(iifrom, iito, f, thr);
-  if (isa == ISA_AVX2) return force_range_isa<ISA_AVX2>(iifrom, iito, f, thr);
-  return force_range_isa<ISA_GENERIC>(iifrom, iito, f, thr);
+  return (this->*loops->force_range)(iifrom, iito, f, thr);
 }
 
 void PairSPHFrac::tally_pair(int i, int j, int nlocal, int newton, double fx, double fy, double fz,

@@ -244,24 +244,58 @@ class PairSPHFrac : public Pair {
   template <int DIM, int NEWTON, int AS, int FULL, int TALLY, int ISA>
   int force_pairs(int iifrom, int iito, double *f, void *thr);
   template <int DIM, int NEWTON, int AS, int FULL, int ISA> int force_pass(int iifrom, int iito, double *f, void *thr);
-  // the pair loops for an instruction set (pair_sphfrac_loops.h): ISA_GENERIC is the build's
-  // default; ISA_AVX2 the same code compiled for AVX2 without FMA (pair_sphfrac_avx2.cpp: the
-  // same bits as the default loops); ISA_AVX2FMA compiled for AVX2 with FMA (pair_sphfrac_fma.cpp:
-  // multiplies and adds fused, results differ from the others in the last bits); ISA_AVX512 the
-  // same as ISA_AVX2FMA compiled for AVX-512 (pair_sphfrac_avx512.cpp: 32 vector registers, its
-  // own last bits).  x86-64 with GCC; chosen at init from what the processor has and the
-  // environment variable SPHFRAC_ISA
+  // Instruction sets of the pair loops: the template argument of the loops in
+  // pair_sphfrac_loops.h (which test it where an ISA has a body of its own)
   enum { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
-  int isa;
+  // One set of pair loops: the range functions of pair_sphfrac_loops.h instantiated for one
+  // instruction set, in a unit of its own (sphfrac_isa_unit.h) or, for the build's default
+  // target, in pair_sphfrac.cpp.  The passes call the chosen set through these pointers; the
+  // sets are listed once, in loop_sets() (pair_sphfrac.cpp), in order of preference.
+  struct LoopSet {
+    int id;                 // ISA_*
+    const char *name;       // value of the environment variable SPHFRAC_ISA
+    const char *log;        // what the log says when the set is chosen
+    const char *needs;      // what the processor must have (error messages)
+    bool compiled;          // false: the unit compiled the default target (never chosen)
+    bool (*cpu_has)();      // whether this processor runs the set
+    void (PairSPHFrac::*rate_pack_range)(int, int, int, double *, int);
+    void (PairSPHFrac::*rate_range)(int, int, double *, bool);
+    int (PairSPHFrac::*update_range)(int, int, double &);
+    void (PairSPHFrac::*force_pack_range)(int, int, double **, double *, int);
+    int (PairSPHFrac::*force_range)(int, int, double *, void *);
+  };
+  // the set of each unit (one function per unit, defined by it)
+  static const LoopSet &loops_generic();
+  static const LoopSet &loops_avx2();
+  static const LoopSet &loops_fma();
+  static const LoopSet &loops_avx512();
+  // every set, least preferred first; SPHFRAC_ISA=auto takes the last one compiled and supported
+  static const std::vector<const LoopSet *> &loop_sets();
+  const LoopSet *loops;    // chosen at init (choose_isa)
   void choose_isa();
-  static bool avx2_compiled();
-  static bool fma_compiled();
-  static bool avx512_compiled();
   template <int ISA> void rate_range_isa(int iifrom, int iito, double *a, bool accumulate);
   template <int ISA> int force_range_isa(int iifrom, int iito, double *f, void *thr);
   template <int ISA> void rate_pack_range_isa(int from, int to, int vh_to, double *zero, int zero_to);
   template <int ISA> int update_range_isa(int from, int to, double &lmax_bad);
   template <int ISA> void force_pack_range_isa(int from, int to, double **v, double *esum, int esum_to);
+  // the LoopSet of the instances for ISA (pointers to the range functions of pair_sphfrac_loops.h).
+  // Defined here, before any unit's target switch: it runs on every processor
+  template <int ISA>
+  static LoopSet make_loop_set(const char *name, const char *log, const char *needs, bool compiled,
+                               bool (*cpu_has)())
+  {
+    return LoopSet{ISA,
+                   name,
+                   log,
+                   needs,
+                   compiled,
+                   cpu_has,
+                   &PairSPHFrac::rate_pack_range_isa<ISA>,
+                   &PairSPHFrac::rate_range_isa<ISA>,
+                   &PairSPHFrac::update_range_isa<ISA>,
+                   &PairSPHFrac::force_pack_range_isa<ISA>,
+                   &PairSPHFrac::force_range_isa<ISA>};
+  }
 };
 
 }    // namespace LAMMPS_NS

@@ -6,7 +6,7 @@
    build and the results are the same bits (SPHFRAC_ISA=avx2).
    PairSPHFrac::choose_isa() runs these only where the processor has AVX2.
    Other compilers and processors compile the same instances for the
-   default target (avx2_compiled() is false, they are never chosen).
+   default target (the set reports itself not compiled, it is never chosen).
 ------------------------------------------------------------------------- */
 
 #if defined(__GNUC__) && !defined(__clang__)
@@ -15,5 +15,10 @@
 
 #define SPHFRAC_UNIT_ISA ISA_AVX2
 #define SPHFRAC_UNIT_TARGET _Pragma("GCC target(\"avx2\")")
-#define SPHFRAC_UNIT_COMPILED avx2_compiled
+#define SPHFRAC_UNIT_LOOPS loops_avx2
+#define SPHFRAC_UNIT_NAME "avx2"
+#define SPHFRAC_UNIT_LOG "compiled for AVX2 without FMA (the default loops' bits)"
+#define SPHFRAC_UNIT_NEEDS "AVX2"
+#define SPHFRAC_UNIT_CPU \
+  __builtin_cpu_supports("avx2")
 #include "sphfrac_isa_unit.h"

@@ -10,7 +10,7 @@
    (the 2D decks of the checks give the same bits, the 3D ones differ in
    the 15th digit).  Every rank and thread runs these same instances.
    Other compilers and processors compile the same instances for the
-   default target (avx512_compiled() is false, they are never chosen).
+   default target (the set reports itself not compiled, it is never chosen).
 ------------------------------------------------------------------------- */
 
 #if defined(__GNUC__) && !defined(__clang__)
@@ -19,5 +19,11 @@
 
 #define SPHFRAC_UNIT_ISA ISA_AVX512
 #define SPHFRAC_UNIT_TARGET _Pragma("GCC target(\"avx2,fma,avx512f,avx512vl,avx512dq,avx512bw\")")
-#define SPHFRAC_UNIT_COMPILED avx512_compiled
+#define SPHFRAC_UNIT_LOOPS loops_avx512
+#define SPHFRAC_UNIT_NAME "avx512"
+#define SPHFRAC_UNIT_LOG "compiled for AVX-512 with FMA"
+#define SPHFRAC_UNIT_NEEDS "AVX-512 (F, VL, DQ, BW and FMA)"
+#define SPHFRAC_UNIT_CPU \
+  __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("avx512f") && \
+  __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw")
 #include "sphfrac_isa_unit.h"

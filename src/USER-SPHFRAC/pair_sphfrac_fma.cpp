@@ -9,7 +9,7 @@
    and threads change the results no more than with the other loops, and
    thermo output not at all (force_pass).  Other compilers and
    processors compile the same instances for the default target
-   (fma_compiled() is false, they are never chosen).
+   (the set reports itself not compiled, it is never chosen).
 ------------------------------------------------------------------------- */
 
 #if defined(__GNUC__) && !defined(__clang__)
@@ -18,5 +18,10 @@
 
 #define SPHFRAC_UNIT_ISA ISA_AVX2FMA
 #define SPHFRAC_UNIT_TARGET _Pragma("GCC target(\"avx2,fma\")")
-#define SPHFRAC_UNIT_COMPILED fma_compiled
+#define SPHFRAC_UNIT_LOOPS loops_fma
+#define SPHFRAC_UNIT_NAME "fma"
+#define SPHFRAC_UNIT_LOG "compiled for AVX2 with FMA"
+#define SPHFRAC_UNIT_NEEDS "AVX2 + FMA"
+#define SPHFRAC_UNIT_CPU \
+  __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")
 #include "sphfrac_isa_unit.h"

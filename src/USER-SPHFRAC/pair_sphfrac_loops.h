@@ -981,13 +981,13 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
 
 }    // namespace LAMMPS_NS
 
-// explicit instantiation definitions (EXT empty, in the unit compiled for the instruction set) or
-// declarations (EXT extern, where the dispatch calls them) of the range functions for one ISA
-#define SPHFRAC_LOOPS_INSTANTIATE(EXT, ISA)                                                            \
-  EXT template void LAMMPS_NS::PairSPHFrac::rate_range_isa<ISA>(int, int, double *, bool);              \
-  EXT template int LAMMPS_NS::PairSPHFrac::force_range_isa<ISA>(int, int, double *, void *);            \
-  EXT template void LAMMPS_NS::PairSPHFrac::rate_pack_range_isa<ISA>(int, int, int, double *, int);     \
-  EXT template int LAMMPS_NS::PairSPHFrac::update_range_isa<ISA>(int, int, double &);                   \
-  EXT template void LAMMPS_NS::PairSPHFrac::force_pack_range_isa<ISA>(int, int, double **, double *, int);
+// explicit instantiation definitions of the range functions for one ISA (in the unit compiled
+// for that instruction set, inside its target switch: sphfrac_isa_unit.h)
+#define SPHFRAC_LOOPS_INSTANTIATE(ISA)                                                                 \
+  template void LAMMPS_NS::PairSPHFrac::rate_range_isa<ISA>(int, int, double *, bool);                 \
+  template int LAMMPS_NS::PairSPHFrac::force_range_isa<ISA>(int, int, double *, void *);               \
+  template void LAMMPS_NS::PairSPHFrac::rate_pack_range_isa<ISA>(int, int, int, double *, int);        \
+  template int LAMMPS_NS::PairSPHFrac::update_range_isa<ISA>(int, int, double &);                      \
+  template void LAMMPS_NS::PairSPHFrac::force_pack_range_isa<ISA>(int, int, double **, double *, int);
 
 #endif

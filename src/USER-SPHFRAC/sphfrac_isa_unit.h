@@ -4,8 +4,13 @@
    pair_sphfrac_avx512.cpp), which defines before including it
      SPHFRAC_UNIT_ISA       the PairSPHFrac::ISA_* value,
      SPHFRAC_UNIT_TARGET    the target switch, as _Pragma("GCC target(...)"),
-     SPHFRAC_UNIT_COMPILED  the name of the PairSPHFrac member that says
-                            whether these loops are compiled in.
+     SPHFRAC_UNIT_LOOPS     the PairSPHFrac member that returns the unit's
+                            LoopSet (listed in PairSPHFrac::loop_sets()),
+     SPHFRAC_UNIT_NAME      its SPHFRAC_ISA value (a string),
+     SPHFRAC_UNIT_LOG       what the log says when it is chosen,
+     SPHFRAC_UNIT_NEEDS     what the processor needs (error messages),
+     SPHFRAC_UNIT_CPU       the run-time test of the processor (an
+                            expression of __builtin_cpu_supports calls).
    What the loops use from other headers is included before the target
    switch, so that only the loops themselves (the instances for that ISA)
    are compiled for it: inline functions of these headers that the compiler
@@ -46,19 +51,35 @@ SPHFRAC_UNIT_TARGET
 
 #include "pair_sphfrac_loops.h"
 
-SPHFRAC_LOOPS_INSTANTIATE(, LAMMPS_NS::PairSPHFrac::SPHFRAC_UNIT_ISA)
+SPHFRAC_LOOPS_INSTANTIATE(LAMMPS_NS::PairSPHFrac::SPHFRAC_UNIT_ISA)
 
 #ifdef SPHFRAC_AVX2_LOOPS
 #pragma GCC pop_options
 #endif
 
-bool LAMMPS_NS::PairSPHFrac::SPHFRAC_UNIT_COMPILED()
+// what follows is compiled for the default target: it runs before any set is chosen
+namespace {
+bool sphfrac_unit_cpu_has()
 {
 #ifdef SPHFRAC_AVX2_LOOPS
-  return true;
+  __builtin_cpu_init();
+  return SPHFRAC_UNIT_CPU;
 #else
   return false;
 #endif
+}
+}    // namespace
+
+const LAMMPS_NS::PairSPHFrac::LoopSet &LAMMPS_NS::PairSPHFrac::SPHFRAC_UNIT_LOOPS()
+{
+#ifdef SPHFRAC_AVX2_LOOPS
+  const bool compiled = true;
+#else
+  const bool compiled = false;
+#endif
+  static const LoopSet set = make_loop_set<SPHFRAC_UNIT_ISA>(SPHFRAC_UNIT_NAME, SPHFRAC_UNIT_LOG, SPHFRAC_UNIT_NEEDS,
+                                                             compiled, sphfrac_unit_cpu_has);
+  return set;
 }
 
 #endif
