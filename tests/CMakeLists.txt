@@ -50,7 +50,7 @@ sphfrac_deck_test_program(test_toughness unit/test_toughness.cpp)
 add_test(NAME toughness.serial COMMAND test_toughness)
 add_test(NAME toughness.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_toughness> --gtest_filter=Mpi*)
 
-# reliability (issue 10): restarts, bad input, blow-ups
+# reliability: restarts, bad input, blow-ups
 sphfrac_deck_test_program(test_reliability unit/test_reliability.cpp)
 add_test(NAME reliability COMMAND test_reliability)
 add_test(NAME reliability.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_reliability> --gtest_filter=Resume.*:Print*)

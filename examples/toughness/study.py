@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Validation studies of the toughness mode of pair_style sphfrac (issue 9).
+"""Validation studies of the toughness mode of pair_style sphfrac.
 
     examples/toughness/study.py run   [--cases centre,refine] [--nx 100,200] [--modes paper,toughness]
     examples/toughness/study.py table                         # rebuild results/ from the runs

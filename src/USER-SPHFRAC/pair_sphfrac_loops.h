@@ -47,7 +47,7 @@ constexpr int KBLOCK = 16;
 // pairs per chunk of the force loops' viscosity pre-pass
 constexpr int PVCHUNK = 32;
 // 3D: the records of the neighbour this many pairs ahead are prefetched (the compacted pair
-// arrays have as many entries of padding); measured on the 40^3 block: 2-5 % less time (2D: slower)
+// arrays have as many entries of padding); the 2D loops do not prefetch (it made them slower)
 constexpr int PREFETCH_PAIRS = 16;
 
 // hints to bring the 64 (128) bytes at p into the cache (no fault, no effect on results); the

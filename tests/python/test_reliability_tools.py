@@ -1,4 +1,4 @@
-"""Reliability of the tools (issue 10): bad specimens are caught before LAMMPS, typos are
+"""Reliability of the tools: bad specimens are caught before LAMMPS, typos are
 errors, runs that carried no load are failures, SIGTERM stops LAMMPS, the fissure generator
 refuses impossible sizes and bounds its placement."""
 

@@ -25,7 +25,7 @@ def _intact16(tmp_path, correct):
 
 
 def test_intact_cube_nx16_correct_yes(tmp_path):
-    # correct yes (the 2D default; the 3D default before 2026-12-15): nominal E -14.2 %, gauge E
+    # correct yes (the 2D default; the 3D default is correct full): nominal E -14.2 %, gauge E
     # -5.6 % at nx 16 (nominal -7.9 %, gauge -4.1 % at nx 30; examples/tension3d/results/validation.md)
     need_lmp()
     s = _intact16(tmp_path, "yes")

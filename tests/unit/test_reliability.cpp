@@ -1,5 +1,5 @@
-// Reliability tests (issue 10): no silent wrong results, no lost data, exact restarts.
-// Each test reproduces one defect found by probing the first release.
+// Reliability tests: no silent wrong results, no lost data, exact restarts.
+// Each test reproduces one defect found by probing the released code.
 #include "lmp_fixture.h"
 #include "sphfrac_checks.h"
 

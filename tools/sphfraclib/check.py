@@ -3,7 +3,7 @@
 LAMMPS' ``read_data ... fix ID NULL Kappa`` trusts the Kappa section: a section
 cut short or missing one line makes fix property/atom read past it (a crash,
 exit 139, in LAMMPS 29Sep2021), and a file without the section leaves every
-kappa at 0 (pair sphfrac refuses that since issue 10).  This check reads the
+kappa at 0 (which pair sphfrac refuses).  This check reads the
 whole file and reports every problem with its line number:
 
 * header: atom count, atom types, box bounds (finite, lo < hi)
