@@ -26,6 +26,7 @@ from . import analysis as an
 from . import presets as presets_mod
 from . import rocktests
 from . import run as runmod
+from . import slurm
 
 FAMILIES = ("A", "B", "C")
 DEFAULT_SCHEMES = ["intact"] + [n for n in presets_mod.NAMES if n != "intact"]
@@ -266,6 +267,7 @@ def add_parser(subparsers):
                    help="run the intact plate for every seed (default: only the first seed, "
                         "since its specimen does not depend on the seed)")
     p.add_argument("--no-figures", action="store_true", help="only summary.csv and summary.md")
+    slurm.add_options(p)
     p.set_defaults(handler=handle, subparser=p, nx=None)
 
     q = subparsers.add_parser(
@@ -294,7 +296,19 @@ def handle_analyze(args, parser):
     return 0
 
 
+def case_config(args, s, seed, d, command):
+    """The settings of one case (scheme s, seed, directory d) for run.run_case: a local
+    sweep's thread and a Slurm array task (slurm.py) run the same dict."""
+    return {"out": d, "scheme": s, "seed": seed, "nx": args.nx, "np": args.np,
+            "lmp": args.lmp, "mpirun": args.mpirun, "deck": args.deck,
+            "generator": args.generator, "dumpevery": args.dumpevery, "vars": args.var,
+            "command": command, "dim": args.dim, "fissure_width": args.fissure_width}
+
+
 def handle(args, parser):
+    done = slurm.early(args, parser)     # --status, --run-task; the --scheduler options
+    if done is not None:
+        return done
     try:
         if not args.out:
             raise runmod.UsageError("--out DIR is required")
@@ -346,6 +360,9 @@ def handle(args, parser):
             "lmp": runmod.rel_path(args.lmp, args.out, keep_bare=True), "machine": runmod.machine_info(),
             "started": datetime.datetime.now().isoformat(timespec="seconds"),
             "previous_elapsed_s": (prev.get("elapsed_s") or 0.0) + (prev.get("previous_elapsed_s") or 0.0)}
+    if args.scheduler == "slurm":
+        return slurm.submit(args, todo, skipped, meta, meta_path,
+                            lambda s, seed, d: case_config(args, s, seed, d, command))
     runmod.write_json(meta_path, meta)
     sys.stderr.write("sphfrac sweep: %d cases (%d schemes x %d seeds, nx %d), %d done already, "
                      "%d to run, %d at a time x %d MPI rank(s)\n"
@@ -358,10 +375,7 @@ def handle(args, parser):
 
     def one(item):
         s, seed, d = item
-        cfg = {"out": d, "scheme": s, "seed": seed, "nx": args.nx, "np": args.np,
-               "lmp": args.lmp, "mpirun": args.mpirun, "deck": args.deck,
-               "generator": args.generator, "dumpevery": args.dumpevery, "vars": args.var,
-               "command": command, "dim": args.dim, "fissure_width": args.fissure_width}
+        cfg = case_config(args, s, seed, d, command)
         try:
             summ = runmod.run_case(cfg, progress=False)
             msg = ("%s: %.1f s, E %.3f GPa, peak %.4f MPa"

@@ -1,0 +1,527 @@
+"""``sphfrac sweep --scheduler slurm``: a sweep as one Slurm job array, and ``sweep --status``.
+
+A submission writes DIR/slurm/NNN/ (NNN = 001, 002, ... one per submission)::
+
+    sweep.sbatch     the job-array script (``--dry-run`` prints it instead of submitting)
+    tasks.json       array index -> the case's settings (the dict a local sweep hands to
+                     run.run_case), with absolute paths
+    job.json         the job id that sbatch returned, when, and the sbatch command
+    task-<i>.out     Slurm's output of array task i
+    task-<i>.json    what task i did: running, ok, failed (with the error) or cancelled
+
+Array task i runs ``sphfrac sweep --run-task DIR/slurm/NNN i``, which calls run.run_case, the
+code of ``sphfrac run`` and of a local sweep's cases, on ``--ranks-per-case`` MPI ranks
+(``mpirun -np N`` inside the task's allocation of N Slurm tasks).  The case directories,
+summary.json included, are those of a local sweep, so ``sphfrac analyze DIR`` collects them the
+same way.  A task that Slurm stops (scancel, its time limit, preemption: SIGTERM) stops LAMMPS
+and writes summary.json with status "cancelled".  Running the same sweep command again submits
+only the cases that are neither done (status ok) nor still pending or running in the queue.
+
+``sphfrac sweep --status DIR`` lists every case of a sweep directory (local or Slurm) with its
+state, from the case's summary.json, the task records and ``squeue`` (Slurm keeps no job
+history without slurmdbd, so finished tasks are known from the files they wrote).
+"""
+
+import argparse
+import datetime
+import json
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+import time
+
+from . import __version__
+from . import run as runmod
+
+SUBDIR = "slurm"
+#: squeue states of a task that will still run or is running
+QUEUED = ("PENDING", "CONFIGURING", "RUNNING", "COMPLETING", "SUSPENDED", "REQUEUED",
+          "REQUEUE_HOLD", "REQUEUE_FED", "RESIZING", "SIGNALING", "STAGE_OUT", "STOPPED")
+#: exit codes of --status
+EXIT_ALL_OK, EXIT_NOT_OK, EXIT_QUEUED = 0, 1, 3
+
+
+class SlurmError(Exception):
+    """sbatch / squeue could not do what was asked (exit code 1)."""
+
+
+# ---------------------------------------------------------------- command line
+
+def add_options(p):
+    """The scheduler options of 'sphfrac sweep'."""
+    g = p.add_argument_group("scheduler (see doc/cluster.rst)")
+    g.add_argument("--scheduler", choices=("local", "slurm"), default="local",
+                   help="local: run the cases on this machine (default); slurm: submit one "
+                        "job array (one array task per case) with sbatch and return")
+    g.add_argument("--partition", metavar="P", help="Slurm partition (sbatch --partition)")
+    g.add_argument("--time", metavar="T", help="time limit per case (sbatch --time, e.g. 2:00:00)")
+    g.add_argument("--ranks-per-case", type=int, metavar="N",
+                   help="MPI ranks of each case's LAMMPS (sbatch --ntasks N; the same as --np)")
+    g.add_argument("--sbatch-arg", action="append", default=[], metavar="ARG",
+                   help="extra sbatch option written into the script (repeatable; give options "
+                        "with '=', e.g. --sbatch-arg=--account=rock --sbatch-arg=--mem=4G)")
+    g.add_argument("--dry-run", action="store_true",
+                   help="with --scheduler slurm: print the job script, write and submit nothing")
+    g.add_argument("--wait", action="store_true",
+                   help="with --scheduler slurm: wait until the array's tasks left the queue, "
+                        "then report like --status and analyze like a local sweep")
+    g.add_argument("--status", metavar="DIR",
+                   help="list the cases of the sweep directory DIR (done, failed, cancelled, "
+                        "pending or running in Slurm, missing) and exit: 0 all done, "
+                        "3 some still queued, 1 otherwise")
+    g.add_argument("--run-task", nargs=2, metavar=("SUBMISSION_DIR", "INDEX"),
+                   help=argparse.SUPPRESS)     # what an array task runs
+
+
+def early(args, parser):
+    """Called first by 'sphfrac sweep': --status and --run-task run here (their exit code is
+    returned); the Slurm options are checked; None means: go on with the sweep."""
+    if args.run_task:
+        sub, index = args.run_task
+        try:
+            index = int(index)
+        except ValueError:
+            parser.error("--run-task: INDEX must be an integer, got %r" % index)
+        return run_task(sub, index)
+    if args.status:
+        if not os.path.isdir(args.status):
+            parser.error("--status: %s is not a directory" % args.status)
+        return print_status(args.status)
+    slurm = args.scheduler == "slurm"
+    for opt, val in (("--partition", args.partition), ("--time", args.time),
+                     ("--ranks-per-case", args.ranks_per_case), ("--sbatch-arg", args.sbatch_arg),
+                     ("--dry-run", args.dry_run), ("--wait", args.wait)):
+        if val and not slurm:
+            parser.error("%s goes with --scheduler slurm" % opt)
+    if not slurm:
+        return None
+    if args.test != "tension":
+        parser.error("--scheduler slurm runs tension sweeps (--test tension); run the rock tests "
+                     "(--test %s) with the local scheduler" % args.test)
+    if args.ranks_per_case is not None:
+        if args.ranks_per_case < 1:
+            parser.error("--ranks-per-case must be >= 1, got %d" % args.ranks_per_case)
+        if args.np not in (1, args.ranks_per_case):
+            parser.error("--np %d and --ranks-per-case %d differ (they are the same setting: "
+                         "give one)" % (args.np, args.ranks_per_case))
+        args.np = args.ranks_per_case
+    for a in args.sbatch_arg:
+        if "\n" in a:
+            parser.error("--sbatch-arg: no newlines, got %r" % a)
+    return None
+
+
+# ---------------------------------------------------------------- helpers
+
+def _now():
+    return datetime.datetime.now().isoformat(timespec="seconds")
+
+
+def submissions(root):
+    """[(number, directory)] of the Slurm submissions of the sweep directory root, oldest first."""
+    base = os.path.join(root, SUBDIR)
+    out = []
+    try:
+        names = os.listdir(base)
+    except OSError:
+        return out
+    for n in names:
+        if re.match(r"^\d{3,}$", n) and os.path.isfile(os.path.join(base, n, "tasks.json")):
+            out.append((int(n), os.path.join(base, n)))
+    return sorted(out)
+
+
+def _read(path):
+    try:
+        return runmod.read_json(path)
+    except (OSError, ValueError):
+        return None
+
+
+def sbatch_command():
+    return os.environ.get("SPHFRAC_SBATCH") or "sbatch"
+
+
+def queue_states():
+    """{(array job id, task index): squeue state} of this user's jobs, or a string saying why
+    squeue gave nothing."""
+    exe = shutil.which(os.environ.get("SPHFRAC_SQUEUE") or "squeue")
+    if exe is None:
+        return "squeue is not on PATH"
+    try:
+        p = subprocess.run([exe, "--me", "-h", "-r", "-o", "%F|%K|%T"], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, universal_newlines=True, timeout=60)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return "squeue failed: %s" % e
+    if p.returncode != 0:
+        return "squeue failed (exit code %d): %s" % (p.returncode, p.stderr.strip())
+    out = {}
+    for line in p.stdout.splitlines():
+        f = line.strip().split("|")
+        if len(f) == 3 and f[1].isdigit():
+            out[(f[0], int(f[1]))] = f[2]
+    return out
+
+
+def _case_label(cfg):
+    return os.path.basename(os.path.normpath(cfg["out"]))
+
+
+# ---------------------------------------------------------------- the case list
+
+def case_entries(root):
+    """{case name: info} of a sweep directory: the cases that sweep.json and the Slurm
+    submissions name, and every sub-directory with a summary.json; info has 'summary'
+    (status or None), 'sub' (latest submission number), 'index', 'job', 'task'."""
+    names = {}
+    meta = _read(os.path.join(root, "sweep.json")) or {}
+    if meta.get("schemes") and meta.get("seeds") and meta.get("nx"):
+        for s in meta["schemes"]:
+            every = meta.get("intact_all_seeds") or s != "intact"
+            for seed in (meta["seeds"] if every else meta["seeds"][:1]):
+                names.setdefault(runmod.case_name(s, int(seed), int(meta["nx"])), {})
+    for num, d in submissions(root):
+        tasks = _read(os.path.join(d, "tasks.json")) or {}
+        job = (_read(os.path.join(d, "job.json")) or {}).get("job_id")
+        for i, cfg in enumerate(tasks.get("cases") or []):
+            info = names.setdefault(_case_label(cfg), {})
+            info.update(sub=num, subdir=d, index=i, job=job,
+                        task=_read(os.path.join(d, "task-%d.json" % i)))
+    try:
+        for n in os.listdir(root):
+            if os.path.isfile(os.path.join(root, n, "summary.json")):
+                names.setdefault(n, {})
+    except OSError:
+        pass
+    for n, info in names.items():
+        info["summary"] = _summary_status(os.path.join(root, n))
+        info["dir_exists"] = os.path.isdir(os.path.join(root, n))
+    return names
+
+
+def _summary_status(d):
+    s = _read(os.path.join(d, "summary.json"))
+    if s is None:
+        return "unreadable" if os.path.exists(os.path.join(d, "summary.json")) else None
+    return s.get("status", "ok")
+
+
+def case_state(info, queue):
+    """(state, detail) of one case: ok, failed, interrupted, cancelled, pending, running,
+    unknown (queue not readable), lost, incomplete, missing."""
+    job = info.get("job")
+    task_rec = info.get("task") or {}
+    if job is not None and isinstance(queue, dict):
+        q = queue.get((str(job), info["index"]))
+        if q in QUEUED:
+            state = "pending" if q == "PENDING" else "running"
+            return state, "Slurm job %s_%d (%s)" % (job, info["index"], q)
+    summ = info.get("summary")
+    where = (" (Slurm job %s_%d)" % (job, info["index"])) if job is not None else ""
+    if summ is not None:
+        detail = where
+        if summ != "ok" and task_rec.get("error"):
+            detail = "%s: %s" % (where, task_rec["error"].splitlines()[0])
+        return summ, detail.strip()
+    if job is not None and not isinstance(queue, dict):
+        return "unknown", "Slurm job %s_%d; %s" % (job, info["index"], queue)
+    if task_rec.get("state") == "failed":
+        return "failed", "%s: %s" % (where.strip(), (task_rec.get("error") or "").splitlines()[0]
+                                     if task_rec.get("error") else "")
+    if task_rec.get("state") == "running":
+        return "lost", "the task%s ended without a result (killed?)" % where
+    if job is not None:
+        return "missing", "not run: no longer queued%s and no result (cancelled before it started?)" % where
+    if info.get("dir_exists"):
+        return "incomplete", "no summary.json (running in a local sweep, or stopped hard)"
+    return "missing", "not run yet"
+
+
+def print_status(root, stream=None):
+    """'sphfrac sweep --status DIR'."""
+    stream = stream or sys.stdout
+    entries = case_entries(root)
+    if not entries:
+        sys.stderr.write("sphfrac sweep --status: no cases in %s (no sweep.json, no case "
+                         "directories)\n" % root)
+        return EXIT_NOT_OK
+    needs_queue = any(i.get("job") is not None for i in entries.values())
+    queue = queue_states() if needs_queue else {}
+    counts = {}
+    rows = []
+    for n in sorted(entries):
+        st, detail = case_state(entries[n], queue)
+        counts[st] = counts.get(st, 0) + 1
+        rows.append((n, st, detail))
+    w = max(len(r[0]) for r in rows)
+    for n, st, detail in rows:
+        stream.write("  %-*s  %-11s %s\n" % (w, n, st, detail))
+    order = ["ok", "running", "pending", "failed", "cancelled", "interrupted", "lost", "unknown",
+             "incomplete", "missing", "unreadable"]
+    parts = ["%d %s" % (counts[k], k) for k in order if k in counts]
+    stream.write("sphfrac sweep --status %s: %d cases: %s\n" % (root, len(rows), ", ".join(parts)))
+    if not isinstance(queue, dict):
+        stream.write("sphfrac sweep --status: the Slurm queue could not be read (%s)\n" % queue)
+    if counts.get("ok", 0) == len(rows):
+        stream.write("sphfrac sweep --status: all done; tables and figures: sphfrac analyze %s\n" % root)
+        return EXIT_ALL_OK
+    if counts.get("running") or counts.get("pending") or counts.get("unknown"):
+        return EXIT_QUEUED
+    stream.write("sphfrac sweep --status: run the sweep command again to run the cases that "
+                 "are not ok (with --scheduler slurm: a new job array of those alone)\n")
+    return EXIT_NOT_OK
+
+
+# ---------------------------------------------------------------- the job script
+
+def task_config(cfg):
+    """A local sweep's case settings with absolute paths (the task may start elsewhere)."""
+    c = dict(cfg)
+    c["out"] = os.path.abspath(c["out"])
+    for k in ("deck", "data"):
+        if c.get(k):
+            c[k] = os.path.abspath(c[k])
+    for k in ("lmp", "mpirun"):
+        if c.get(k) and os.sep in c[k]:
+            c[k] = os.path.abspath(c[k])
+    c["vars"] = [list(v) for v in (c.get("vars") or [])]
+    return c
+
+
+def job_script(args, root, subdir, labels, ranks, throttle):
+    """Text of the job-array script: one array task per case."""
+    pkg_parent = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    py = sys.executable or "python3"
+    name = "sphfrac-" + re.sub(r"[^\w.-]", "_", os.path.basename(os.path.abspath(root)))
+    L = ["#!/bin/bash",
+         "# USER-SPHFRAC sweep %s as one Slurm job array, written by 'sphfrac sweep --scheduler "
+         "slurm' (sphfrac %s, %s)." % (os.path.abspath(root), __version__, _now()),
+         "# Array task i runs case i of %s with 'sphfrac sweep --run-task'," % os.path.join(subdir, "tasks.json"),
+         "# the code of a local sweep's case (sphfrac run), LAMMPS on %d MPI rank(s):" % ranks]
+    for i, lab in enumerate(labels):
+        L.append("#   %4d  %s" % (i, lab))
+    arr = "0-%d" % (len(labels) - 1)
+    if throttle:
+        arr += "%%%d" % throttle
+    L += ["#SBATCH --job-name=%s" % name,
+          "#SBATCH --array=%s" % arr,
+          "#SBATCH --nodes=1",
+          "#SBATCH --ntasks=%d" % ranks,
+          "#SBATCH --output=%s" % os.path.join(subdir, "task-%a.out"),
+          "#SBATCH --chdir=%s" % os.getcwd()]
+    if args.partition:
+        L.append("#SBATCH --partition=%s" % args.partition)
+    if args.time:
+        L.append("#SBATCH --time=%s" % args.time)
+    for a in args.sbatch_arg:
+        L.append("#SBATCH %s" % a)
+    L += ["",
+          "# OpenMP threads per rank: one per CPU of a Slurm task (sbatch --cpus-per-task)",
+          "export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}",
+          "export PYTHONPATH=%s${PYTHONPATH:+:$PYTHONPATH}" % shlex.quote(pkg_parent),
+          "exec %s -m sphfraclib sweep --run-task %s \"$SLURM_ARRAY_TASK_ID\""
+          % (shlex.quote(py), shlex.quote(subdir)),
+          ""]
+    return "\n".join(L)
+
+
+# ---------------------------------------------------------------- submit
+
+def submit(args, todo, skipped, meta, meta_path, make_cfg):
+    """The Slurm branch of 'sphfrac sweep': todo = [(scheme, seed, case dir)] not done; meta is
+    sweep.json's dict; make_cfg(scheme, seed, case dir) -> the case's settings."""
+    root = args.out
+    entries = case_entries(root) if not args.dry_run else {}
+    queued = {}
+    if any(i.get("job") is not None for i in entries.values()):
+        queue = queue_states()
+        if not isinstance(queue, dict):
+            sys.stderr.write("sphfrac sweep: error: cannot tell which cases of earlier submissions "
+                             "are still queued: %s\n" % queue)
+            return 1
+        for n, info in entries.items():
+            st, detail = case_state(info, queue)
+            if st in ("pending", "running"):
+                queued[n] = detail
+    run_now = [t for t in todo if os.path.basename(t[2]) not in queued]
+    cfgs = [task_config(make_cfg(s, seed, d)) for s, seed, d in run_now]
+    labels = [_case_label(c) for c in cfgs]
+    ranks = args.np
+    num = (submissions(root)[-1][0] + 1) if submissions(root) else 1
+    subdir = os.path.abspath(os.path.join(root, SUBDIR, "%03d" % num))
+    sys.stderr.write("sphfrac sweep: %d cases (nx %d), %d done already, %d still queued, %d to "
+                     "submit as one Slurm job array x %d MPI rank(s)\n"
+                     % (len(todo) + len(skipped), args.nx, len(skipped), len(queued), len(cfgs), ranks))
+    if args.dry_run:
+        if not cfgs:
+            sys.stderr.write("sphfrac sweep: --dry-run: nothing to submit\n")
+            return 0
+        sys.stdout.write(job_script(args, root, subdir, labels, ranks, args.jobs))
+        return 0
+    if not cfgs:
+        if queued:
+            sys.stderr.write("sphfrac sweep: nothing to submit; follow the queued cases with "
+                             "'sphfrac sweep --status %s'\n" % root)
+            return wait_and_collect(args, root, None) if args.wait else 0
+        from . import sweep as sweepmod
+        sys.stderr.write("sphfrac sweep: every case is done; analyzing\n")
+        return _analyze(sweepmod, args, root)
+    os.makedirs(subdir)
+    runmod.write_json(os.path.join(subdir, "tasks.json"),
+                      {"tool": "sphfrac sweep %s" % __version__, "created": _now(),
+                       "sweep": os.path.abspath(root), "ranks_per_case": ranks, "cases": cfgs})
+    script = os.path.join(subdir, "sweep.sbatch")
+    with open(script, "w") as fh:
+        fh.write(job_script(args, root, subdir, labels, ranks, args.jobs))
+    cmd = shlex.split(sbatch_command()) + ["--parsable", script]
+    exe = shutil.which(cmd[0])
+    if exe is None:
+        sys.stderr.write("sphfrac sweep: error: %s is not on PATH (a Slurm client is needed; the "
+                         "script is %s, submit it by hand with 'sbatch %s')\n" % (cmd[0], script, script))
+        return 1
+    try:
+        p = subprocess.run([exe] + cmd[1:], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=120)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        sys.stderr.write("sphfrac sweep: error: sbatch failed: %s\n" % e)
+        return 1
+    m = re.match(r"^\s*(\d+)", p.stdout or "")
+    if p.returncode != 0 or not m:
+        sys.stderr.write("sphfrac sweep: error: sbatch %s failed (exit code %d):\n%s%s"
+                         % (script, p.returncode, p.stdout, p.stderr))
+        return 1
+    job = m.group(1)
+    runmod.write_json(os.path.join(subdir, "job.json"),
+                      {"job_id": job, "submitted": _now(), "command": [exe] + cmd[1:],
+                       "array": "0-%d" % (len(cfgs) - 1), "cases": labels})
+    prev = _read(meta_path) or {}
+    subs = list(((prev.get("scheduler") or {}).get("submissions")) or []) + \
+        [{"dir": runmod.rel_path(subdir, root), "job_id": job, "cases": len(cfgs),
+          "submitted": _now()}]
+    meta["scheduler"] = {"type": "slurm", "ranks_per_case": ranks, "partition": args.partition,
+                         "time": args.time, "sbatch_args": args.sbatch_arg, "submissions": subs}
+    meta["intact_all_seeds"] = bool(args.intact_all_seeds)
+    meta.pop("elapsed_s", None)
+    runmod.write_json(meta_path, meta)
+    sys.stderr.write("sphfrac sweep: submitted Slurm job %s: array 0-%d (%s), script %s\n"
+                     % (job, len(cfgs) - 1, ", ".join(labels), script))
+    if not args.wait:
+        sys.stderr.write("sphfrac sweep: follow with 'sphfrac sweep --status %s', collect with "
+                         "'sphfrac analyze %s'; run this command again to resubmit the cases "
+                         "that did not end ok\n" % (root, root))
+        return 0
+    return wait_and_collect(args, root, job)
+
+
+def wait_and_collect(args, root, job, poll=2.0):
+    """--wait: until no case of root is pending or running in Slurm; then the status and, if
+    every case is ok, analyze."""
+    from . import sweep as sweepmod
+    t0 = time.time()
+    seen = {}
+    while True:
+        entries = case_entries(root)
+        queue = queue_states()
+        if not isinstance(queue, dict):
+            sys.stderr.write("sphfrac sweep: error: %s\n" % queue)
+            return 1
+        busy = 0
+        for n in sorted(entries):
+            st, detail = case_state(entries[n], queue)
+            if st in ("pending", "running"):
+                busy += 1
+            if job is not None and entries[n].get("job") == job and seen.get(n, "pending") != st:
+                sys.stderr.write("sphfrac sweep: [%s] %s: %s %s\n"
+                                 % (runmod.fmt_seconds(time.time() - t0), n, st, detail))
+            seen[n] = st
+        if busy == 0:
+            break
+        time.sleep(poll)
+    rc = print_status(root, stream=sys.stderr)
+    if rc != EXIT_ALL_OK:
+        return 1
+    return _analyze(sweepmod, args, root)
+
+
+def _analyze(sweepmod, args, root):
+    from . import analysis as an
+    try:
+        sweepmod.analyze(root, figures=not args.no_figures)
+    except an.AnalysisError as e:
+        sys.stderr.write("sphfrac sweep: error: %s\n" % e)
+        return 1
+    return 0
+
+
+# ---------------------------------------------------------------- one array task
+
+def run_task(subdir, index):
+    """'sphfrac sweep --run-task SUBMISSION_DIR INDEX': case INDEX of SUBMISSION_DIR/tasks.json,
+    run by run.run_case like a local sweep's case; writes SUBMISSION_DIR/task-INDEX.json."""
+    from . import analysis as an
+    tasks = _read(os.path.join(subdir, "tasks.json"))
+    if tasks is None:
+        sys.stderr.write("sphfrac sweep --run-task: cannot read %s\n" % os.path.join(subdir, "tasks.json"))
+        return 1
+    cases = tasks.get("cases") or []
+    if not 0 <= index < len(cases):
+        sys.stderr.write("sphfrac sweep --run-task: index %d out of range (%d cases)\n"
+                         % (index, len(cases)))
+        return 1
+    cfg = dict(cases[index])
+    cfg["vars"] = [tuple(v) for v in cfg.get("vars") or []]
+    label = _case_label(cfg)
+    job = os.environ.get("SLURM_ARRAY_JOB_ID") or os.environ.get("SLURM_JOB_ID")
+    rec_path = os.path.join(subdir, "task-%d.json" % index)
+    rec = {"case": label, "index": index, "state": "running", "job": job,
+           "slurm_job_id": os.environ.get("SLURM_JOB_ID"), "node": os.environ.get("SLURMD_NODENAME"),
+           "started": _now()}
+    runmod.write_json(rec_path, rec)
+    sys.stdout.write("sphfrac sweep task %s_%d: %s on %s MPI rank(s) in %s\n"
+                     % (job, index, label, cfg.get("np"), cfg["out"]))
+    sys.stdout.flush()
+    t0 = time.time()
+    runmod.install_signal_handlers()
+    state, error, rc = "ok", None, 0
+    try:
+        try:
+            summ = runmod.run_case(cfg, progress=False)
+            msg = ("%s: %.1f s, E %.3f GPa, peak %.4f MPa"
+                   % (label, summ["wall_time_s"],
+                      (summ["E_GPa"] if summ["E_GPa"] is not None else float("nan")),
+                      summ["peak_stress_MPa"]))
+        except (runmod.RunError, runmod.UsageError, an.AnalysisError) as e:
+            if runmod.interrupted_flag.is_set() or isinstance(e, runmod.Interrupted):
+                raise runmod.Terminated(runmod.interrupt_name[0]) from None
+            state, error, rc = "failed", str(e), 1
+            msg = "%s: FAILED: %s" % (label, e)
+    except (runmod.Terminated, KeyboardInterrupt):
+        runmod.stop_all_children()
+        sig = runmod.interrupt_name[0]
+        state, error, rc = "cancelled", "stopped by %s" % sig, runmod.exit_code_of(None)
+        mark_cancelled(cfg, sig, job, index)
+        msg = ("%s: CANCELLED (%s: scancel, the time limit or preemption); summary.json says "
+               "status cancelled; a resubmission runs it again" % (label, sig))
+    rec.update(state=state, error=error, finished=_now(), wall_time_s=time.time() - t0)
+    runmod.write_json(rec_path, rec)
+    sys.stdout.write("sphfrac sweep task %s_%d: %s\n" % (job, index, msg))
+    sys.stdout.flush()
+    return rc
+
+
+def mark_cancelled(cfg, sig, job, index):
+    """summary.json of a case that Slurm stopped: status 'cancelled' (a sweep runs it again)."""
+    try:
+        os.makedirs(cfg["out"], exist_ok=True)
+        runmod.write_json(os.path.join(cfg["out"], "summary.json"),
+                          {"tool": "sphfrac run %s" % __version__, "status": "cancelled",
+                           "signal": sig, "test": "tension", "scheme": cfg.get("scheme"),
+                           "seed": cfg.get("seed"), "nx": cfg.get("nx"), "np": cfg.get("np"),
+                           "scheduler": {"type": "slurm", "job": "%s_%d" % (job, index)},
+                           "command": runmod.portable_argv(cfg.get("command"), cfg["out"]),
+                           "date": _now()})
+    except OSError:
+        pass
