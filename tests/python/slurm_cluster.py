@@ -202,8 +202,26 @@ PartitionName=%(part)s Nodes=localhost Default=YES MaxTime=INFINITE State=UP
         return self
 
     # ------------------------------------------------------------ tear-down
+    def cancel_all(self, timeout=30):
+        """scancel every job of this cluster and wait until the queue is empty (so that no
+        slurmstepd or LAMMPS of a job outlives the daemons)."""
+        ctld = self.procs.get("slurmctld")
+        if ctld is None or ctld.poll() is not None:
+            return
+        try:
+            self.run("scancel", "--me", check=False)
+            t0 = time.time()
+            while time.time() - t0 < timeout:
+                if not self.run("squeue", "--me", "-h", check=False).stdout.strip():
+                    return
+                time.sleep(0.5)
+        except (OSError, subprocess.TimeoutExpired):
+            pass
+
     def stop(self):
-        """Stop the daemons started here by their PIDs (SIGTERM, then SIGKILL); slurmd first."""
+        """Cancel the jobs left, then stop the daemons started here by their PIDs (SIGTERM,
+        then SIGKILL); slurmd first."""
+        self.cancel_all()
         for name in ("slurmd", "slurmctld", "munged"):
             p = self.procs.get(name)
             if p is None or p.poll() is not None:
