@@ -4,6 +4,8 @@
 #   - compiler, CMake, Open MPI, Eigen, GoogleTest
 #   - Debian's Python packages used by tools/ and tests/ (run under /usr/bin/python3)
 #   - Sphinx and a local MathJax for the HTML docs (scripts/build-docs.sh)
+#   - Slurm and munge for the cluster-sweep test (tests/python/test_slurm.py starts its own
+#     single-node Slurm in a temporary directory; it uses no /etc/slurm and no system daemon)
 #   - the LAMMPS 29Sep2021 source from Debian's *source* package (needs a deb-src entry)
 # Skip the LAMMPS source download with SPHFRAC_LAMMPS_SOURCE_DIR=/your/lammps (your own tree).
 set -euo pipefail
@@ -23,7 +25,8 @@ PKGS=(build-essential cmake git pkg-config dpkg-dev
       openmpi-bin libopenmpi-dev libeigen3-dev libgtest-dev googletest
       libjpeg-dev libpng-dev zlib1g-dev
       python3-numpy python3-matplotlib python3-pytest
-      python3-sphinx libjs-mathjax)
+      python3-sphinx libjs-mathjax
+      slurmctld slurmd slurm-client munge)
 
 missing=()
 for p in "${PKGS[@]}"; do

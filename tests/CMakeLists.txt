@@ -41,8 +41,12 @@ set_tests_properties(smoke.builtin smoke.builtin_mpi2 smoke.plugin smoke.plugin_
   FAIL_REGULAR_EXPRESSION "ERROR")
 
 # Python tools
-add_test(NAME python.tools COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-set_tests_properties(python.tools PROPERTIES
+add_test(NAME python.tools COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider
+  --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/test_slurm.py ${CMAKE_CURRENT_SOURCE_DIR}/python)
+# sweeps on a single-node Slurm that the test starts (about 70 s; beside python.tools under -j)
+add_test(NAME python.slurm COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider
+  ${CMAKE_CURRENT_SOURCE_DIR}/python/test_slurm.py)
+set_tests_properties(python.tools python.slurm PROPERTIES
   ENVIRONMENT "SPHFRAC_LIBLAMMPS=${LAMMPS_LIBRARY};SPHFRAC_BUILD_DIR=${CMAKE_BINARY_DIR};SPHFRAC_LMP=$<TARGET_FILE:lmp>")
 
 # toughness mode and crack cuts (failure nonlocal, crackcut): deck tests, serial and 2 MPI ranks

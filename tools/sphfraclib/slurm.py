@@ -52,7 +52,7 @@ class SlurmError(Exception):
 
 def add_options(p):
     """The scheduler options of 'sphfrac sweep'."""
-    g = p.add_argument_group("scheduler (see doc/cluster.rst)")
+    g = p.add_argument_group("scheduler (see doc/tools_cluster.rst)")
     g.add_argument("--scheduler", choices=("local", "slurm"), default="local",
                    help="local: run the cases on this machine (default); slurm: submit one "
                         "job array (one array task per case) with sbatch and return")
