@@ -144,11 +144,11 @@ def test_slurm_sweep_equals_local(cluster, tmp_path):
     show("local sweep (reference), 2 cases, 2 ranks", p)
     assert p.returncode == 0
 
-    # 4 cases as one job array of 1-rank tasks, followed by --wait
+    # 4 cases as one job array of 1-rank tasks, followed by --follow
     s1 = str(tmp_path / "slurm_np1")
     p = tool("sweep", *cases, "--scheduler", "slurm", "--ranks-per-case", "1", "--partition",
-             cluster.partition, "--time", "10:00", "--wait", "--out", s1, env=env)
-    show("slurm sweep, 4 cases x 1 rank, --wait", p)
+             cluster.partition, "--time", "10:00", "--follow", "--out", s1, env=env)
+    show("slurm sweep, 4 cases x 1 rank, --follow", p)
     assert p.returncode == 0, p.stderr
     assert "submitted Slurm job" in p.stderr and "array 0-3" in p.stderr
     with open(os.path.join(s1, "slurm", "001", "sweep.sbatch")) as fh:
@@ -234,8 +234,8 @@ def test_slurm_cancel_and_resubmit(cluster, tmp_path):
     assert "A1_s1_nx%s  cancelled" % NX in p.stdout
 
     # the same command again: the cancelled case alone (the other is queued, running or done)
-    p = tool(*(cmd + ["--wait"]), env=env)
-    show("the same sweep command again (resubmission), --wait", p)
+    p = tool(*(cmd + ["--follow"]), env=env)
+    show("the same sweep command again (resubmission), --follow", p)
     assert p.returncode == 0, p.stderr
     assert ("1 done already, 0 still queued, 1 to submit" in p.stderr or
             "0 done already, 1 still queued, 1 to submit" in p.stderr)

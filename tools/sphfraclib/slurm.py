@@ -24,7 +24,6 @@ history without slurmdbd, so finished tasks are known from the files they wrote)
 
 import argparse
 import datetime
-import json
 import os
 import re
 import shlex
@@ -65,7 +64,7 @@ def add_options(p):
                         "with '=', e.g. --sbatch-arg=--account=rock --sbatch-arg=--mem=4G)")
     g.add_argument("--dry-run", action="store_true",
                    help="with --scheduler slurm: print the job script, write and submit nothing")
-    g.add_argument("--wait", action="store_true",
+    g.add_argument("--follow", action="store_true",
                    help="with --scheduler slurm: wait until the array's tasks left the queue, "
                         "then report like --status and analyze like a local sweep")
     g.add_argument("--status", metavar="DIR",
@@ -93,7 +92,7 @@ def early(args, parser):
     slurm = args.scheduler == "slurm"
     for opt, val in (("--partition", args.partition), ("--time", args.time),
                      ("--ranks-per-case", args.ranks_per_case), ("--sbatch-arg", args.sbatch_arg),
-                     ("--dry-run", args.dry_run), ("--wait", args.wait)):
+                     ("--dry-run", args.dry_run), ("--follow", args.follow)):
         if val and not slurm:
             parser.error("%s goes with --scheduler slurm" % opt)
     if not slurm:
@@ -141,18 +140,16 @@ def _read(path):
         return None
 
 
-def sbatch_command():
-    return os.environ.get("SPHFRAC_SBATCH") or "sbatch"
-
-
 def queue_states():
-    """{(array job id, task index): squeue state} of this user's jobs, or a string saying why
-    squeue gave nothing."""
-    exe = shutil.which(os.environ.get("SPHFRAC_SQUEUE") or "squeue")
+    """{(array job id, task index): squeue state} of this user's jobs (squeue -u USER), or a
+    string saying why squeue gave nothing."""
+    exe = shutil.which("squeue")
     if exe is None:
         return "squeue is not on PATH"
     try:
-        p = subprocess.run([exe, "--me", "-h", "-r", "-o", "%F|%K|%T"], stdout=subprocess.PIPE,
+        import pwd
+        user = pwd.getpwuid(os.getuid()).pw_name
+        p = subprocess.run([exe, "-u", user, "-h", "-r", "-o", "%F|%K|%T"], stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, universal_newlines=True, timeout=60)
     except (OSError, subprocess.TimeoutExpired) as e:
         return "squeue failed: %s" % e
@@ -365,7 +362,7 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
         if queued:
             sys.stderr.write("sphfrac sweep: nothing to submit; follow the queued cases with "
                              "'sphfrac sweep --status %s'\n" % root)
-            return wait_and_collect(args, root, None) if args.wait else 0
+            return wait_and_collect(args, root, None) if args.follow else 0
         from . import sweep as sweepmod
         sys.stderr.write("sphfrac sweep: every case is done; analyzing\n")
         return _analyze(sweepmod, args, root)
@@ -376,7 +373,7 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
     script = os.path.join(subdir, "sweep.sbatch")
     with open(script, "w") as fh:
         fh.write(job_script(args, root, subdir, labels, ranks, args.jobs))
-    cmd = shlex.split(sbatch_command()) + ["--parsable", script]
+    cmd = ["sbatch", "--parsable", script]
     exe = shutil.which(cmd[0])
     if exe is None:
         sys.stderr.write("sphfrac sweep: error: %s is not on PATH (a Slurm client is needed; the "
@@ -404,11 +401,12 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
     meta["scheduler"] = {"type": "slurm", "ranks_per_case": ranks, "partition": args.partition,
                          "time": args.time, "sbatch_args": args.sbatch_arg, "submissions": subs}
     meta["intact_all_seeds"] = bool(args.intact_all_seeds)
+    meta["jobs"] = args.jobs          # the array throttle (None: as many as Slurm starts)
     meta.pop("elapsed_s", None)
     runmod.write_json(meta_path, meta)
     sys.stderr.write("sphfrac sweep: submitted Slurm job %s: array 0-%d (%s), script %s\n"
                      % (job, len(cfgs) - 1, ", ".join(labels), script))
-    if not args.wait:
+    if not args.follow:
         sys.stderr.write("sphfrac sweep: follow with 'sphfrac sweep --status %s', collect with "
                          "'sphfrac analyze %s'; run this command again to resubmit the cases "
                          "that did not end ok\n" % (root, root))
@@ -417,7 +415,7 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
 
 
 def wait_and_collect(args, root, job, poll=2.0):
-    """--wait: until no case of root is pending or running in Slurm; then the status and, if
+    """--follow: until no case of root is pending or running in Slurm; then the status and, if
     every case is ok, analyze."""
     from . import sweep as sweepmod
     t0 = time.time()

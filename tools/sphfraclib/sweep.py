@@ -261,13 +261,13 @@ def add_parser(subparsers):
     runmod.add_test_argument(p)
     runmod.add_common_run_options(p)
     rocktests.add_test_options(p)
+    slurm.add_options(p)
     p.add_argument("--jobs", type=int, help="cases side by side (default: cores // np)")
     p.add_argument("--out", metavar="DIR", help="sweep directory (required)")
     p.add_argument("--intact-all-seeds", action="store_true",
                    help="run the intact plate for every seed (default: only the first seed, "
                         "since its specimen does not depend on the seed)")
     p.add_argument("--no-figures", action="store_true", help="only summary.csv and summary.md")
-    slurm.add_options(p)
     p.set_defaults(handler=handle, subparser=p, nx=None)
 
     q = subparsers.add_parser(
