@@ -404,8 +404,9 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
     meta["jobs"] = args.jobs          # the array throttle (None: as many as Slurm starts)
     meta.pop("elapsed_s", None)
     runmod.write_json(meta_path, meta)
+    shown = ", ".join(labels[:6]) + (", ... %d more" % (len(labels) - 6) if len(labels) > 6 else "")
     sys.stderr.write("sphfrac sweep: submitted Slurm job %s: array 0-%d (%s), script %s\n"
-                     % (job, len(cfgs) - 1, ", ".join(labels), script))
+                     % (job, len(cfgs) - 1, shown, script))
     if not args.follow:
         sys.stderr.write("sphfrac sweep: follow with 'sphfrac sweep --status %s', collect with "
                          "'sphfrac analyze %s'; run this command again to resubmit the cases "
@@ -414,9 +415,9 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
     return wait_and_collect(args, root, job)
 
 
-def wait_and_collect(args, root, job, poll=2.0):
+def wait_and_collect(args, root, job):
     """--follow: until no case of root is pending or running in Slurm; then the status and, if
-    every case is ok, analyze."""
+    every case is ok, analyze.  squeue is asked every 2 s at first, every 30 s after 10 min."""
     from . import sweep as sweepmod
     t0 = time.time()
     seen = {}
@@ -437,7 +438,7 @@ def wait_and_collect(args, root, job, poll=2.0):
             seen[n] = st
         if busy == 0:
             break
-        time.sleep(poll)
+        time.sleep(min(30.0, 2.0 + (time.time() - t0) / 20.0))
     rc = print_status(root, stream=sys.stderr)
     if rc != EXIT_ALL_OK:
         return 1
@@ -460,6 +461,7 @@ def run_task(subdir, index):
     """'sphfrac sweep --run-task SUBMISSION_DIR INDEX': case INDEX of SUBMISSION_DIR/tasks.json,
     run by run.run_case like a local sweep's case; writes SUBMISSION_DIR/task-INDEX.json."""
     from . import analysis as an
+    runmod.install_signal_handlers()     # first: a SIGTERM from now on marks the case cancelled
     tasks = _read(os.path.join(subdir, "tasks.json"))
     if tasks is None:
         sys.stderr.write("sphfrac sweep --run-task: cannot read %s\n" % os.path.join(subdir, "tasks.json"))
@@ -482,7 +484,6 @@ def run_task(subdir, index):
                      % (job, index, label, cfg.get("np"), cfg["out"]))
     sys.stdout.flush()
     t0 = time.time()
-    runmod.install_signal_handlers()
     state, error, rc = "ok", None, 0
     try:
         try:
