@@ -300,3 +300,34 @@ def test_status_of_a_local_sweep_dir(tmp_path):
         json.dump({"status": "ok"}, fh)
     p = tool("sweep", "--status", str(root))
     assert p.returncode == 0 and "3 cases: 3 ok" in p.stdout
+
+
+def test_case_states_from_task_files_and_queue(tmp_path):
+    """The states --status derives from a submission's files and squeue (no Slurm needed)."""
+    from sphfraclib import slurm
+    root = tmp_path / "sw"
+    sub = root / "slurm" / "001"
+    sub.mkdir(parents=True)
+    names = ["A1_s%d_nx24" % i for i in range(1, 7)]
+    with open(sub / "tasks.json", "w") as fh:
+        json.dump({"cases": [{"out": str(root / n)} for n in names]}, fh)
+    with open(sub / "job.json", "w") as fh:
+        json.dump({"job_id": "42"}, fh)
+    records = {0: {"state": "running"}, 1: None, 4: {"state": "failed", "error": "LAMMPS failed\nmore"},
+               5: {"state": "cancelled", "error": "stopped by SIGTERM"}}
+    for i, rec in records.items():
+        if rec:
+            with open(sub / ("task-%d.json" % i), "w") as fh:
+                json.dump(rec, fh)
+    (root / names[5]).mkdir()
+    with open(root / names[5] / "summary.json", "w") as fh:
+        json.dump({"status": "cancelled"}, fh)
+    queue = {("42", 2): "PENDING", ("42", 3): "RUNNING", ("41", 1): "RUNNING"}
+    entries = slurm.case_entries(str(root))
+    got = {n: slurm.case_state(entries[n], queue) for n in names}
+    assert [got[n][0] for n in names] == ["lost", "missing", "pending", "running", "failed", "cancelled"]
+    assert "42_3" in got[names[3]][1] and "LAMMPS failed" in got[names[4]][1]
+    assert "more" not in got[names[4]][1] and "SIGTERM" in got[names[5]][1]
+    # squeue unreadable: the tasks without a final record are 'unknown', not lost or missing
+    got = {n: slurm.case_state(entries[n], "squeue failed: x") for n in names}
+    assert [got[n][0] for n in names] == ["unknown"] * 4 + ["failed", "cancelled"]

@@ -223,11 +223,11 @@ def case_state(info, queue):
         if summ != "ok" and task_rec.get("error"):
             detail = "%s: %s" % (where, task_rec["error"].splitlines()[0])
         return summ, detail.strip()
-    if job is not None and not isinstance(queue, dict):
-        return "unknown", "Slurm job %s_%d; %s" % (job, info["index"], queue)
-    if task_rec.get("state") == "failed":
+    if task_rec.get("state") == "failed":       # the task ended (LAMMPS did not start, ...)
         return "failed", "%s: %s" % (where.strip(), (task_rec.get("error") or "").splitlines()[0]
                                      if task_rec.get("error") else "")
+    if job is not None and not isinstance(queue, dict):
+        return "unknown", "Slurm job %s_%d; %s" % (job, info["index"], queue)
     if task_rec.get("state") == "running":
         return "lost", "the task%s ended without a result (killed?)" % where
     if job is not None:
