@@ -43,7 +43,7 @@ set_tests_properties(smoke.builtin smoke.builtin_mpi2 smoke.plugin smoke.plugin_
 # Python tools
 add_test(NAME python.tools COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider
   --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/test_slurm.py ${CMAKE_CURRENT_SOURCE_DIR}/python)
-# sweeps on a single-node Slurm that the test starts (about 70 s; beside python.tools under -j)
+# sweeps on a single-node Slurm that the test starts (1-2.5 min on 2 cores; beside python.tools under -j)
 add_test(NAME python.slurm COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider
   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_slurm.py)
 set_tests_properties(python.tools python.slurm PROPERTIES
