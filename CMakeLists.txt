@@ -178,6 +178,8 @@ add_custom_target(docs
 
 # cmake --install build --prefix DIR
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/SPHFRACInstall.cmake)
+# LAMMPS' Python module bound to this build: build/python/lammps (doc/python.rst)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/SPHFRACPythonModule.cmake)
 
 if(SPHFRAC_ENABLE_TESTS)
   enable_testing()
