@@ -7,8 +7,9 @@ of a shared machine hits all modes alike.  All run the same number of steps (--s
 stop-at-failure is switched off), i.e. through loading, cracking and the broken plate.
 
 Prints per phase (chunks where the paper mode has no failure yet / later) and in total the time
-per particle-step of each mode and its ratio to the paper mode.  Needs build/liblammps.so (or
-SPHFRAC_LIBLAMMPS) and the plugin build/sphfracplugin.so.
+per particle-step of each mode and its ratio to the paper mode.  Runs through LAMMPS' Python
+module of the build (build/python/lammps, doc/python.rst): the library with the package built in
+(lammps(name="sphfrac")), or with --plugin SO the plain library and 'plugin load SO'.
 """
 
 import argparse
@@ -19,8 +20,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(REPO, "tests", "python"))
-from lammps_lib import Lammps  # noqa: E402
+sys.path.insert(0, os.path.join(REPO, "build", "python"))
+from lammps import lammps  # noqa: E402
 
 
 def setup_deck(tmp):
@@ -44,9 +45,10 @@ def main():
     ap.add_argument("--KIc", default="3e5", help="K_Ic of the toughness mode (Pa sqrt(m), default 3e5)")
     ap.add_argument("--steps", type=int, default=7000, help="steps per mode (default 7000)")
     ap.add_argument("--chunk", type=int, default=250, help="steps per timed chunk (default 250)")
-    ap.add_argument("--plugin", default=os.path.join(REPO, "build", "sphfracplugin.so"))
+    ap.add_argument("--plugin", metavar="SO", help="plain LAMMPS library and 'plugin load SO' "
+                    "(default: the library with the package built in)")
     args = ap.parse_args()
-    if not os.path.isfile(args.plugin):
+    if args.plugin and not os.path.isfile(args.plugin):
         sys.exit("toughness_cost: plugin %s not found (build first)" % args.plugin)
 
     modes = [("paper", "none", "no"), ("nonlocal", args.KIc, "no"), ("nonlocal+crackcut", args.KIc, "yes")]
@@ -60,17 +62,22 @@ def main():
         vars_ = ["-var", "data", os.path.abspath(args.data) if args.data != "none" else "none",
                  "-var", "nx", str(args.nx), "-var", "KIc", kic, "-var", "crackcut", cut,
                  "-var", "dumpevery", "0", "-var", "thermoevery", "1000000"]
-        lmp = Lammps(args=["-log", "none", "-screen", "none", "-nocite"] + vars_)
-        if inst:
-            # the plugin registry is global to the process: re-register the styles in this instance
-            for style in ("pair sphfrac", "fix sphfrac/pull", "fix sphfrac/print", "compute sphfrac/status"):
-                lmp.command("plugin unload %s" % style)
-        lmp.command("plugin load %s" % args.plugin)
+        cmdargs = ["-log", "none", "-screen", "none", "-nocite"] + vars_
+        if args.plugin:
+            lmp = lammps(cmdargs=cmdargs)
+            if inst:
+                # the plugin registry is global to the process: re-register the styles in this instance
+                for style in ("pair sphfrac", "fix sphfrac/pull", "fix sphfrac/print", "compute sphfrac/status"):
+                    lmp.command("plugin unload %s" % style)
+            lmp.command("plugin load %s" % args.plugin)
+        else:
+            # the styles are in the tables of each instance
+            lmp = lammps(name="sphfrac", cmdargs=cmdargs)
         lmp.command("include %s" % deck)
         lmp.command("unfix stop")
         lmp.command("run 0")
         inst.append((name, lmp))
-    natoms = inst[0][1].natoms()
+    natoms = int(inst[0][1].get_natoms())
     t = {name: [0.0, 0.0] for name, _ in inst}    # before / after the paper mode's first failure
     steps = {name: [0, 0] for name, _ in inst}
     phase = 0
@@ -83,12 +90,12 @@ def main():
             t[name][phase] += time.perf_counter() - t0
             steps[name][phase] += n
         done += n
-        if phase == 0 and inst[0][1].equal_variable("nf") > 0:
+        if phase == 0 and inst[0][1].extract_variable("nf") > 0:
             phase = 1
     print("specimen %s, %d atoms, %d steps per mode, K_Ic %s" % (
         args.data if args.data != "none" else "intact nx %d" % args.nx, natoms, args.steps, args.KIc))
     for name, lmp in inst:
-        print("  %-18s failed %6d" % (name, lmp.equal_variable("nf")))
+        print("  %-18s failed %6d" % (name, lmp.extract_variable("nf")))
     for ph, label in ((0, "before the first failure (paper mode)"), (1, "from the first failure on"), (None, "total")):
         print(label + ":")
         for name, _ in inst:
@@ -104,7 +111,7 @@ def main():
         lmp.command("variable tpair equal c_st[7]")
         lmp.command("variable tnl equal c_st[8]")
         lmp.command("variable tcut equal c_st[9]")
-        tp, tn, tc = (lmp.equal_variable(v) for v in ("tpair", "tnl", "tcut"))
+        tp, tn, tc = (lmp.extract_variable(v) for v in ("tpair", "tnl", "tcut"))
         print("  %-18s pair %8.2f s, non-local checks %7.2f s (%5.1f %%), crack cuts %6.2f s (%5.1f %%)" % (
             name, tp, tn, 100 * tn / tp, tc, 100 * tc / tp))
     for _, lmp in inst:

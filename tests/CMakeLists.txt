@@ -43,7 +43,7 @@ set_tests_properties(smoke.builtin smoke.builtin_mpi2 smoke.plugin smoke.plugin_
 # Python tools
 add_test(NAME python.tools COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python.tools PROPERTIES
-  ENVIRONMENT "SPHFRAC_LIBLAMMPS=${LAMMPS_LIBRARY};SPHFRAC_BUILD_DIR=${CMAKE_BINARY_DIR};SPHFRAC_LMP=$<TARGET_FILE:lmp>")
+  ENVIRONMENT "SPHFRAC_BUILD_DIR=${CMAKE_BINARY_DIR};SPHFRAC_LMP=$<TARGET_FILE:lmp>")
 
 # toughness mode and crack cuts (failure nonlocal, crackcut): deck tests, serial and 2 MPI ranks
 sphfrac_deck_test_program(test_toughness unit/test_toughness.cpp)

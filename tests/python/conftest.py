@@ -11,6 +11,9 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 TOOLS = os.path.join(REPO, "tools")
 TOOL = os.path.join(TOOLS, "sphfrac")
 GOLDEN = os.path.join(HERE, "golden")
+# the build tree (ctest sets SPHFRAC_BUILD_DIR): LAMMPS' Python module is staged in BUILD/python
+BUILD = os.environ.get("SPHFRAC_BUILD_DIR", os.path.join(REPO, "build"))
+PYTHON_MODULE_DIR = os.path.join(BUILD, "python")
 
 for p in (TOOLS, HERE):
     if p not in sys.path:
@@ -21,13 +24,32 @@ def run_tool(*args, cwd=None):
     """Run tools/sphfrac with this interpreter; returns CompletedProcess (text).
 
     The environment is passed explicitly as os.environ, Python's copy made at start-up: a test
-    that opened LAMMPS through the library (lammps_lib) has initialised MPI in this process as a
-    singleton, which adds Open MPI variables to the C-level environment; inherited by the tool,
+    that opened LAMMPS through the library (LAMMPS' Python module, lammps_module()) has
+    initialised MPI in this process as a singleton, which adds Open MPI variables to the C-level environment; inherited by the tool,
     they make its 'mpirun' exit with code 1 and no message."""
     return subprocess.run([sys.executable, TOOL] + [str(a) for a in args], cwd=cwd,
                           env=dict(os.environ),
                           stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                           universal_newlines=True, timeout=300)
+
+
+def lammps_module():
+    """LAMMPS' own Python module ('lammps' from python/lammps of the LAMMPS source) as staged by
+    the build in BUILD/python, bound to the build's libraries: lammps() is the plain LAMMPS
+    library, lammps(name="sphfrac") the one with the package built in. Skips the calling test
+    when the build has no module (fails when CI is set)."""
+    if not os.path.isfile(os.path.join(PYTHON_MODULE_DIR, "lammps", "core.py")):
+        msg = ("LAMMPS Python module %s/lammps not found (build the project; SPHFRAC_BUILD_DIR names "
+               "the build tree)" % PYTHON_MODULE_DIR)
+        if os.environ.get("CI"):
+            pytest.fail(msg)
+        pytest.skip(msg)
+    if PYTHON_MODULE_DIR not in sys.path:
+        sys.path.insert(0, PYTHON_MODULE_DIR)
+    import lammps
+    assert os.path.samefile(os.path.dirname(lammps.__file__), os.path.join(PYTHON_MODULE_DIR, "lammps")), \
+        "imported %s, not the module of the build in %s" % (lammps.__file__, PYTHON_MODULE_DIR)
+    return lammps
 
 
 @pytest.fixture

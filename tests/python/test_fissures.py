@@ -7,7 +7,7 @@ import shutil
 import numpy as np
 import pytest
 
-from conftest import GOLDEN, read_data, read_header, read_segments, run_tool
+from conftest import GOLDEN, lammps_module, read_data, read_header, read_segments, run_tool
 from sphfraclib import __version__, presets
 from sphfraclib.fissures import (clip_segment, endpoints, point_segment_distance,
                                  segment_distance)
@@ -396,20 +396,14 @@ def test_unwritable_output(tmp_path, where):
 # ---------------------------------------------------------------- LAMMPS read-back
 
 def test_read_data_in_lammps(tmp_path):
-    import lammps_lib
-    path = lammps_lib.library_path()
-    if not os.path.isfile(path):
-        msg = ("LAMMPS shared library %s not found (set SPHFRAC_LIBLAMMPS to liblammps.so)"
-               % path)
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
+    lammps = lammps_module()
     out, r = make(tmp_path, "--preset", "C3", "--nx", "50", "--seed", "2")
     header = read_header(out)
     natoms, nfis = int(header["natoms"]), int(header["nfissure_particles"])
     assert nfis > 0 and "%d atoms, %d fissure particles" % (natoms, nfis) in r.stdout
-    with lammps_lib.Lammps(path) as lmp:
-        lmp.commands("""
+    # the plain LAMMPS library: reading the file back needs no style of the package
+    with lammps.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"]) as lmp:
+        lmp.commands_string("""
 units si
 dimension 2
 boundary f f p
@@ -420,14 +414,16 @@ read_data %s fix kappa NULL Kappa
 group fis type 2
 variable nf equal count(fis)
 """ % out)
-        assert lmp.natoms() == natoms == 2500
-        assert int(round(lmp.equal_variable("nf"))) == nfis
+        assert lmp.get_natoms() == natoms == 2500
+        assert int(round(lmp.extract_variable("nf"))) == nfis
         # kappa values arrived: sum of i_kappa over atoms equals the intact count
-        lmp.commands("""
+        lmp.commands_string("""
 compute kp all property/atom i_kappa
 compute ks all reduce sum c_kp
 thermo_style custom step c_ks
 run 0
-variable ksum equal c_ks
 """)
-        assert int(round(lmp.equal_variable("ksum"))) == natoms - nfis
+        assert int(round(lmp.extract_compute("ks", lammps.LMP_STYLE_GLOBAL, lammps.LMP_TYPE_SCALAR))) \
+            == natoms - nfis
+        # the same through the numpy view of the per-atom property
+        assert int(lmp.numpy.extract_atom("i_kappa").sum()) == natoms - nfis
