@@ -22,6 +22,11 @@ check lib/lammps/plugins/sphfracplugin.so
 pydir=$(cd "$prefix" && ls -d lib/python3*/site-packages/sphfraclib 2>/dev/null | head -n 1)
 check "${pydir:-lib/python3.X/site-packages/sphfraclib}/run.py"
 check "${pydir:-lib/python3.X/site-packages/sphfraclib}/_installed.py"
+# LAMMPS' Python module next to sphfraclib, with the library with the package built in and a link to
+# the plain library in lib/
+check "${pydir:-lib/python3.X/site-packages/sphfraclib}/../lammps/core.py"
+check "${pydir:-lib/python3.X/site-packages/sphfraclib}/../lammps/liblammps_sphfrac.so"
+check "${pydir:-lib/python3.X/site-packages/sphfraclib}/../lammps/liblammps.so"
 check share/USER-SPHFRAC/examples/tension/in.tension
 check share/USER-SPHFRAC/src/USER-SPHFRAC/pair_sphfrac.cpp
 check share/USER-SPHFRAC/cmake/USER-SPHFRAC.cmake
@@ -56,4 +61,58 @@ print("installed sphfrac run: lmp %s, deck %s, E %.3f GPa, peak %.4f MPa, %d ten
       % (lmp, deck, s["E_GPa"], s["peak_stress_MPa"], s["n_tensile"]))
 sys.exit(0 if ok else "FAIL: the installed tool did not use the installed lmp and deck")
 PY
+# the installed LAMMPS Python module: a tiny deck with the package built in (lammps(name="sphfrac"))
+# and with the plain library and the installed plugin, each in a fresh interpreter
+lib=$(ldd "$prefix/$(dirname "$pydir")/lammps/liblammps_sphfrac.so" | awk '/liblammps/ {print $3}')
+case "$lib" in
+  "$prefix"/*) echo "installed liblammps_sphfrac.so loads $lib" ;;
+  *) echo "FAIL: installed liblammps_sphfrac.so loads liblammps from '$lib', not from $prefix/lib"; exit 1 ;;
+esac
+for how in builtin plugin; do
+  SPHFRAC_PREFIX="$prefix" SPHFRAC_HOW="$how" PYTHONPATH="$prefix/$(dirname "$pydir")" /usr/bin/python3 - <<'PY'
+import os, sys
+import lammps
+prefix, how = os.environ["SPHFRAC_PREFIX"], os.environ["SPHFRAC_HOW"]
+if not os.path.realpath(lammps.__file__).startswith(os.path.realpath(prefix) + os.sep):
+    sys.exit("FAIL: imported the LAMMPS module %s, not the installed one" % lammps.__file__)
+args = ["-log", "none", "-screen", "none", "-nocite"]
+if how == "builtin":
+    lmp = lammps.lammps(name="sphfrac", cmdargs=args)
+else:
+    lmp = lammps.lammps(cmdargs=args)
+    lmp.command("plugin load %s" % os.path.join(prefix, "lib", "lammps", "plugins", "sphfracplugin.so"))
+lib = os.path.realpath(lmp.lib._name)
+if not lib.startswith(os.path.realpath(prefix) + os.sep):
+    sys.exit("FAIL: the installed module loaded %s, not a library of %s" % (lib, prefix))
+lmp.commands_string("""
+units si
+dimension 2
+boundary s s p
+atom_style atomic
+atom_modify map array
+comm_modify vel yes
+lattice sq 0.01
+region box block 0 10 0 10 -0.5 0.5
+create_box 1 box
+create_atoms 1 box
+mass 1 0.26
+pair_style sphfrac h 0.012
+pair_coeff * * 2600 17e9 0.2 1e6 3e6 30
+region rtop block INF INF 9 INF INF INF
+group top region rtop
+fix nve all nve
+fix top top sphfrac/pull 0 0.005 0 ramp 1e-5
+compute st all sphfrac/status
+timestep 1e-7
+run 20
+""")
+st = lmp.numpy.extract_compute("st", lammps.LMP_STYLE_GLOBAL, lammps.LMP_TYPE_VECTOR)
+mode = lmp.numpy.extract_atom("i_mode")
+ok = lmp.get_natoms() == 121 and int(st[0]) == 121 and int((mode == 1).sum()) == 121
+print("installed LAMMPS Python module (%s): %s, LAMMPS %d, %d atoms, %d intact"
+      % (how, os.path.relpath(lib, prefix), lmp.version(), lmp.get_natoms(), int(st[0])))
+lmp.close()
+sys.exit(0 if ok else "FAIL: the tiny deck through the installed LAMMPS Python module")
+PY
+done
 echo "INSTALL OK"
