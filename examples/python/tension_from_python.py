@@ -68,8 +68,9 @@ def make_specimen(args, out):
     return data
 
 
-def open_lammps(args, data, out):
-    cmdargs = ["-log", os.path.join(out, "log.lammps"), "-screen", "none", "-nocite",
+def open_lammps(args, data):
+    """in the output directory (paths relative to it: the log names no absolute path)"""
+    cmdargs = ["-log", "log.lammps", "-screen", "none", "-nocite",
                "-var", "data", data, "-var", "dumpevery", "0", "-var", "thermoevery", "500"]
     if args.plugin:
         lmp = lammps.lammps(cmdargs=cmdargs)
@@ -82,20 +83,25 @@ def open_lammps(args, data, out):
 def run(args):
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
-    data = make_specimen(args, out)
-    lmp = open_lammps(args, data, out)
+    make_specimen(args, out)
+    cwd = os.getcwd()
+    os.chdir(out)          # the deck writes log.lammps and stress_strain.csv into the working directory
+    try:
+        summary = run_in(args, out)
+    finally:
+        os.chdir(cwd)
+    return summary
+
+
+def run_in(args, out):
+    lmp = open_lammps(args, "specimen.data")
     if lmp.extract_setting("world_size") != 1:
         sys.exit("tension_from_python: run it serially (extract_atom views the atoms of one rank)")
     for style, name in (("pair", "sphfrac"), ("fix", "sphfrac/pull"), ("compute", "sphfrac/status")):
         assert lmp.has_style(style, name), "%s style %s missing" % (style, name)
 
     t0 = time.time()
-    cwd = os.getcwd()
-    os.chdir(out)          # the deck writes stress_strain.csv into the working directory
-    try:
-        lmp.file(DECK)
-    finally:
-        os.chdir(cwd)
+    lmp.file(DECK)
     wall = time.time() - t0
 
     # global vectors through the numpy interface: fix sphfrac/pull (element 8 = peak stress, 9 =
@@ -157,7 +163,7 @@ def run(args):
 
     if not args.no_png:
         plot(out, x, mode, tfail, failed, summary)
-        print("  picture: %s" % os.path.join(out, "crack_pattern.png"))
+        print("  picture: %s" % os.path.join(args.out, "crack_pattern.png"))
     return summary
 
 
