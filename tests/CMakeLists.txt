@@ -47,7 +47,7 @@ add_test(NAME python.tools COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cachepro
 add_test(NAME python.slurm COMMAND ${SPHFRAC_PYTHON} -m pytest -q -p no:cacheprovider
   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_slurm.py)
 set_tests_properties(python.tools python.slurm PROPERTIES
-  ENVIRONMENT "SPHFRAC_LIBLAMMPS=${LAMMPS_LIBRARY};SPHFRAC_BUILD_DIR=${CMAKE_BINARY_DIR};SPHFRAC_LMP=$<TARGET_FILE:lmp>")
+  ENVIRONMENT "SPHFRAC_BUILD_DIR=${CMAKE_BINARY_DIR};SPHFRAC_LMP=$<TARGET_FILE:lmp>")
 
 # toughness mode and crack cuts (failure nonlocal, crackcut): deck tests, serial and 2 MPI ranks
 sphfrac_deck_test_program(test_toughness unit/test_toughness.cpp)
