@@ -197,6 +197,28 @@ def build_specimen(test, args, path):
     return info
 
 
+#: largest SCB roller radius over R: the ISRM formula assumes line loads at the rollers
+SCB_ROLLER_MAX = 0.25
+
+
+def check_scb_rollers(R, s, r):
+    """Refuse SCB rollers for which the ISRM formula does not apply: the support rollers (radius r
+    at +-s) must not overlap each other or reach the notch mouth at the centre (r < s), must lie
+    under the flat face (s + r <= R, not past the corners of the half disc), and must be small
+    against R (r <= 0.25 R: the formula assumes line loads; the default is 0.1 R)."""
+    if r >= s:
+        raise UsageError("--roller %g m: the support rollers at +-s = +-%g m overlap each other and "
+                         "the notch mouth between them (roller radius must be < s; the ISRM formula "
+                         "assumes two separate line supports)" % (r, s))
+    if s + r > R * (1 + 1e-9):
+        raise UsageError("--roller %g m with --span %g m: the support rollers reach past the corners of "
+                         "the half disc (s + roller = %g m > R = %g m); allowed s + roller <= R"
+                         % (r, s, s + r, R))
+    if r > SCB_ROLLER_MAX * R * (1 + 1e-9):
+        raise UsageError("--roller %g m is %.3g R: the ISRM formula assumes line loads, allowed roller "
+                         "radius <= %g R = %g m (default 0.1 R)" % (r, r / R, SCB_ROLLER_MAX, SCB_ROLLER_MAX * R))
+
+
 def check_args(test, args):
     """Reject options that do not apply to the test (clear messages)."""
     own = {"brazilian": ("diameter", "flat_angle"), "ucs": ("width", "height", "flaw"),
@@ -227,6 +249,8 @@ def check_args(test, args):
             raise UsageError("--notch a = %g m gives a/R = %.3g outside the ISRM range [0.2, 0.6]" % (a, a / R))
         if not (SCB_SR_RANGE[0] - 1e-9 <= s / R <= SCB_SR_RANGE[1] + 1e-9):
             raise UsageError("--span s = %g m gives s/R = %.3g outside the ISRM range [0.5, 0.8]" % (s, s / R))
+        check_scb_rollers(R, s, args.roller if args.roller is not None
+                          else DEFAULTS["scb"]["roller_ratio"] * R)
     if test == "brazilian" and args.flat_angle is not None and not (0 <= args.flat_angle < 60):
         raise UsageError("--flat-angle must lie in [0, 60) degrees, got %s" % args.flat_angle)
     if getattr(args, "flaw", None) is not None and not (args.flaw[0] > 0):
