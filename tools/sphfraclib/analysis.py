@@ -100,6 +100,42 @@ def find_peak(stress):
     return int(np.argmax(stress))
 
 
+def peak_check(load, n_new_failures, stopfrac, stopped=None):
+    """Did the test pass its peak?  None if it did, else why not.  A test has passed its peak
+    when particles failed and the deck's own stop criterion ended the run: the load fell below
+    stopfrac x its peak after the failures began (stopped = 'drop' in the deck's SPHFRAC DONE
+    line; for a deck that does not say, the samples are checked: a sample after the largest one
+    at or below stopfrac x the largest).  A run ended by the hard stop instead has no strength,
+    even when its load dipped: the dip may be a local failure burst after which the load rises
+    again.  Reasons: 'rising' (the largest load is the last sample), 'no_failure' (the load
+    fell somewhat but no particle failed: the largest load is an elastic one), 'plateau' (the
+    load fell, but not below stopfrac x its largest value)."""
+    load = np.asarray(load, dtype=float)
+    if load.size == 0:
+        raise AnalysisError("empty load series")
+    ip = find_peak(load)
+    if n_new_failures and stopped == "drop":
+        return None
+    if n_new_failures and stopped is None and np.min(load[ip:]) <= stopfrac * load[ip]:
+        return None
+    if ip == load.size - 1:
+        return "rising"
+    return "plateau" if n_new_failures else "no_failure"
+
+
+def no_peak_reason(kind, last, peak, limit_text, stopfrac):
+    """The sentence of summary.json's no_peak_reason: kind from peak_check, last and peak the
+    last and the largest load (any unit), limit_text what ended the run (e.g. 'the hard stop
+    maxstrain = 3e-03')."""
+    pct = 100.0 * last / peak if peak else float("nan")
+    what = {"rising": "while the load was still rising (its largest value is the last sample)",
+            "plateau": "before the load fell below stopfrac = %g of its largest value (the last "
+                       "load is %.1f %% of it)" % (stopfrac, pct),
+            "no_failure": "before any particle failed"}[kind]
+    return ("%s ended the run %s: the largest load is not a strength, at most a lower bound; "
+            "raise the limit with --var" % (limit_text, what))
+
+
 def fit_modulus(strain, stress, lo=E_FIT_RANGE[0], hi=E_FIT_RANGE[1], ipeak=None):
     """Least-squares line through the pre-peak samples with lo*peak <= stress <= hi*peak.
 

@@ -585,15 +585,32 @@ def run_case(test, args, out, progress=True, command=None):
                            enabled=progress)
     cfg = {"scheme": args.scheme or "intact", "seed": args.seed, "nx": spec["nx"], "test": test,
            "command": runmod.portable_argv(command, out)}
+    stream = sys.stderr
+    warnings = []
+    small = small_specimen_warning(test, spec, allvars)
+    if small:
+        warnings.append(small)
+        stream.write("sphfrac run: WARNING: %s\n" % small)
+        stream.flush()
+    lmp_warnings = []
     rc, done_line, lmp_wall = runmod.launch_lammps(
-        cmd, out, prog, lambda why: runmod.mark_interrupted(out, cfg, why))
+        cmd, out, prog, lambda why: runmod.mark_interrupted(out, cfg, why), warnings=lmp_warnings)
+    runmod.report_lammps_warnings(lmp_warnings, warnings, stream)
     if rc != 0 or done_line is None:
         raise runmod.lammps_failure(rc, out, cmd_str)
+    done = runmod.parse_done(done_line)
     res, ss, dump, extra = analyze_case(test, out, spec, allvars)
-    summ = {"tool": "sphfrac run %s" % __version__, "status": "ok", "test": test,
+    no_peak = peak_status(test, ss, res, done, allvars)
+    if no_peak:
+        warnings.append("no peak: " + no_peak)
+        stream.write("sphfrac run: WARNING: no peak: %s\n" % no_peak)
+        stream.flush()
+    summ = {"tool": "sphfrac run %s" % __version__, "status": "no_peak" if no_peak else "ok",
+            "no_peak_reason": no_peak, "warnings": warnings, "test": test,
             "scheme": args.scheme or "intact", "seed": args.seed, "nx": spec["nx"], "np": args.np,
             "specimen": spec, "data_file": SPECIMEN}
     summ.update(res)
+    summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran), as 'sphfrac run' records them
     rec = {lmp: runmod.rel_path(args.lmp or lmp, out, keep_bare=True), deck: runmod.rel_path(deck, out)}
     if prefix:
@@ -609,9 +626,85 @@ def run_case(test, args, out, progress=True, command=None):
     files = plot_case(test, out, ss, dump, spec, res, title)
     files.append(plot_stages(out, dump, extra["pos"], spec, res["stages"], title))
     summ["images"] = [os.path.basename(p) for p in files]
+    if no_peak:
+        withhold(summ)
     summ["wall_time_s"] = time.time() - t_start
     runmod.write_json(os.path.join(out, "summary.json"), summ)
+    if no_peak:
+        raise runmod.NoPeak("no peak: %s; marked no_peak in %s"
+                            % (no_peak, os.path.join(out, "summary.json")))
     return summ
+
+
+#: the results of each test that are its strength (null in a case without a peak); the first one
+#: is the largest value reached, kept as largest_value_not_a_strength
+STRENGTH_KEYS = {
+    "brazilian": ("tensile_strength_Pa", "tensile_strength_error", "centre_stress_at_peak_hondros_Pa",
+                  "peak_load_N_per_m"),
+    "ucs": ("ucs_Pa", "ucs_error", "peak_load_N_per_m", "strain_at_peak"),
+    "scb": ("KIc_Pa_sqrt_m", "KIc_error", "apparent_toughness_sigt_sqrt_pi_dx", "peak_load_N_per_m"),
+}
+
+#: the hard stop of each deck: (variable, what it measures, rule of its default 'auto')
+HARD_STOPS = {"brazilian": ("maxdisp", "platen approach in m", "70 D sigt/E"),
+              "ucs": ("maxstrain", "gauge strain", "5 UCS/E, UCS = 2c cos(phi)/(1-sin(phi))"),
+              "scb": ("maxdisp", "loading roller travel in m", "40 R sigt/E")}
+
+
+def peak_status(test, ss, res, done, allvars):
+    """None if the test passed its peak (analysis.peak_check), else the reason (a sentence)."""
+    load = ss["stress"] if test == "ucs" else ss["load"]
+    stopfrac = float(allvars.get("stopfrac", {"brazilian": 0.7, "ucs": 0.5, "scb": 0.3}[test]))
+    kind = an.peak_check(load, res["n_tensile"] + res["n_shear"], stopfrac, done.get("stopped"))
+    if not kind:
+        return None
+    from . import run as runmod
+    name, unit, rule = HARD_STOPS[test]
+    limit = runmod.hard_stop_text(name, done.get(name, allvars.get(name)), allvars.get(name), unit, rule)
+    return an.no_peak_reason(kind, float(load[-1]), float(np.max(load)), limit, stopfrac)
+
+
+def withhold(summ):
+    """No peak: the strength results of summary.json become null (the largest value is kept as
+    largest_value_not_a_strength)."""
+    from . import run as runmod
+    keys = STRENGTH_KEYS[summ["test"]]
+    runmod.withhold_strength(summ, keys, summ.get(keys[0]))
+
+
+#: toughness mode: the specimen size (D, the smaller side, R) should be at least this many material
+#: lengths l = (K_Ic/sigma_t)^2/pi, else a warning
+SIZE_OVER_ELL_MIN = 10.0
+
+
+def small_specimen_warning(test, spec, allvars):
+    """Toughness mode (--var KIc VALUE) on a specimen not much larger than the material length
+    l = (K_Ic/sigma_t)^2/pi: the warning text, else None.  The non-local criterion averages the
+    stress over 1.156 l, so a specimen of a few l measures the averaging, not the strength or the
+    toughness (the default Brazilian disc at K_Ic 0.3 MPa m^0.5: D = 1.7 l, 1.6 MPa without a
+    tensile failure; SCB R = 0.3 m = 10.5 l: K_Ic +33 %, R = 21 l: +17 %)."""
+    kic = input_toughness(allvars.get("KIc", "none"))
+    try:
+        sigt = float(allvars.get("sigt", 1e6))
+    except (TypeError, ValueError):
+        return None
+    if kic is None or not (sigt > 0):
+        return None
+    ell = (kic / sigt) ** 2 / math.pi
+    if test in ("ucs", "tension"):      # the plate or prism (2D), the block (3D: box_x/y/z)
+        sides = [spec.get(k) for k in ("width", "height", "box_x", "box_y", "box_z")]
+        sides = [float(v) for v in sides if isinstance(v, (int, float)) and v > 0]
+        size, what = (min(sides) if sides else None), "smaller side"
+    else:
+        size, what = {"brazilian": (spec.get("diameter"), "diameter D"),
+                      "scb": (spec.get("radius"), "radius R")}[test]
+    if not size or size >= SIZE_OVER_ELL_MIN * ell:
+        return None
+    return ("toughness mode: the specimen is too small for the material length l = (KIc/sigt)^2/pi "
+            "= %.4g m: %s = %.4g m is %.2f l (want >= %g l; the non-local criterion averages the "
+            "stress over 1.156 l = %.4g m, so the result measures the averaging radius, not the "
+            "material): use a larger specimen or the paper mode (KIc none)"
+            % (ell, what, size, size / ell, SIZE_OVER_ELL_MIN, 1.1562 * ell))
 
 
 def replot_case(out):
@@ -627,12 +720,16 @@ def replot_case(out):
     files = plot_case(test, out, ss, dump, spec, res, title)
     files.append(plot_stages(out, dump, extra["pos"], spec, res["stages"], title))
     summ["images"] = [os.path.basename(p) for p in files]
+    if summ.get("status") == "no_peak":
+        withhold(summ)
     runmod.write_json(os.path.join(out, "summary.json"), summ)
     return files
 
 
 def headline(s):
     t = s["test"]
+    if s.get("status") == "no_peak":
+        return "NO PEAK (the hard stop ended the run first; no strength)"
     if t == "brazilian":
         return "sigma_t = 2P/(pi D t) = %.3f MPa (input %.3f)" % (s["tensile_strength_Pa"] * 1e-6,
                                                                   s["tensile_strength_input_Pa"] * 1e-6)
@@ -675,6 +772,8 @@ def handle_run(args, parser):
         if not args.out:
             raise UsageError("--out DIR is required")
         check_args(test, args)
+        if os.path.abspath(args.deck or runmod.DECK) == os.path.abspath(runmod.DECK):
+            args.deck = deck_path(test)     # --var names are those of the test's own deck
         runmod.validate_common(args)
         if args.data:
             raise UsageError("--data applies to --test tension only (the rock tests generate their "
@@ -689,6 +788,8 @@ def handle_run(args, parser):
     except runmod.Interrupted as e:
         sys.stderr.write("sphfrac run: %s\n" % e)
         return runmod.exit_code_of(e)
+    except runmod.NoPeak as e:
+        return runmod.report_no_peak(args.out, e)
     except (runmod.RunError, an.AnalysisError) as e:
         sys.stderr.write("sphfrac run: error: %s\n" % e)
         return 1
@@ -749,6 +850,7 @@ def analyze_dir(root, test, stream=None):
     from . import run as runmod
     stream = stream or sys.stdout
     rows = []
+    left_out = sw.report_no_peak_cases(root, stream)
     for d in sw.find_cases(root):
         s = runmod.read_json(os.path.join(d, "summary.json"))
         if s.get("test") != test:
@@ -770,6 +872,9 @@ def analyze_dir(root, test, stream=None):
         fh.write("| " + " | ".join(keys) + " |\n|" + "---|" * len(keys) + "\n")
         for r in rows:
             fh.write("| " + " | ".join(sw._cell(r[k]) for k in keys) + " |\n")
+        if left_out:
+            fh.write("\nLeft out (status no_peak: the run ended before the load passed its peak, no "
+                     "strength): %s\n" % ", ".join(left_out))
     for r in rows:
         stream.write("  ".join("%s=%s" % (k, sw._cell(r[k])) for k in keys) + "\n")
     return rows

@@ -59,6 +59,15 @@ class RunError(Exception):
     """The run could not be carried out (exit code 1)."""
 
 
+class NoPeak(RunError):
+    """The run ended (at its hard stop) before the load passed its peak: summary.json has
+    status 'no_peak' and no strength (exit code 3)."""
+
+
+#: exit code of 'sphfrac run' for a case without a peak (status no_peak)
+EXIT_NO_PEAK = 3
+
+
 # ---------------------------------------------------------------- helpers
 
 def deck_defaults(deck=DECK):
@@ -142,13 +151,18 @@ def mpi_prefix(np_, mpirun="mpirun"):
 
 
 def last_error(*paths):
-    """Last 'ERROR' line (with the next line if it is 'Last command:') of the files."""
+    """Last 'ERROR' line (with the next line if it is 'Last command:') of the files; a deck's own
+    explanation ('in.NAME: ERROR: ...', printed before the deck stops itself with a jump to a
+    missing label) is preferred to the LAMMPS error of that jump."""
     for p in paths:
         try:
             with open(p, errors="replace") as fh:
                 lines = fh.read().splitlines()
         except OSError:
             continue
+        own = [l.strip() for l in lines if re.match(r"^in\.\w+: ERROR", l)]
+        if own:
+            return own[-1]
         for k in range(len(lines) - 1, -1, -1):
             if "ERROR" in lines[k]:
                 msg = lines[k].strip()
@@ -458,6 +472,11 @@ def run_case(cfg, progress=True, stream=None):
     allvars.update(dvars)
 
     cmd, cmd_str = lammps_command(prefix, lmp, deck, dvars)
+    small = rocktests.small_specimen_warning("tension", spec, allvars)
+    if small:
+        warnings.append(small)
+        stream.write("sphfrac run: WARNING: %s\n" % small)
+        stream.flush()
 
     def _num(name, fallback):
         try:
@@ -468,26 +487,36 @@ def run_case(cfg, progress=True, stream=None):
     label = case_name(scheme, seed, nx) if not cfg.get("data") else os.path.basename(cfg["data"])
     prog = Progress(label, eps_peak, _num("stopfrac", 0.05), stream=stream, enabled=progress)
 
-    rc, done_line, lmp_wall = launch_lammps(cmd, out, prog, lambda why: mark_interrupted(out, cfg, why))
+    lmp_warnings = []
+    rc, done_line, lmp_wall = launch_lammps(cmd, out, prog, lambda why: mark_interrupted(out, cfg, why),
+                                            warnings=lmp_warnings)
+    report_lammps_warnings(lmp_warnings, warnings, stream)
     if rc != 0 or done_line is None:
         raise lammps_failure(rc, out, cmd_str)
 
-    done = {}
-    for tok in done_line.split()[2:]:
-        if "=" in tok:
-            k, v = tok.split("=", 1)
-            try:
-                done[k] = float(v)
-            except ValueError:
-                done[k] = v
+    done = parse_done(done_line)
     ss = an.read_stress_strain(os.path.join(out, "stress_strain.csv"))
     res = an.analyze_curve(ss)
     no_load = no_load_reason(res)
+    no_peak = None
+    if not no_load:
+        nnew = res.get("n_tensile", int(done.get("tensile", 0))) + res.get("n_shear", int(done.get("shear", 0)))
+        stopfrac = _num("stopfrac", 0.05)
+        kind = an.peak_check(ss["stress"], nnew, stopfrac, done.get("stopped"))
+        if kind:
+            lim = done.get("maxstrain", allvars.get("maxstrain"))
+            no_peak = an.no_peak_reason(kind, float(ss["stress"][-1]), res["peak_stress_Pa"],
+                                        hard_stop_text("maxstrain", lim, allvars.get("maxstrain"),
+                                                       "grip strain", "20 sigt/E"), stopfrac)
+            warnings.append("no peak: " + no_peak)
+            stream.write("sphfrac run: WARNING: no peak: %s\n" % no_peak)
+            stream.flush()
 
     summ = {
         "tool": "sphfrac run %s" % __version__,
-        "status": "failed" if no_load else "ok",
+        "status": "failed" if no_load else ("no_peak" if no_peak else "ok"),
         "failure_reason": no_load,
+        "no_peak_reason": no_peak,
         "warnings": warnings,
         "fissure_file": rel_path(spec_info["fissure_file"], out) if spec_info["fissure_file"] else None,
         "scheme": scheme if not cfg.get("data") else spec.get("preset"),
@@ -526,12 +555,52 @@ def run_case(cfg, progress=True, stream=None):
     summ["machine"] = machine_info()
     summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
     summ["images"] = [os.path.basename(p) for p in plot_case_any(out, res, summ)]
+    if no_peak:
+        withhold_strength(summ, TENSION_STRENGTH_KEYS, res["peak_stress_Pa"])
     summ["wall_time_s"] = time.time() - t_start
     write_json(os.path.join(out, "summary.json"), summ)
     if no_load:
         raise RunError("the run carried no load (%s); marked failed in %s"
                        % (no_load, os.path.join(out, "summary.json")))
+    if no_peak:
+        raise NoPeak("no peak: %s; marked no_peak in %s" % (no_peak, os.path.join(out, "summary.json")))
     return summ
+
+
+#: the results of a tension case that are its strength (withheld without a peak)
+TENSION_STRENGTH_KEYS = ("peak_stress_Pa", "peak_stress_MPa", "strain_at_peak", "time_at_peak_s")
+
+
+def withhold_strength(summ, keys, largest):
+    """A case without a peak: its strength results become null and the largest load is kept as
+    largest_value_not_a_strength (in the unit of the first key)."""
+    for k in keys:
+        if k in summ:
+            summ[k] = None
+    summ["largest_value_not_a_strength"] = largest
+
+
+def parse_done(done_line):
+    """{key: value} of the deck's 'SPHFRAC DONE key=value ...' line (numbers as floats)."""
+    done = {}
+    for tok in (done_line or "").split()[2:]:
+        if "=" in tok:
+            k, v = tok.split("=", 1)
+            try:
+                done[k] = float(v)
+            except ValueError:
+                done[k] = v
+    return done
+
+
+def hard_stop_text(name, value, setting, unit, auto_rule):
+    """'the hard stop maxstrain = 0.003 (grip strain, deck setting auto = 20 sigt/E)'."""
+    try:
+        v = "%.4g" % float(value)
+    except (TypeError, ValueError):
+        v = str(value)
+    how = "auto = %s" % auto_rule if str(setting) == "auto" else "set with --var %s" % name
+    return "the hard stop %s = %s (%s; %s)" % (name, v, unit, how)
 
 
 def no_load_reason(res):
@@ -619,12 +688,36 @@ def lammps_command(prefix, lmp, deck, dvars):
     return cmd, " ".join(_quote(c) for c in cmd)
 
 
-def launch_lammps(cmd, out, prog, on_interrupt):
+def lammps_warning(line):
+    """The text of a LAMMPS (or deck) warning line of the screen output, or None."""
+    t = line.strip()
+    k = t.find("WARNING")
+    if k < 0 or t.startswith(("print ", "if ", "variable ")) or '"' in t[:k]:
+        return None         # an echoed input line that merely contains the word
+    return t
+
+
+def report_lammps_warnings(lines, warnings, stream, prefix="sphfrac run"):
+    """Add the distinct LAMMPS warnings (in order; a repeated one once, with its count) to the
+    list warnings and print each on stream."""
+    counts = {}
+    for w in lines:
+        counts[w] = counts.get(w, 0) + 1
+    for w, n in counts.items():
+        text = "LAMMPS: %s%s" % (w, " (%d times)" % n if n > 1 else "")
+        warnings.append(text)
+        stream.write("%s: WARNING: %s\n" % (prefix, text))
+    if counts:
+        stream.flush()
+
+
+def launch_lammps(cmd, out, prog, on_interrupt, warnings=None):
     """Run the LAMMPS command line cmd (mpirun prefix included) in the case directory out, in a
     process group of its own and with an environment without the caller's MPI job; the output
     goes to out/lammps.screen and through prog (a Progress).  On SIGINT, SIGTERM or SIGHUP the
     whole process group is stopped, on_interrupt(signal name) records the case and Interrupted
-    is raised.  Returns (exit code, the 'SPHFRAC DONE' line or None, wall seconds)."""
+    is raised.  Returns (exit code, the 'SPHFRAC DONE' line or None, wall seconds); the WARNING
+    lines of the output are appended to the list warnings (if given) as they come."""
     env = child_environment()
     env.setdefault("OMP_NUM_THREADS", "1")
     screen_path = os.path.join(out, "lammps.screen")
@@ -643,6 +736,10 @@ def launch_lammps(cmd, out, prog, on_interrupt):
             for line in proc.stdout:
                 scr.write(line)
                 prog.feed(line)
+                if warnings is not None and "WARNING" in line:
+                    w = lammps_warning(line)
+                    if w:
+                        warnings.append(w)
                 if line.startswith("SPHFRAC DONE"):
                     done_line = line.strip()
         rc = proc.wait()
@@ -906,6 +1003,8 @@ def handle(args, parser):
     except Interrupted as e:
         sys.stderr.write("sphfrac run: %s\n" % e)
         return exit_code_of(e)
+    except NoPeak as e:
+        return report_no_peak(args.out, e)
     except (RunError, an.AnalysisError) as e:
         sys.stderr.write("sphfrac run: error: %s\n" % e)
         return 1
@@ -921,6 +1020,15 @@ def handle(args, parser):
     for w in s.get("warnings") or []:
         sys.stdout.write("sphfrac run: WARNING: %s\n" % w)
     return 0
+
+
+def report_no_peak(out, exc):
+    """'sphfrac run' of a case without a peak: the message on stderr, exit code EXIT_NO_PEAK."""
+    sys.stderr.write("sphfrac run: %s: NO PEAK (status no_peak, exit code %d): the run ended before "
+                     "the load passed its peak, so no strength is reported (the warning above says "
+                     "why; %s)\n" % (os.path.basename(os.path.abspath(out)), EXIT_NO_PEAK,
+                                      os.path.join(out, "summary.json")))
+    return EXIT_NO_PEAK
 
 
 def handle_plot(args, parser):

@@ -96,6 +96,20 @@ def find_cases(root):
     return out
 
 
+def report_no_peak_cases(root, stream):
+    """Say which case directories of root analyze leaves out because their load did not pass
+    its peak (status no_peak: no strength); returns their names."""
+    try:
+        names = sorted(n for n in os.listdir(root) if case_status(os.path.join(root, n)) == "no_peak")
+    except OSError:
+        return []
+    if names:
+        stream.write("sphfrac analyze: left out %d case(s) without a peak (status no_peak: the hard "
+                     "stop ended the run before the load passed its peak, so they have no strength): "
+                     "%s\n" % (len(names), ", ".join(names)))
+    return names
+
+
 def _order_key(scheme):
     return (presets_mod.NAMES.index(scheme) if scheme in presets_mod.NAMES else len(presets_mod.NAMES),
             str(scheme))
@@ -151,6 +165,7 @@ def analyze(root, out_stream=None, figures=True):
     """Re-build DIR/summary.csv, DIR/summary.md and the figures.  Returns (rows, table)."""
     out_stream = out_stream or sys.stdout
     cases = find_cases(root)
+    report_no_peak_cases(root, out_stream)
     if not cases:
         raise an.AnalysisError("no case directories with summary.json in %s" % root)
     loaded = []
