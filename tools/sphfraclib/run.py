@@ -594,7 +594,8 @@ def parse_done(done_line):
 
 
 def hard_stop_text(name, value, setting, unit, auto_rule):
-    """'the hard stop maxstrain = 0.003 (grip strain, deck setting auto = 20 sigt/E)'."""
+    """'the hard stop maxstrain = 0.003 (grip strain; set with --var maxstrain)', or with
+    '(...; auto = RULE)' when the deck's setting is auto."""
     try:
         v = "%.4g" % float(value)
     except (TypeError, ValueError):
