@@ -99,6 +99,35 @@ def test_tension_done_peak_is_the_csv_peak(tension_cases):
     assert s["lammps_done"]["peak_stress"] == pytest.approx(s["peak_stress_Pa"], rel=2e-6)
 
 
+def _deck(cwd, *extra):
+    p = subprocess.run([LMP, "-in", runmod.DECK, "-var", "nx", "30", "-var", "dumpevery", "0", "-var", "every",
+                        "25", "-var", "thermoevery", "100000", "-log", "none"] + list(extra), cwd=str(cwd),
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=300)
+    assert p.returncode == 0, p.stdout[-2000:]
+    done = [l for l in p.stdout.splitlines() if l.startswith("SPHFRAC DONE")]
+    assert done, p.stdout[-2000:]
+    return runmod.parse_done(done[0]), p.stdout
+
+
+def test_resumed_done_peak_counts_the_samples_before_the_restart(tmp_path):
+    """A run resumed from a restart written after the peak reports the same DONE peak (the record
+    in restart.tension.peaks); without the record it warns."""
+    need_lmp()
+    full, _ = _deck(tmp_path, "-var", "restartevery", "25")
+    ss = an.read_stress_strain(str(tmp_path / "stress_strain.csv"))
+    csv_peak = float(np.max(ss["stress"]))
+    assert full["peak_stress"] == pytest.approx(csv_peak, rel=2e-6)
+    ip, last = int(ss["step"][np.argmax(ss["stress"])]), int(ss["step"][-1])
+    after = [st for st in range(ip + 25, last, 25) if (tmp_path / ("restart.tension.%d" % st)).is_file()]
+    assert after, "no restart between the peak (step %d) and the end (step %d)" % (ip, last)
+    resumed, _ = _deck(tmp_path, "-var", "resume", "restart.tension.%d" % after[0])
+    assert resumed["peak_stress"] == pytest.approx(csv_peak, rel=2e-6)
+    os.unlink(str(tmp_path / "restart.tension.peaks"))
+    lost, out = _deck(tmp_path, "-var", "resume", "restart.tension.%d" % after[0])
+    assert "in.tension: WARNING: no record of the peak at step %d" % after[0] in out
+    assert lost["peak_stress"] < csv_peak
+
+
 def test_tension_default_hard_stop_keeps_the_curve(tmp_path):
     """maxstrain auto (20 sigt/E = 1.18e-3 for the defaults) gives the same stress_strain.csv as
     the former fixed 1e-3 when the stop criterion ends the run (all released tension cases end
