@@ -318,10 +318,32 @@ def test_list_presets_3d(capsys):
 
 
 def test_png_preview_3d(tmp_path, capsys):
+    """The preview shows the specimen: read back, the two projection panels (x-y and z-y) have red
+    dots on the projected type-2 particles of the data file and only there, each of them drawn;
+    a block without discs shows none."""
     pytest.importorskip("matplotlib")
-    png = tmp_path / "p.png"
-    make3d(tmp_path, capsys, "--nx", "10", "--png", png)
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    from conftest import read_data
+    from png_check import axes_frames, inside, nearest, read_rgb, reddish, to_pixels
+    for case, args in (("discs", ["--nx", "10"]), ("none", ["--nx", "10", "--number", "0"])):
+        png = tmp_path / ("%s.png" % case)
+        out = make3d(tmp_path, capsys, "--png", png, *args, name="%s.data" % case)
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        img = read_rgb(png)
+        frames = axes_frames(img)
+        assert len(frames) == 2, frames                # the projections (the 3D view has no frame)
+        _, atoms, _ = read_data(out)
+        p2 = np.array([a[1:] for a in atoms.values() if a[0] == 2]).reshape(-1, 3)
+        lim = (0.0, 0.3)                               # the default 0.3 m cube
+        red = reddish(img)
+        for frame, (a, b) in zip(frames, ((0, 1), (2, 1))):     # x-y, then z-y
+            rc, rr = inside(red, frame, margin=2)
+            if case == "none":
+                assert len(p2) == 0 and len(rc) == 0
+                continue
+            assert len(p2) > 50
+            pc, pr = to_pixels(frame, lim, lim, p2[:, a], p2[:, b])
+            assert nearest(rc, rr, pc, pr).max() < 3.0     # every red pixel on a projected particle
+            assert nearest(pc, pr, rc, rr).max() < 2.0     # every projected particle drawn
 
 
 GOLDEN3D = {"C2": ["--preset", "C2", "--nx", "10", "--seed", "7"],

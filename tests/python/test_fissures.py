@@ -59,10 +59,36 @@ def test_preset_table_values():
 
 
 def test_doc_has_preset_table():
+    """The table of the Presets section of doc/tools_fissures.rst has one row per preset, in the
+    order of presets.py, with the values of presets.py (N, length mean, sigma, l_min, l_max, theta
+    mean, theta sigma) and its description."""
     doc = os.path.join(os.path.dirname(GOLDEN), "..", "..", "doc", "tools_fissures.rst")
-    text = open(doc).read()
-    for name in presets.NAMES:
-        assert name in text
+    lines = open(doc).read().splitlines()
+    start = lines.index("Presets")
+    assert lines[start + 1].startswith("---")
+    table = lines.index(".. list-table::", start)
+    rows, row = [], None
+    for line in lines[table + 1:]:
+        s = line.strip()
+        if s.startswith("* - "):
+            row = [s[4:]]
+            rows.append(row)
+        elif s.startswith("- ") and row is not None:
+            row.append(s[2:])
+        elif s and not s.startswith(":") and rows:
+            break                                      # the text after the table
+    header, body = rows[0], rows[1:]
+    assert header == ["preset", "N", "length mean [m]", "length sigma [m]", "l_min [m]", "l_max [m]",
+                      "theta mean [deg]", "theta sigma [deg]", "scheme"]
+    assert [r[0] for r in body] == presets.NAMES
+    keys = ["number", "length_mean", "length_sigma", "length_min", "length_max", "angle_mean",
+            "angle_sigma"]
+    for r in body:
+        p = presets.PRESETS[r[0]]
+        assert len(r) == 9, r
+        for key, text in zip(keys, r[1:8]):
+            assert math.isclose(float(text), p[key], rel_tol=1e-12), (r[0], key, text, p[key])
+        assert r[8] == presets.DESCRIPTIONS[r[0]]
 
 
 # ---------------------------------------------------------------- geometry
@@ -292,10 +318,44 @@ def test_3d_slab(tmp_path):
 
 
 def test_png_preview(tmp_path):
+    """The preview shows the specimen: read back, its red dots lie on the type-2 particles of the data
+    file and each of them has one, its black lines lie on the segments of the .fissures file and
+    cover each, nothing else is drawn inside the axes; an intact plate shows nothing there."""
     pytest.importorskip("matplotlib")
-    png = tmp_path / "p.png"
-    make(tmp_path, "--nx", "20", "--png", png)
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    from png_check import axes_frames, dark, inside, nearest, read_rgb, reddish, to_pixels
+    fl = tmp_path / "two.csv"
+    fl.write_text("xc,yc,length,angle_deg\n0.3,0.203,0.3,0\n0.503,0.4,0.2,90\n")
+    for case, args in (("two", ["--fissure-list", fl]), ("intact", ["--preset", "intact"])):
+        png = tmp_path / ("%s.png" % case)
+        out, _ = make(tmp_path, "--nx", "60", "--png", png, *args, name="%s.data" % case)
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        img = read_rgb(png)
+        frames = axes_frames(img)
+        assert len(frames) == 1, frames
+        frame = frames[0]
+        lim = (0.0, 0.6)                               # the default 0.6 m x 0.6 m plate
+        _, atoms, _ = read_data(out)
+        p2 = np.array([(a[1], a[2]) for a in atoms.values() if a[0] == 2]).reshape(-1, 2)
+        segs = read_segments(str(out) + ".fissures")
+        rc, rr = inside(reddish(img, 0.3), frame)
+        kc, kr = inside(dark(img) & ~reddish(img, 0.3), frame)
+        if case == "intact":
+            assert len(p2) == 0 and segs == []
+            assert len(rc) == 0 and len(kc) == 0
+            continue
+        assert len(p2) == 50 and len(segs) == 2        # 30 + 20 particles within dx/2 of the segments
+        pc, pr = to_pixels(frame, lim, lim, p2[:, 0], p2[:, 1])
+        assert len(rc) > len(p2)
+        assert nearest(rc, rr, pc, pr).max() < 4.0     # every red pixel on a type-2 particle
+        assert nearest(pc, pr, rc, rr).max() < 2.0     # every type-2 particle drawn
+        # the segments, sampled every 1/400 of their length, in pixels
+        t = np.linspace(0.0, 1.0, 401)
+        sx = np.concatenate([x1 + t * (x2 - x1) for x1, y1, x2, y2 in segs])
+        sy = np.concatenate([y1 + t * (y2 - y1) for x1, y1, x2, y2 in segs])
+        sc, sr = to_pixels(frame, lim, lim, sx, sy)
+        assert len(kc) > 0
+        assert nearest(kc, kr, sc, sr).max() < 3.0     # every black pixel on a segment
+        assert nearest(sc, sr, kc, kr).max() < 2.0     # every part of each segment drawn
 
 
 # ---------------------------------------------------------------- golden files
