@@ -10,8 +10,9 @@ if(_uid STREQUAL "0")
 endif()
 
 # a GoogleTest program that drives LAMMPS decks through the library interface (lmp_fixture)
+# (further sources after the first: ARGN)
 function(sphfrac_deck_test_program name source)
-  add_executable(${name} ${source} unit/lmp_fixture.cpp unit/mpi_gtest_main.cpp)
+  add_executable(${name} ${source} ${ARGN} unit/lmp_fixture.cpp unit/mpi_gtest_main.cpp)
   target_link_libraries(${name} PRIVATE sphfrac_core "${LAMMPS_LIBRARY}" GTest::gtest)
   target_compile_definitions(${name} PRIVATE SPHFRAC_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES BUILD_RPATH "${LAMMPS_BUILD_DIR}")
@@ -80,9 +81,15 @@ sphfrac_deck_test_program(test_correct unit/test_correct.cpp)
 add_test(NAME correct.serial COMMAND test_correct --gtest_filter=-MpiCorrect*)
 add_test(NAME correct.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_correct> --gtest_filter=MpiCorrect*)
 
+# every set of pair loops against the generic one, the near list against the whole list, the virial
+# against the forces (with or without OpenMP; the threaded style too where it is built)
+sphfrac_deck_test_program(test_loops unit/test_loops.cpp unit/pair_decks.cpp)
+add_test(NAME loops COMMAND test_loops)
+set_tests_properties(loops PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+
 # pair_style sphfrac/omp against the serial style (only where it is built: LAMMPS with OPENMP)
 if(SPHFRAC_HAVE_OMP)
-  sphfrac_deck_test_program(test_omp unit/test_omp.cpp)
+  sphfrac_deck_test_program(test_omp unit/test_omp.cpp unit/pair_decks.cpp)
   add_test(NAME omp.serial COMMAND test_omp)
   add_test(NAME omp.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_omp> --gtest_filter=Mpi*)
   # passive waiting: threads that sleep instead of spinning at barriers, so that these tests (3 threads,

@@ -55,19 +55,54 @@ TEST(FailureRegistry, ParamsPackUnpackRoundTrip)
   EXPECT_EQ(r.kic, 0.0);
 }
 
-TEST(FailureRegistry, MohrCoulombIsThePaperCriterion)
+// the registered criteria (what pair sphfrac calls) on principal stresses whose outcome is worked out
+// by hand from method.md section 2 (paper Eqs. 5-6): tensile if s1 >= sigma_t; otherwise, with
+// compression positive, s = -(s1 + s3)/2, r = (s1 - s3)/2, shear if r >= c cos(phi) + s sin(phi).
+// sigma_t = 1 MPa, c = 3 MPa, phi = 30 deg: c cos(phi) = 2.598 MPa, sin(phi) = 1/2, UCS =
+// 2 c cos(phi) / (1 - sin(phi)) = 10.392 MPa.  Values in MPa in the comments.
+TEST(FailureRegistry, MohrCoulombMatchesHandComputedCases)
 {
   FailureParams p;
   p.sigt = 1e6;
   p.coh = 3e6;
   p.phi = 30.0 * SPHFRAC_PI / 180.0;
+  struct Case {
+    double s1, s3;
+    int mode;
+    const char *why;
+  };
+  const Case cases[] = {
+      {1.0e6, 0.0, MODE_TENSILE, "s1 = sigma_t: the cut-off includes its boundary"},
+      {1.5e6, -2e7, MODE_TENSILE, "tension is checked first (r = 10.75 is beyond the envelope too)"},
+      {0.97e6, 0.5e6, MODE_INTACT, "biaxial tension below sigma_t: s = -0.735, r = 0.235 < 2.598 - 0.3675"},
+      {0.97e6, -7.2e6, MODE_INTACT, "s = 3.115, r = 4.085 < 2.598 + 1.5575 = 4.156"},
+      {0.97e6, -7.6e6, MODE_SHEAR, "s = 3.315, r = 4.285 >= 2.598 + 1.6575 = 4.256: shear with s1 > 0"},
+      {0.0, -10.1e6, MODE_INTACT, "uniaxial compression below the UCS: s = r = 5.05 < 5.123"},
+      {0.0, -10.7e6, MODE_SHEAR, "uniaxial compression above the UCS: s = r = 5.35 >= 5.273"},
+      {-4e6, -20e6, MODE_INTACT, "confined: s = 12, r = 8 < 2.598 + 6 = 8.598"},
+      {-2e6, -20e6, MODE_SHEAR, "less confined: s = 11, r = 9 >= 2.598 + 5.5 = 8.098"},
+      {-5e6, -5.5e7, MODE_SHEAR, "confined, large deviator: s = 30, r = 25 >= 2.598 + 15"},
+      {-5e7, -5e7, MODE_INTACT, "hydrostatic compression: r = 0"},
+  };
   const FailureModel *mc = find_failure_model("mohr/coulomb");
-  for (double s1 : {-2e7, -1e6, 0.0, 0.5e6, 0.999e6, 1e6, 2e6})
-    for (double s3 : {-2e7, -1.1e7, -1e7, -5e6, -1e6, 0.0}) {
-      if (s3 > s1) continue;
-      FailureInput in{s1, s3, s1};
-      EXPECT_EQ(mc->check(in, p), failure_mode(s1, s3, p.sigt, p.coh, p.phi)) << s1 << " " << s3;
-    }
+  const FailureModel *nl = find_failure_model("nonlocal");
+  ASSERT_NE(mc, nullptr);
+  ASSERT_NE(nl, nullptr);
+  for (const Case &c : cases) {
+    EXPECT_EQ(mc->check(FailureInput{c.s1, c.s3, c.s1}, p), c.mode) << c.why;
+    // the non-local criterion where the average equals the local stress: the same outcome
+    EXPECT_EQ(nl->check(FailureInput{c.s1, c.s3, c.s1}, p), c.mode) << "nonlocal: " << c.why;
+  }
+  // the non-local criterion decides tension on the average alone (method: toughness mode)
+  EXPECT_EQ(nl->check(FailureInput{0.5e6, 0.0, 1.0e6}, p), MODE_TENSILE);
+  EXPECT_EQ(nl->check(FailureInput{1.5e6, 0.0, 0.99e6}, p), MODE_INTACT);
+  EXPECT_EQ(nl->check(FailureInput{0.0, -10.7e6, 0.2e6}, p), MODE_SHEAR);    // shear stays local
+  // phi = 0 (Tresca, cos and sin exact): r = c is on the envelope and fails
+  p.sigt = 5e6;
+  p.phi = 0.0;
+  EXPECT_EQ(mc->check(FailureInput{3e6, -3e6, 3e6}, p), MODE_SHEAR);
+  EXPECT_EQ(mc->check(FailureInput{2.9e6, -2.9e6, 2.9e6}, p), MODE_INTACT);
+  EXPECT_EQ(mc->check(FailureInput{5e6, 4.9e6, 5e6}, p), MODE_TENSILE);
 }
 
 namespace {
