@@ -139,6 +139,35 @@ TEST(PairLoops, NearListGivesTheSameBitsAsTheWholeList)
          "plate with crack cuts: near list and whole list identical\n", built_3d);
 }
 
+// the forces of every step come from the force pass; on steps that tally the virial (thermo with
+// pressure) a second pass tallies the same pairs and leaves the forces alone: so the results do
+// not depend on how often thermo prints, with every set of loops.  (With the generic loops the lanes
+// and the general body give the same bits, with FMA they do not: a design in which virial steps
+// took their forces from the general body fails here with fma and avx512.)
+TEST(PairLoops, ThermoEveryStepGivesTheSameBits)
+{
+  const auto every_step = [](std::string deck) {
+    const size_t p = deck.find("thermo 100\n");
+    deck.replace(p, strlen("thermo 100\n"), "thermo 1\n");
+    return deck;
+  };
+  const std::vector<std::string> decks = {plate_2d("sphfrac", "crackcut yes") + "run 200\n",
+                                          block_3d("sphfrac", true) + "run 200\n"};
+  for (const std::string &isa : loop_sets())
+    for (const std::string &deck : decks) {
+      SCOPED_TRACE("loops " + isa + (deck.find("dimension 3") != std::string::npos ? ", 3D block" : ", 2D plate"));
+      const State a = run_with_isa(isa.c_str(), deck), b = run_with_isa(isa.c_str(), every_step(deck));
+      EXPECT_GT(max_abs(a.fy), 0.0);
+      expect_identical(a, b);
+    }
+  printf("[ measured ] 2D plate with crack cuts and 3D block, thermo every step vs every 100, loops %s: "
+         "identical\n", [] {
+           std::string all;
+           for (const std::string &i : loop_sets()) all += (all.empty() ? "" : ", ") + i;
+           return all;
+         }().c_str());
+}
+
 TEST(PairLoops, BadInstructionSetNameIsRejected)
 {
   setenv("SPHFRAC_ISA", "sse9", 1);
