@@ -19,7 +19,7 @@
 #include "fix_sphfrac_platen.h"
 #include "fix_sphfrac_pull.h"
 #include "sphfrac_compat.h"
-#include "sphfrac_failure.h"
+#include "sphfrac_failure_models.h"
 #include "sphfrac_geometry.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
@@ -237,12 +237,9 @@ void PairSPHFrac::settings(int narg, char **arg)
         fmodel = find_failure_model("mohr/coulomb");
       } else {
         fmodel = find_failure_model(val);
-        if (!fmodel) {
-          char names[256];
-          failure_model_names(names, sizeof(names));
+        if (!fmodel)
           error->all(FLERR, "Illegal pair_style sphfrac failure '{}': expected yes, no or a criterion ({})",
-                     val, names);
-        }
+                     val, failure_model_names());
         failure_on = 1;
       }
       iarg += 2;
@@ -394,14 +391,17 @@ void PairSPHFrac::read_fissure_file(const std::string &file)
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I I rho0 E nu sigma_t c phi [prefailed]
+   pair_coeff I I rho0 E nu <criterion's coefficients> [prefailed]
+   (the coefficients of the criterion selected by pair_style's 'failure', by
+   its table: sphfrac_failure_models.h; mohr/coulomb: sigma_t c phi)
 ------------------------------------------------------------------------- */
 
 void PairSPHFrac::coeff(int narg, char **arg)
 {
-  if (narg < 8)
-    error->all(FLERR, "Incorrect args for pair coefficients: pair_coeff I J rho0 E nu sigma_t c phi "
-               "[KIc value | Gf value] [prefailed] expects at least 8 arguments, got {}", narg);
+  const int npos = failure_positional_count(*fmodel);
+  if (narg < 5 + npos)
+    error->all(FLERR, "Incorrect args for pair coefficients: pair_coeff I J rho0 E nu {} [prefailed] (failure {}) "
+               "expects at least {} arguments, got {}", failure_usage(*fmodel), fmodel->name, 5 + npos, narg);
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
@@ -411,40 +411,22 @@ void PairSPHFrac::coeff(int narg, char **arg)
   const double rho_one = utils::numeric(FLERR, arg[2], false, lmp);
   const double e_one = utils::numeric(FLERR, arg[3], false, lmp);
   const double nu_one = utils::numeric(FLERR, arg[4], false, lmp);
-  FailureParams fp;
-  fp.sigt = utils::numeric(FLERR, arg[5], false, lmp);
-  fp.coh = utils::numeric(FLERR, arg[6], false, lmp);
-  const double phi_one = utils::numeric(FLERR, arg[7], false, lmp);
-  fp.phi = phi_one * DEG2RAD;
+  // the criterion's positional values, then its keywords with the pair style's own word prefailed
+  std::vector<const char *> pos(arg + 5, arg + 5 + npos), kw;
   int pre_one = 0;
-  for (int iarg = 8; iarg < narg; iarg++) {
-    if (strcmp(arg[iarg], "prefailed") == 0) {
-      pre_one = 1;
-    } else if (strcmp(arg[iarg], "KIc") == 0 || strcmp(arg[iarg], "Gf") == 0) {
-      const bool is_k = arg[iarg][0] == 'K';
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "Incorrect args for pair coefficients: {} needs a value", arg[iarg]);
-      const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(val > 0.0))
-        error->all(FLERR, "Incorrect args for pair coefficients: {} = {} must be > 0", arg[iarg], val);
-      if (fp.kic > 0.0 || fp.gf > 0.0)
-        error->all(FLERR, "Incorrect args for pair coefficients: give either KIc or Gf, once");
-      if (is_k) fp.kic = val;
-      else fp.gf = val;
-      iarg++;
-    } else {
-      error->all(FLERR, "Incorrect args for pair coefficients: unknown argument '{}', allowed: KIc value, "
-                 "Gf value, prefailed", arg[iarg]);
-    }
+  for (int iarg = 5 + npos; iarg < narg; iarg++) {
+    if (strcmp(arg[iarg], "prefailed") == 0) pre_one = 1;
+    else kw.push_back(arg[iarg]);
   }
+  FailureParams fp;
+  const std::string bad = failure_read_coeffs(
+      *fmodel, pos, kw, "prefailed", [&](const char *v) { return utils::numeric(FLERR, v, false, lmp); },
+      [](double v) { return fmt::format("{}", v); }, fp);
+  if (!bad.empty()) error->all(FLERR, "Incorrect args for pair coefficients: {}", bad);
   if (!(rho_one > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: rho0 = {} must be > 0", rho_one);
   if (!(e_one > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: E = {} must be > 0", e_one);
   if (!(nu_one > -1.0 && nu_one < 0.5))
     error->all(FLERR, "Incorrect args for pair coefficients: nu = {} must lie in (-1, 0.5)", nu_one);
-  if (!(fp.sigt > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: sigma_t = {} must be > 0", fp.sigt);
-  if (!(fp.coh > 0.0)) error->all(FLERR, "Incorrect args for pair coefficients: cohesion c = {} must be > 0", fp.coh);
-  if (!(phi_one >= 0.0 && phi_one < 90.0))
-    error->all(FLERR, "Incorrect args for pair coefficients: phi = {} degrees must lie in [0, 90)", phi_one);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -575,31 +557,27 @@ void PairSPHFrac::init_style()
       platens.push_back(dynamic_cast<FixSPHFracPlaten *>(modify->fix[k]));
   }
 
-  // failure criterion: per-type toughness and averaging radius of the non-local model
+  // failure criterion: per type, the coefficients of the selected criterion (converted where
+  // pair_coeff gave them for another one) and what it derives from them; its own rules (e.g. the
+  // toughness of the non-local model) and the averaging radius for the types that can fail: a
+  // prefailed type needs none of them
   sigt_min = 0.0;
   radius_max = 0.0;
-  mc_cs.clear();
-  if (fmodel->check == failure_check_mohr_coulomb) {
-    mc_cs.assign(2 * (atom->ntypes + 1), 0.0);
-    for (int t = 1; t <= atom->ntypes; t++) cos_sin_cached(fpar[t].phi, mc_cs[2 * t], mc_cs[2 * t + 1]);
-  }
   for (int t = 1; t <= atom->ntypes; t++) {
-    if (!setflag[t][t]) continue;
+    if (!setflag[t][t] || !failure_on) continue;
     FailureParams &fp = fpar[t];
-    sigt_min = (sigt_min == 0.0) ? fp.sigt : MIN(sigt_min, fp.sigt);
-    fp.radius = 0.0;
-    const bool tough = fp.kic > 0.0 || fp.gf > 0.0;
-    if (!fmodel->nonlocal || !failure_on) {
-      if (tough && failure_on)
-        error->all(FLERR, "pair sphfrac: pair_coeff of type {} gives {}, which failure {} does not use; select "
-                   "'failure nonlocal' or remove it", t, fp.kic > 0.0 ? "KIc" : "Gf", fmodel->name);
-      continue;
+    if (fp.model != fmodel) {
+      const std::string bad = failure_convert_coeffs(fp, *fmodel, fp);
+      if (!bad.empty()) error->all(FLERR, "pair sphfrac: pair_coeff of type {} {}", t, bad);
     }
-    if (!tough)
-      error->all(FLERR, "pair sphfrac: failure {} needs the fracture toughness of every type: add 'KIc value' "
-                 "(or 'Gf value') to pair_coeff of type {}", fmodel->name, t);
-    const double kic = (fp.kic > 0.0) ? fp.kic : kic_from_gf(fp.gf, youngs[t], poisson[t], planar);
-    fp.radius = nonlocal_radius(kic, fp.sigt, dim);
+    const FailureMaterial mat{youngs[t], poisson[t], planar, dim};
+    fmodel->derive(fp, mat);
+    if (prefailed[t]) continue;
+    const std::string bad = fmodel->validate(fp, t);
+    if (!bad.empty()) error->all(FLERR, "pair sphfrac: failure {} {}", fmodel->name, bad);
+    sigt_min = (sigt_min == 0.0) ? fp.sigt : MIN(sigt_min, fp.sigt);
+    if (!fmodel->nonlocal) continue;
+    const double kic = FailureNonlocal::kic(fp, mat);
     const double boxmax = MAX(domain->xprd, MAX(domain->yprd, (dim == 3) ? domain->zprd : 0.0));
     if (fp.radius > boxmax)
       error->all(FLERR, "pair sphfrac: failure {} type {}: averaging radius R = {:.6g} (K_Ic = {:.6g}, sigma_t = "
@@ -607,10 +585,11 @@ void PairSPHFrac::init_style()
                  fmodel->name, t, fp.radius, kic, fp.sigt, boxmax);
     radius_max = MAX(radius_max, fp.radius);
     if (comm->me == 0) {
+      const double gf = fp.coeff[FailureNonlocal::GF];
       const double dpt = atom->mass_setflag[t] ? pow(atom->mass[t] / rho0[t], 1.0 / dim) : 0.0;
       utils::logmesg(lmp, "pair sphfrac: failure {} type {}: K_Ic = {:.6g}{}, material length l = "
                      "(K_Ic/sigma_t)^2/pi = {:.6g}, averaging radius R = {:.6g} = {:.4g} spacings\n", fmodel->name,
-                     t, kic, fp.gf > 0.0 ? fmt::format(" (from G_f = {:.6g})", fp.gf) : std::string(),
+                     t, kic, gf > 0.0 ? fmt::format(" (from G_f = {:.6g})", gf) : std::string(),
                      material_length(kic, fp.sigt), fp.radius, dpt > 0.0 ? fp.radius / dpt : 0.0);
       if (fp.radius < 2.0 * h)
         error->warning(FLERR, "pair sphfrac: averaging radius {:.4g} of type {} is below the kernel support "
@@ -1197,7 +1176,8 @@ void PairSPHFrac::fail_atom(int i, int newmode, const double s[6], double time)
   atom->dvector[idx_tfail][i] = time;
   if (idx_kappa >= 0) atom->ivector[idx_kappa][i] = 0;
   double n[3];
-  crack_normal(s, planar, newmode, fpar[atom->type[i]].phi, n);
+  const FailureParams &fp = fpar[atom->type[i]];
+  crack_normal(s, planar, newmode, failure_friction_angle(fmodel->kind, fp, s, planar), n);
   for (int k = 0; k < 3; k++) atom->dvector[idx_cn[k]][i] = n[k];
   for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = 0.0;
 }
@@ -1309,7 +1289,7 @@ void PairSPHFrac::bin_atoms(double cut)
    particle whose average reaches sigma_t does not fail itself; it chooses
    the particle of its disc that may fail with the largest local s1 (tie:
    smaller tag), which fails if its own s1 >= sigma_t (nonlocal_prefers,
-   nonlocal_chosen_fails in sphfrac_failure.h; a chosen ghost is marked on
+   nonlocal_chosen_fails in sphfrac_failure_nonlocal.h; a chosen ghost is marked on
    its owner by a reverse comm).  So a crack grows from its tip.
 ------------------------------------------------------------------------- */
 
@@ -1455,12 +1435,12 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
         principal_extremes(a, planar, in.s1avg, s3);
-        if (fmodel->check(in, fp) == MODE_TENSILE) {
+        if (failure_check(fmodel->kind, in, fp) == MODE_TENSILE) {
           // the tension criterion is met in the disc of i: i chooses the particle that fails
           if (best) chose.push_back(best->idx);
           in.s1avg = -HUGE_VAL;    // i itself: its local (shear) check only
         }
-        newmode[i] = fmodel->check(in, fp);
+        newmode[i] = failure_check(fmodel->kind, in, fp);
       }
     });
     // a mark is a mark: the set of chosen atoms does not depend on the order
@@ -1487,7 +1467,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
         in.s1avg = s1loc[i];
-        newmode[i] = fmodel->check(in, fpar[type[i]]);
+        newmode[i] = failure_check(fmodel->kind, in, fpar[type[i]]);
       }
       if (newmode[i] == MODE_INTACT) continue;
       double s[6];
@@ -1754,13 +1734,18 @@ void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
 void PairSPHFrac::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
-  // per type: set flag, rho0 E nu, the failure model's coefficients, prefailed
+  // per type: set flag, rho0 E nu, the failure model's coefficients (in its table order), prefailed
   const int ncoeff = fmodel->ncoeff;
   for (int i = 1; i <= atom->ntypes; i++) {
     fwrite(&setflag[i][i], sizeof(int), 1, fp);
     if (setflag[i][i]) {
+      FailureParams p = fpar[i];
+      if (p.model != fmodel) {
+        const std::string bad = failure_convert_coeffs(fpar[i], *fmodel, p);
+        if (!bad.empty()) error->one(FLERR, "pair sphfrac: cannot write the restart file: pair_coeff of type {} {}", i, bad);
+      }
       double vals[3 + FAILURE_MAXCOEFF] = {rho0[i], youngs[i], poisson[i]};
-      failure_params_pack(fpar[i], vals + 3);
+      for (int k = 0; k < ncoeff; k++) vals[3 + k] = p.coeff[k];
       fwrite(vals, sizeof(double), 3 + ncoeff, fp);
       fwrite(&prefailed[i], sizeof(int), 1, fp);
     }
@@ -1787,7 +1772,9 @@ void PairSPHFrac::read_restart(FILE *fp)
       rho0[i] = vals[0];
       youngs[i] = vals[1];
       poisson[i] = vals[2];
-      failure_params_unpack(vals + 3, ncoeff, fpar[i]);
+      fpar[i] = FailureParams();
+      fpar[i].model = fmodel;
+      for (int k = 0; k < ncoeff; k++) fpar[i].coeff[k] = vals[3 + k];
     }
   }
   for (int i = 1; i <= atom->ntypes; i++)

@@ -61,7 +61,7 @@ class PairSPHFrac : public Pair {
   double npow;          // artificial stress exponent n
   int correct;          // kernel-gradient correction: 0 no, 1 velocity gradient (yes), 2 also momentum (full)
   int failure_on;       // failure checks enabled
-  const SPHFRAC_NS::FailureModel *fmodel;    // failure criterion (sphfrac_failure.h registry)
+  const SPHFRAC_NS::FailureModel *fmodel;    // failure criterion (sphfrac_failure_models.h registry)
   double crackcut;      // half extent of the crack plane of a failed particle in spacings (0 = off)
   double contact;       // compression-only contact stiffness factor (0 = off)
   double cfl;           // Courant number for the stable time step
@@ -80,7 +80,7 @@ class PairSPHFrac : public Pair {
 
   // per-type material
   double *rho0, *youngs, *poisson;
-  SPHFRAC_NS::FailureParams *fpar;    // failure parameters per type
+  SPHFRAC_NS::FailureParams *fpar;    // failure coefficients per type, of the criterion fmodel
   int *prefailed;
   double *lam, *shear, *cp, *dp;
   double **wdp, **iwdp, **acbar;    // W at the initial spacing, its inverse, alpha x mean sound speed
@@ -141,9 +141,6 @@ class PairSPHFrac : public Pair {
   double radius_max;      // largest averaging radius of all types
   double sigt_min;        // smallest tensile strength of all types
   std::vector<double> s1loc, s3loc;
-  // failure mohr/coulomb: cos and sin of each type's friction angle (2 per type), for the check
-  // inlined in the stress update; empty for the other models
-  std::vector<double> mc_cs;
   // intact atoms packed in bin order (CSR: bin b holds packed[binstart[b] .. binstart[b+1]-1])
   // s1 = largest principal stress, elig = may fail (failgroup), tag = tie-break of the localisation
   struct PackedAtom {

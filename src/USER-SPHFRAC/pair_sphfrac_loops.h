@@ -22,7 +22,7 @@
 #include "neigh_list.h"
 #include "update.h"
 #include "sphfrac_checks.h"
-#include "sphfrac_failure.h"
+#include "sphfrac_failure_models.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
 #include "sphfrac_records.h"
@@ -805,9 +805,9 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
   // 3D: the artificial stress of the force pass from the eigenvalues of the failure check, where
   // the check needs them
   const bool store = (DIM == 3) && rstore_wanted() && rstore;
-  const FailureIntactBound intact_bound = (DIM == 3 && failure_on) ? fmodel->intact_bound : nullptr;
-  // mohr/coulomb inlined (no call through the model's pointer; cos and sin of phi per type)
-  const double *mc = mc_cs.empty() ? nullptr : mc_cs.data();
+  // the criterion's kernels, inlined: a switch on its kind (the same for every particle)
+  const int fkind = fmodel->kind;
+  const bool intact_bound = DIM == 3 && failure_on && fmodel->has_intact_bound;
 
   for (int i = from; i < to; i++) {
     if (store) rstore_ok[i] = 0;
@@ -865,12 +865,11 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
       }
     } else if (failure_on && (!amask || (amask[i] & failbit))) {
       // where bounds of the principal stresses prove the particle intact, the check is skipped
-      // (the same decision, see FailureModel::intact_bound)
+      // (the same decision, see the criterion's intact_bound)
       double s1hi, s3lo;
       const FailureParams &fp = fpar[t];
-      const bool bounded = intact_bound && sym3_eigen_bounds(s, s1hi, s3lo) &&
-          (mc ? failure_intact_bound_mohr_coulomb_cs(s1hi, s3lo, fp, mc[2 * t], mc[2 * t + 1])
-              : intact_bound(s1hi, s3lo, fp));
+      const bool bounded =
+          intact_bound && sym3_eigen_bounds(s, s1hi, s3lo) && failure_intact_bound(fkind, s1hi, s3lo, fp);
       if (!bounded) {
         FailureInput in;
         if (store) {
@@ -880,8 +879,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
           principal_extremes(s, planar, in.s1, in.s3);
         }
         in.s1avg = in.s1;
-        newmode = mc ? failure_mode_cs(in.s1, in.s3, fp.sigt, fp.coh, mc[2 * t], mc[2 * t + 1])
-                     : fmodel->check(in, fp);
+        newmode = failure_check(fkind, in, fp);
       }
     }
     if (newmode != MODE_INTACT) {

@@ -1,13 +1,18 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   USER-SPHFRAC: failure criteria of pair_style sphfrac as selectable
-   sub-models (pure, unit-tested functions).
+   USER-SPHFRAC: the interface of the failure criteria of pair_style sphfrac
+   (sub-models in the manner of GRANULAR's), and the helpers they share.
 
-   A criterion is one function  int check(const FailureInput &, const FailureParams &)
-   returning MODE_INTACT, MODE_TENSILE or MODE_SHEAR, plus an entry in the
-   registry failure_models() (name, number of per-type coefficients stored in
-   restart files, whether it needs the non-local stress average, optionally a
-   bound test that proves a particle intact without its principal stresses).  The pair
-   style looks a model up by name; nothing else needs to change for a new one.
+   A criterion lives in a header of its own, sphfrac_failure_<name>.h: one
+   struct with its name, the table of its coefficients (FailureCoeff: the
+   pair_coeff token, the allowed range, positional or keyword), its own rules
+   beyond the ranges (validate), the values it derives once per type at init
+   (derive), and its kernel functions: check() (intact, tensile or shear from
+   the principal stresses), intact_bound() (optional shortcut of check) and
+   friction_angle() (the plane of a shear crack).  The registry
+   sphfrac_failure_models.h lists the criteria (one line each) and selects the
+   kernel by an enum switch.  The pair style reads and writes the coefficients
+   through the table (pair_coeff, restart files) and never names a criterion's
+   coefficient itself.  Checklist: doc/developer_failure.rst.
 
    Also here: the non-local stress average of the toughness mode (weight,
    averaging radius from K_Ic and sigma_t, its calibration against the
@@ -23,40 +28,47 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <string>
 
 namespace SPHFRAC_NS {
 
-// per-type failure parameters; which of them a model reads is given by its coefficient count
-// (restart files store the first ncoeff values of as_array() order)
-struct FailureParams {
-  double sigt = 0.0;      // tensile strength (> 0)
-  double coh = 0.0;       // cohesion (> 0)
-  double phi = 0.0;       // friction angle (radians)
-  double kic = 0.0;       // mode-I fracture toughness K_Ic (pressure * sqrt(length)); 0 = not given
-  double gf = 0.0;        // fracture energy G_f (energy / area) given instead of K_Ic; 0 = not given
-  double radius = 0.0;    // derived at init: averaging radius R of the non-local models
+// most coefficients a criterion may have (stored per type, written to restart files)
+static constexpr int FAILURE_MAXCOEFF = 6;
+static constexpr double FAILURE_NO_LIMIT = std::numeric_limits<double>::infinity();
+
+// one coefficient of a criterion as pair_coeff reads it:
+//   pair_coeff I J rho0 E nu <positional coefficients in table order> [<keyword> value ...] [prefailed]
+// A keyword coefficient is optional; not given, it is 0 (its allowed range excludes 0).
+struct FailureCoeff {
+  const char *token;    // in the usage line, or the keyword ("KIc")
+  const char *label;    // in error messages ("cohesion c")
+  bool keyword;         // false: positional; true: 'token value'
+  double lo, hi;        // allowed range of the value as given: lo < v < hi, with
+  bool lo_closed, hi_closed;    // lo <= v, v <= hi; hi = FAILURE_NO_LIMIT: no upper bound
+  const char *unit;     // unit of the value as given, in messages ("degrees") or ""
+  double scale;         // stored value = given value * scale (degrees -> radians), 1 otherwise
+  int alt;              // keyword coefficients with the same alt > 0 are alternatives: one of them, once
 };
 
-static constexpr int FAILURE_MAXCOEFF = 5;
+// per-type coefficients of the criterion they were given for, and what it derives from them
+struct FailureParams {
+  const struct FailureModel *model = nullptr;    // the criterion whose table coeff follows
+  double coeff[FAILURE_MAXCOEFF] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};    // table order; angles in radians
+  // derived once per type at init by the criterion's derive():
+  double sigt = 0.0;      // tensile strength: the largest principal stress at which it fails in
+                          // tension (the non-local models compare the averaged s1 with it)
+  double cphi = 1.0;      // cos and sin of the friction angle, where the criterion has one
+  double sphi = 0.0;
+  double radius = 0.0;    // averaging radius R of the non-local criteria, 0 for the local ones
+};
 
-inline void failure_params_pack(const FailureParams &p, double v[FAILURE_MAXCOEFF])
-{
-  v[0] = p.sigt;
-  v[1] = p.coh;
-  v[2] = p.phi;
-  v[3] = p.kic;
-  v[4] = p.gf;
-}
-
-inline void failure_params_unpack(const double *v, int n, FailureParams &p)
-{
-  p = FailureParams();
-  if (n > 0) p.sigt = v[0];
-  if (n > 1) p.coh = v[1];
-  if (n > 2) p.phi = v[2];
-  if (n > 3) p.kic = v[3];
-  if (n > 4) p.gf = v[4];
-}
+// what derive() may use besides the coefficients: the type's elastic constants and the geometry
+struct FailureMaterial {
+  double E, nu;
+  int planar;    // Planar
+  int dim;
+};
 
 // what a criterion sees at one particle after its stress update
 struct FailureInput {
@@ -67,107 +79,44 @@ struct FailureInput {
   double s1avg;
 };
 
-// the paper's criterion (Eqs. 5-6): tension cut-off, then Mohr-Coulomb, both on the local stress
-inline int failure_check_mohr_coulomb(const FailureInput &in, const FailureParams &p)
-{
-  return failure_mode(in.s1, in.s3, p.sigt, p.coh, p.phi);
-}
-
-// toughness-regularised criterion: tensile failure when the largest principal stress of the
-// non-local average reaches sigma_t; shear failure stays the local Mohr-Coulomb check, applied
-// where the paper applies it (below the tension cut-off, local s1 < sigma_t)
-inline int failure_check_nonlocal(const FailureInput &in, const FailureParams &p)
-{
-  if (in.s1avg >= p.sigt) return MODE_TENSILE;
-  if (in.s1 >= p.sigt) return MODE_INTACT;    // locally above the cut-off: decided non-locally only
-  return failure_mode(in.s1, in.s3, p.sigt, p.coh, p.phi);
-}
-
-// Localisation of the non-local tensile failure.  The averaged stress says WHEN the tension
-// criterion is met in the disc of a particle ("triggered"); WHERE the material breaks is the
-// most stressed particle of that disc: the intact particle that may fail with the largest local
-// principal stress s1 (at a crack the tip particle), which then fails if its own s1 has reached
-// sigma_t.  Without it every particle whose (smooth) average crosses sigma_t in the same step fails
-// at once: a diffuse cloud of width ~0.7 R ahead of the tip that blunts the crack (see the doc).
-// Order of the choice: larger s1 first, equal s1 by the smaller atom tag (independent of the
-// decomposition and of the order of the atoms).
-inline bool nonlocal_prefers(double s1a, long long taga, double s1b, long long tagb)
-{
-  return s1a > s1b || (s1a == s1b && taga < tagb);
-}
-
-// a chosen particle fails in tension once its own largest principal stress reaches sigma_t
-inline bool nonlocal_chosen_fails(double s1, const FailureParams &p)
-{
-  return s1 >= p.sigt;
-}
-
-// Shortcut of the Mohr-Coulomb check without the principal stresses: true only if
-// failure_check_mohr_coulomb() returns MODE_INTACT for every s1 <= s1hi and s3 >= s3lo (both in
-// [s3lo, s1hi]), as evaluated in floating point.  The tension test s1 >= sigma_t is exact, so s1hi < sigma_t
-// settles it; the shear function g = (s1 - s3)/2 + (s1 + s3)/2 sin(phi) - c cos(phi) (shear where
-// g >= 0) rises with s1 and falls with s3 (|sin(phi)| <= 1), so g(s1hi, s3lo) bounds it, and a
-// margin of 1e-12 (|s1hi| + |s3lo| + c) covers the round-off of both evaluations (a few ulps).
-inline bool failure_intact_bound_mohr_coulomb_cs(double s1hi, double s3lo, const FailureParams &p, double cphi,
-                                                 double sphi)
-{
-  if (!(s1hi < p.sigt)) return false;
-  const double g = 0.5 * (s1hi - s3lo) + 0.5 * (s1hi + s3lo) * sphi - p.coh * cphi;
-  return g < -1e-12 * (std::fabs(s1hi) + std::fabs(s3lo) + std::fabs(p.coh));
-}
-
-inline bool failure_intact_bound_mohr_coulomb(double s1hi, double s3lo, const FailureParams &p)
-{
-  double cphi, sphi;
-  cos_sin_cached(p.phi, cphi, sphi);
-  return failure_intact_bound_mohr_coulomb_cs(s1hi, s3lo, p, cphi, sphi);
-}
-
-using FailureCheck = int (*)(const FailureInput &, const FailureParams &);
-// optional: true if check() is known to return MODE_INTACT for all principal stresses
-// s1 <= s1hi, s3 >= s3lo (a criterion monotone in s1 and s3; nullptr = no such shortcut), so the
-// pair style may skip the principal stresses where bounds of them prove the particle intact
-using FailureIntactBound = bool (*)(double s1hi, double s3lo, const FailureParams &);
-
+// a criterion as the pair style sees it (built by the registry from the criterion's struct)
 struct FailureModel {
-  const char *name;
-  int ncoeff;          // per-type coefficients (FailureParams in as_array order) kept in restarts
-  bool nonlocal;       // the tensile check uses the stress averaged over FailureParams::radius
-  FailureCheck check;
-  FailureIntactBound intact_bound;
+  const char *name;          // value of the pair_style keyword 'failure'
+  int kind;                  // FailureKind (sphfrac_failure_models.h): selects the kernel functions
+  bool nonlocal;             // the tensile check uses the stress averaged over FailureParams::radius
+  bool has_intact_bound;     // intact_bound() may skip the principal stresses (3D stress update)
+  int ncoeff;                // coefficients per type (kept in restart files in table order)
+  const FailureCoeff *coeffs;
+  // rules beyond the ranges, checked at init for each type that can fail: "" if the
+  // coefficients are complete, else the message (it names what to add or change)
+  std::string (*validate)(const FailureParams &p, int type);
+  // the derived members of p from p.coeff and the material
+  void (*derive)(FailureParams &p, const FailureMaterial &mat);
 };
 
-inline const FailureModel *failure_models(int &n)
+// index of the coefficient with this token in the criterion's table, -1 if it has none
+inline int failure_coeff_index(const FailureModel &m, const char *token)
 {
-  // the non-local model has no shortcut: its s1 values are compared between particles
-  static const FailureModel models[] = {
-      {"mohr/coulomb", 3, false, failure_check_mohr_coulomb, failure_intact_bound_mohr_coulomb},
-      {"nonlocal", 5, true, failure_check_nonlocal, nullptr},
+  for (int k = 0; k < m.ncoeff; k++)
+    if (strcmp(m.coeffs[k].token, token) == 0) return k;
+  return -1;
+}
+
+// "" if v (as given, before scaling) lies in the coefficient's range, else "<label> = v<unit> must ..."
+inline std::string failure_coeff_range_error(const FailureCoeff &c, double v, const std::string &vtext)
+{
+  const bool above = c.lo_closed ? v >= c.lo : v > c.lo;
+  const bool below = (c.hi == FAILURE_NO_LIMIT) || (c.hi_closed ? v <= c.hi : v < c.hi);
+  if (above && below) return "";
+  std::string msg = std::string(c.label) + " = " + vtext + (c.unit[0] ? " " : "") + c.unit;
+  auto num = [](double x) {
+    std::string t = std::to_string(x);
+    t.erase(t.find_last_not_of('0') + 1);
+    if (!t.empty() && t.back() == '.') t.pop_back();
+    return t;
   };
-  n = sizeof(models) / sizeof(models[0]);
-  return models;
-}
-
-// nullptr if unknown
-inline const FailureModel *find_failure_model(const char *name)
-{
-  int n;
-  const FailureModel *m = failure_models(n);
-  for (int k = 0; k < n; k++)
-    if (strcmp(m[k].name, name) == 0) return &m[k];
-  return nullptr;
-}
-
-// "a, b" list of the model names, for error messages
-inline void failure_model_names(char *buf, int len)
-{
-  int n;
-  const FailureModel *m = failure_models(n);
-  buf[0] = '\0';
-  for (int k = 0; k < n; k++) {
-    if (k) strncat(buf, ", ", len - strlen(buf) - 1);
-    strncat(buf, m[k].name, len - strlen(buf) - 1);
-  }
+  if (c.hi == FAILURE_NO_LIMIT) return msg + (c.lo_closed ? " must be >= " : " must be > ") + num(c.lo);
+  return msg + " must lie in " + (c.lo_closed ? "[" : "(") + num(c.lo) + ", " + num(c.hi) + (c.hi_closed ? "]" : ")");
 }
 
 /* ---------------- toughness: material length, G_f, averaging radius ---------------- */
@@ -309,9 +258,10 @@ inline double nonlocal_radius(double kic, double sigt, int dim)
 /* ---------------- crack planes of failed particles ---------------- */
 
 // unit crack normal of a particle failing with stress s: tensile failure -> the direction of the
-// largest principal stress; shear failure -> the normal of the Mohr-Coulomb plane, in the plane of
-// the largest and smallest principal directions, at 45 deg + phi/2 from the smallest (most
-// compressive) one (of the two conjugate planes, the one rotated from it towards +e1).
+// largest principal stress; shear failure -> the normal of the shear plane of friction angle phi
+// (the criterion's friction_angle(): Mohr-Coulomb's phi, or the instantaneous angle of a curved
+// envelope), in the plane of the largest and smallest principal directions, at 45 deg + phi/2 from
+// the smallest (most compressive) one (of the two conjugate planes, the one rotated towards +e1).
 // 2D: the normal lies in the plane (when the out-of-plane stress is an extreme principal value, the
 // in-plane principal direction of the other extreme).  n[2] = 0 in 2D.
 inline void crack_normal(const double s[6], int planar, int mode, double phi, double n[3])

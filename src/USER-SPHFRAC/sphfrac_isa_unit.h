@@ -29,7 +29,7 @@
 #include "neigh_list.h"
 #include "update.h"
 #include "sphfrac_checks.h"
-#include "sphfrac_failure.h"
+#include "sphfrac_failure_models.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
 #include "sphfrac_records.h"

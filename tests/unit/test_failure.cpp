@@ -1,73 +1,182 @@
 // Unit tests of the failure sub-models of pair sphfrac (sphfrac_failure.h): registry, parameter
 // struct, non-local weight and its calibration against the mode-I singular field, G_f conversion,
 // crack normals, the pair-crosses-crack test, the intact bound of the Mohr-Coulomb check.
-#include "sphfrac_failure.h"
+#include "sphfrac_failure_models.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 using namespace SPHFRAC_NS;
+
+namespace {
+// the coefficients of criterion name as pair_coeff gives them (positional values, then keywords),
+// derived for a 2D plane-stress material E = 17 GPa, nu = 0.2
+FailureParams params_of(const char *name, const std::vector<double> &pos, const std::vector<std::string> &kw = {})
+{
+  const FailureModel *m = find_failure_model(name);
+  EXPECT_NE(m, nullptr) << name;
+  std::vector<std::string> texts;
+  for (double v : pos) texts.push_back(std::to_string(v));
+  std::vector<const char *> ppos, pkw;
+  for (const std::string &t : texts) ppos.push_back(t.c_str());
+  for (const std::string &t : kw) pkw.push_back(t.c_str());
+  FailureParams p;
+  const std::string bad = failure_read_coeffs(
+      *m, ppos, pkw, "prefailed", [](const char *t) { return std::strtod(t, nullptr); },
+      [](double v) { return std::to_string(v); }, p);
+  EXPECT_EQ(bad, "");
+  m->derive(p, FailureMaterial{17e9, 0.2, PLANE_STRESS, 2});
+  return p;
+}
+
+FailureParams mc_params(double sigt, double coh, double phi_deg)
+{
+  return params_of("mohr/coulomb", {sigt, coh, phi_deg});
+}
+
+// the message of failure_read_coeffs for the values as given ("" = accepted)
+std::string read_error(const char *name, const std::vector<const char *> &pos, const std::vector<const char *> &kw = {})
+{
+  FailureParams p;
+  return failure_read_coeffs(
+      *find_failure_model(name), pos, kw, "prefailed", [](const char *t) { return std::strtod(t, nullptr); },
+      [](double v) {
+        char b[32];
+        snprintf(b, sizeof(b), "%g", v);
+        return std::string(b);
+      },
+      p);
+}
+
+// Mohr-Coulomb coefficients with phi in radians (as stored), derived
+FailureParams mc_raw(double sigt, double coh, double phi)
+{
+  FailureParams p;
+  p.model = find_failure_model("mohr/coulomb");
+  p.coeff[FailureMohrCoulomb::SIGT] = sigt;
+  p.coeff[FailureMohrCoulomb::COH] = coh;
+  p.coeff[FailureMohrCoulomb::PHI] = phi;
+  p.model->derive(p, FailureMaterial{17e9, 0.2, PLANE_STRESS, 2});
+  return p;
+}
+
+int mc_kind()
+{
+  return find_failure_model("mohr/coulomb")->kind;
+}
+}    // namespace
 
 TEST(FailureRegistry, KnowsItsModels)
 {
   const FailureModel *mc = find_failure_model("mohr/coulomb");
   const FailureModel *nl = find_failure_model("nonlocal");
+  const FailureModel *hb = find_failure_model("hoek/brown");
   ASSERT_NE(mc, nullptr);
   ASSERT_NE(nl, nullptr);
+  ASSERT_NE(hb, nullptr);
   EXPECT_EQ(find_failure_model("griffith"), nullptr);
   EXPECT_EQ(find_failure_model(""), nullptr);
   EXPECT_FALSE(mc->nonlocal);
   EXPECT_TRUE(nl->nonlocal);
+  EXPECT_FALSE(hb->nonlocal);
+  // restart files of the first two keep their layout: sigma_t c phi [KIc Gf]
   EXPECT_EQ(mc->ncoeff, 3);
   EXPECT_EQ(nl->ncoeff, 5);
+  EXPECT_EQ(hb->ncoeff, 3);
+  EXPECT_EQ(failure_usage(*mc), "sigma_t c phi");
+  EXPECT_EQ(failure_usage(*nl), "sigma_t c phi [KIc value | Gf value]");
+  EXPECT_EQ(failure_usage(*hb), "m s sigma_ci");
+  EXPECT_EQ(failure_positional_count(*nl), 3);
   int n;
   const FailureModel *all = failure_models(n);
-  for (int k = 0; k < n; k++) EXPECT_LE(all[k].ncoeff, FAILURE_MAXCOEFF) << all[k].name;
-  char names[256];
-  failure_model_names(names, sizeof(names));
-  EXPECT_EQ(std::string(names), "mohr/coulomb, nonlocal");
+  for (int k = 0; k < n; k++) {
+    EXPECT_LE(all[k].ncoeff, FAILURE_MAXCOEFF) << all[k].name;
+    EXPECT_EQ(all[k].kind, k) << all[k].name;
+  }
+  EXPECT_EQ(failure_model_names(), "mohr/coulomb, nonlocal, hoek/brown");
 }
 
-TEST(FailureRegistry, ParamsPackUnpackRoundTrip)
+TEST(FailureRegistry, CoefficientsReadByTheTable)
 {
-  FailureParams p;
-  p.sigt = 1e6;
-  p.coh = 3e6;
-  p.phi = 0.5;
-  p.kic = 3e5;
-  p.gf = 0.0;
-  p.radius = 0.7;    // derived: not stored
-  double v[FAILURE_MAXCOEFF];
-  failure_params_pack(p, v);
-  FailureParams q;
-  failure_params_unpack(v, 5, q);
-  EXPECT_EQ(q.sigt, p.sigt);
-  EXPECT_EQ(q.coh, p.coh);
-  EXPECT_EQ(q.phi, p.phi);
-  EXPECT_EQ(q.kic, p.kic);
-  EXPECT_EQ(q.radius, 0.0);
-  FailureParams r;
-  failure_params_unpack(v, 3, r);    // a model with 3 coefficients reads no toughness
-  EXPECT_EQ(r.phi, p.phi);
-  EXPECT_EQ(r.kic, 0.0);
+  // positional values scaled (phi in degrees -> radians), keyword ones 0 unless given
+  const FailureParams nl = params_of("nonlocal", {1e6, 3e6, 30.0}, {"Gf", "5"});
+  EXPECT_EQ(nl.model, find_failure_model("nonlocal"));
+  EXPECT_EQ(nl.coeff[FailureNonlocal::SIGT], 1e6);
+  EXPECT_EQ(nl.coeff[FailureNonlocal::COH], 3e6);
+  EXPECT_EQ(nl.coeff[FailureNonlocal::PHI], 30.0 * (SPHFRAC_PI / 180.0));
+  EXPECT_EQ(nl.coeff[FailureNonlocal::KIC], 0.0);
+  EXPECT_EQ(nl.coeff[FailureNonlocal::GF], 5.0);
+  // derived: K_Ic from G_f (plane stress: sqrt(G_f E)), the radius from it
+  EXPECT_NEAR(nl.radius, nonlocal_radius(std::sqrt(5.0 * 17e9), 1e6, 2), 1e-15);
+  EXPECT_EQ(nl.sigt, 1e6);
+  // ranges, each message naming the coefficient and what is allowed
+  EXPECT_EQ(read_error("mohr/coulomb", {"1e6", "3e6", "30"}), "");
+  EXPECT_EQ(read_error("mohr/coulomb", {"0", "3e6", "30"}), "sigma_t = 0 must be > 0");
+  EXPECT_EQ(read_error("mohr/coulomb", {"1e6", "-3", "30"}), "cohesion c = -3 must be > 0");
+  EXPECT_EQ(read_error("mohr/coulomb", {"1e6", "3e6", "90"}), "phi = 90 degrees must lie in [0, 90)");
+  EXPECT_EQ(read_error("mohr/coulomb", {"1e6", "3e6", "0"}), "");
+  EXPECT_EQ(read_error("nonlocal", {"1e6", "3e6", "30"}, {"KIc", "-1"}), "KIc = -1 must be > 0");
+  EXPECT_EQ(read_error("nonlocal", {"1e6", "3e6", "30"}, {"KIc"}), "KIc needs a value");
+  EXPECT_EQ(read_error("nonlocal", {"1e6", "3e6", "30"}, {"KIc", "3e5", "Gf", "5"}), "give either KIc or Gf, once");
+  EXPECT_EQ(read_error("nonlocal", {"1e6", "3e6", "30"}, {"Gf", "5", "Gf", "6"}), "give either KIc or Gf, once");
+  // a keyword of another criterion, and one of none
+  EXPECT_EQ(read_error("mohr/coulomb", {"1e6", "3e6", "30"}, {"KIc", "3e5"}),
+            "pair_coeff gives KIc, which failure mohr/coulomb does not use; select 'failure nonlocal' or remove it");
+  EXPECT_EQ(read_error("nonlocal", {"1e6", "3e6", "30"}, {"broken"}),
+            "unknown argument 'broken', allowed: KIc value, Gf value, prefailed");
+  EXPECT_EQ(read_error("mohr/coulomb", {"1e6", "3e6", "30"}, {"broken"}), "unknown argument 'broken', allowed: prefailed");
+  // the non-local criterion needs a toughness (checked at init, for the types that can fail)
+  const FailureModel &nlm = *find_failure_model("nonlocal");
+  EXPECT_EQ(nlm.validate(nl, 1), "");
+  EXPECT_NE(nlm.validate(params_of("nonlocal", {1e6, 3e6, 30.0}), 2).find("add 'KIc value' (or 'Gf value') to pair_coeff of type 2"),
+            std::string::npos);
 }
 
-TEST(FailureRegistry, MohrCoulombIsThePaperCriterion)
+TEST(FailureRegistry, CoefficientsOfAnotherCriterionConvertByName)
 {
-  FailureParams p;
-  p.sigt = 1e6;
-  p.coh = 3e6;
-  p.phi = 30.0 * SPHFRAC_PI / 180.0;
-  const FailureModel *mc = find_failure_model("mohr/coulomb");
-  for (double s1 : {-2e7, -1e6, 0.0, 0.5e6, 0.999e6, 1e6, 2e6})
-    for (double s3 : {-2e7, -1.1e7, -1e7, -5e6, -1e6, 0.0}) {
-      if (s3 > s1) continue;
-      FailureInput in{s1, s3, s1};
-      EXPECT_EQ(mc->check(in, p), failure_mode(s1, s3, p.sigt, p.coh, p.phi)) << s1 << " " << s3;
-    }
+  // pair_style re-issued with another criterion after pair_coeff, or a restart of one
+  FailureParams out;
+  const FailureModel &mc = *find_failure_model("mohr/coulomb"), &nl = *find_failure_model("nonlocal"),
+                     &hb = *find_failure_model("hoek/brown");
+  const FailureParams m = mc_params(1e6, 3e6, 30.0);
+  EXPECT_EQ(failure_convert_coeffs(m, nl, out), "");
+  EXPECT_EQ(out.model, &nl);
+  EXPECT_EQ(out.coeff[FailureNonlocal::PHI], m.coeff[FailureMohrCoulomb::PHI]);
+  EXPECT_EQ(out.coeff[FailureNonlocal::KIC], 0.0);
+  const FailureParams k = params_of("nonlocal", {1e6, 3e6, 30.0}, {"KIc", "3e5"});
+  EXPECT_EQ(failure_convert_coeffs(k, mc, out),
+            "gives KIc, which failure mohr/coulomb does not use; select 'failure nonlocal' or remove it");
+  EXPECT_EQ(failure_convert_coeffs(params_of("nonlocal", {1e6, 3e6, 30.0}), mc, out), "");
+  EXPECT_EQ(out.model, &mc);
+  const std::string bad = failure_convert_coeffs(m, hb, out);
+  EXPECT_NE(bad.find("failure hoek/brown needs m s sigma_ci"), std::string::npos) << bad;
+}
+
+TEST(FailureRegistry, MohrCoulombHandComputed)
+{
+  // sigma_t = 1 MPa, c = 3 MPa, phi = 30 deg: shear where (s1 - s3)/2 >= c cos(phi) - (s1 + s3)/2 sin(phi);
+  // uniaxial compression strength 2 c cos(phi) / (1 - sin(phi)) = 6 sqrt(3) MPa = 10.392 MPa
+  const FailureParams p = mc_params(1e6, 3e6, 30.0);
+  const int k = mc_kind();
+  EXPECT_EQ(failure_check(k, {1e6, 0.0, 1e6}, p), MODE_TENSILE);        // at the cut-off
+  EXPECT_EQ(failure_check(k, {0.999e6, 0.0, 0.999e6}, p), MODE_INTACT);
+  EXPECT_EQ(failure_check(k, {2e6, -20e6, 2e6}, p), MODE_TENSILE);      // the cut-off first
+  EXPECT_EQ(failure_check(k, {0.0, -10.3e6, 0.0}, p), MODE_INTACT);
+  EXPECT_EQ(failure_check(k, {0.0, -10.4e6, 0.0}, p), MODE_SHEAR);
+  // confined by 5 MPa: strength UCS + 5 MPa (1 + sin(phi))/(1 - sin(phi)) = 10.392 + 15 = 25.392 MPa
+  EXPECT_EQ(failure_check(k, {-5e6, -25.3e6, -5e6}, p), MODE_INTACT);
+  EXPECT_EQ(failure_check(k, {-5e6, -25.5e6, -5e6}, p), MODE_SHEAR);
+  // phi = 0: Tresca with c
+  const FailureParams t = mc_params(1e6, 3e6, 0.0);
+  EXPECT_EQ(failure_check(k, {-10e6, -15.9e6, -10e6}, t), MODE_INTACT);
+  EXPECT_EQ(failure_check(k, {-10e6, -16.1e6, -10e6}, t), MODE_SHEAR);
+  EXPECT_EQ(failure_friction_angle(k, p, nullptr, PLANE_STRESS), p.coeff[FailureMohrCoulomb::PHI]);
 }
 
 namespace {
@@ -90,34 +199,34 @@ TEST(FailureRegistry, MohrCoulombIntactBoundNeverHidesAFailure)
   // the tension cut-off or the shear envelope
   const FailureModel *mc = find_failure_model("mohr/coulomb");
   const FailureModel *nl = find_failure_model("nonlocal");
-  ASSERT_NE(mc->intact_bound, nullptr);
-  EXPECT_EQ(nl->intact_bound, nullptr);    // its s1 values are compared between particles
+  ASSERT_TRUE(mc->has_intact_bound);
+  EXPECT_FALSE(nl->has_intact_bound);    // its s1 values are compared between particles
+  const int k_mc = mc->kind;
+  auto bound = [&](double hi, double lo, const FailureParams &q) { return failure_intact_bound(k_mc, hi, lo, q); };
+  auto check = [&](const FailureInput &in, const FailureParams &q) { return failure_check(k_mc, in, q); };
   Rnd11 rnd{31337};
   int proved = 0, checked = 0;
   for (int k = 0; k < 200000; k++) {
-    FailureParams p;
-    p.sigt = 1e6 * (1.0 + 0.9 * rnd());
-    p.coh = 3e6 * (1.0 + 0.9 * rnd());
-    p.phi = (k % 7 == 0) ? 0.0 : 0.75 * SPHFRAC_PI * 0.5 * (rnd() + 1.0) * (89.9 / 135.0);
+    const double sigt = 1e6 * (1.0 + 0.9 * rnd()), coh = 3e6 * (1.0 + 0.9 * rnd());
+    const FailureParams p =
+        mc_raw(sigt, coh, (k % 7 == 0) ? 0.0 : 0.75 * SPHFRAC_PI * 0.5 * (rnd() + 1.0) * (89.9 / 135.0));
     const double span = (k % 3 == 0) ? 1e5 : 3e7;
     const double s1hi = span * rnd(), s3lo = s1hi - span * 0.5 * (rnd() + 1.0);
-    if (!mc->intact_bound(s1hi, s3lo, p)) continue;
+    if (!bound(s1hi, s3lo, p)) continue;
     proved++;
     for (int m = 0; m < 4; m++) {
       const double s1 = (m == 0) ? s1hi : s3lo + (s1hi - s3lo) * 0.5 * (rnd() + 1.0);
       const double s3 = (m == 0) ? s3lo : s3lo + (s1 - s3lo) * 0.5 * (rnd() + 1.0);
       FailureInput in{s1, s3, s1};
-      EXPECT_EQ(mc->check(in, p), MODE_INTACT) << s1 << " " << s3;
+      EXPECT_EQ(check(in, p), MODE_INTACT) << s1 << " " << s3;
       checked++;
     }
   }
   EXPECT_GT(proved, 20000);
   // 3D stresses: random, and scaled so that s1 is within a relative 1e-15 .. 1e-6 of sigma_t or of
   // the shear envelope
-  FailureParams p;
-  p.sigt = 1e6;
-  p.coh = 3e6;
-  p.phi = 30.0 * SPHFRAC_PI / 180.0;
+  const FailureParams p = mc_params(1e6, 3e6, 30.0);
+  const double sigt = 1e6, coh = 3e6, phi = p.coeff[FailureMohrCoulomb::PHI];
   int skipped = 0, near = 0;
   for (int k = 0; k < 100000; k++) {
     double s[6];
@@ -128,7 +237,7 @@ TEST(FailureRegistry, MohrCoulombIntactBoundNeverHidesAFailure)
       double ev[3];
       sym3_eigenvalues(s, ev);
       double a = 0.0, b = 1.0;
-      auto fails = [&](double f) { return failure_mode(f * ev[0], f * ev[2], p.sigt, p.coh, p.phi) != MODE_INTACT; };
+      auto fails = [&](double f) { return failure_mode(f * ev[0], f * ev[2], sigt, coh, phi) != MODE_INTACT; };
       while (!fails(b) && b < 1e6) b *= 2.0;
       for (int it = 0; it < 200 && fails(b); it++) {
         const double mid = 0.5 * (a + b);
@@ -141,8 +250,8 @@ TEST(FailureRegistry, MohrCoulombIntactBoundNeverHidesAFailure)
     double ev[3], hi, lo;
     sym3_eigenvalues(s, ev);
     FailureInput in{ev[0], ev[2], ev[0]};
-    const int mode = mc->check(in, p);
-    if (sym3_eigen_bounds(s, hi, lo) && mc->intact_bound(hi, lo, p)) {
+    const int mode = check(in, p);
+    if (sym3_eigen_bounds(s, hi, lo) && bound(hi, lo, p)) {
       skipped++;
       near += (k % 4 >= 2);
       EXPECT_EQ(mode, MODE_INTACT) << k;
@@ -154,12 +263,12 @@ TEST(FailureRegistry, MohrCoulombIntactBoundNeverHidesAFailure)
   EXPECT_GT(near, 1000);
   EXPECT_GT(skipped, 10000);
   // at and above the cut-off the bound never claims intact
-  EXPECT_FALSE(mc->intact_bound(p.sigt, 0.0, p));
-  EXPECT_FALSE(mc->intact_bound(NAN, 0.0, p));
-  EXPECT_FALSE(mc->intact_bound(0.0, NAN, p));
-  EXPECT_TRUE(mc->intact_bound(0.5 * p.sigt, 0.0, p));
-  EXPECT_FALSE(mc->intact_bound(0.0, -1.001 * mc_ucs(p.coh, p.phi), p));
-  EXPECT_TRUE(mc->intact_bound(0.0, -0.999 * mc_ucs(p.coh, p.phi), p));
+  EXPECT_FALSE(bound(sigt, 0.0, p));
+  EXPECT_FALSE(bound(NAN, 0.0, p));
+  EXPECT_FALSE(bound(0.0, NAN, p));
+  EXPECT_TRUE(bound(0.5 * sigt, 0.0, p));
+  EXPECT_FALSE(bound(0.0, -1.001 * mc_ucs(coh, phi), p));
+  EXPECT_TRUE(bound(0.0, -0.999 * mc_ucs(coh, phi), p));
 }
 
 TEST(FailureRegistry, MohrCoulombWithGivenCosSinIsTheSameCheck)
@@ -168,26 +277,27 @@ TEST(FailureRegistry, MohrCoulombWithGivenCosSinIsTheSameCheck)
   // sin(phi) computed once per type: the same decision as the registry's functions, on inputs
   // near the tension cut-off, the shear envelope and far from both, for several angles in turn
   // (the cache of cos_sin_cached changes with each)
-  const FailureModel *mc = find_failure_model("mohr/coulomb");
+  const int k_mc = mc_kind();
   Rnd11 rnd{4242};
   int tensile = 0, shear = 0, intact = 0, bounded = 0;
   for (int k = 0; k < 100000; k++) {
-    FailureParams p;
-    p.sigt = 1e6 * (1.0 + 0.9 * rnd());
-    p.coh = 3e6 * (1.0 + 0.9 * rnd());
-    p.phi = (k % 5 == 0) ? 0.0 : (30.0 + 25.0 * rnd()) * SPHFRAC_PI / 180.0;
-    const double cphi = std::cos(p.phi), sphi = std::sin(p.phi);
-    const double span = (k % 3 == 0) ? 2.0 * p.sigt : 4.0 * p.coh;
+    const double sigt = 1e6 * (1.0 + 0.9 * rnd()), coh = 3e6 * (1.0 + 0.9 * rnd());
+    const double phi = (k % 5 == 0) ? 0.0 : (30.0 + 25.0 * rnd()) * SPHFRAC_PI / 180.0;
+    const FailureParams p = mc_raw(sigt, coh, phi);
+    const double cphi = std::cos(phi), sphi = std::sin(phi);
+    const double span = (k % 3 == 0) ? 2.0 * sigt : 4.0 * coh;
     const double s1 = span * rnd(), s3 = s1 - span * (rnd() + 1.0);
     FailureInput in{s1, s3, s1};
-    const int mode = failure_mode_cs(s1, s3, p.sigt, p.coh, cphi, sphi);
-    ASSERT_EQ(mode, mc->check(in, p)) << k;
-    ASSERT_EQ(mode, failure_mode(s1, s3, p.sigt, p.coh, p.phi)) << k;
+    const int mode = failure_mode_cs(s1, s3, sigt, coh, cphi, sphi);
+    ASSERT_EQ(mode, failure_check(k_mc, in, p)) << k;
+    ASSERT_EQ(mode, failure_mode(s1, s3, sigt, coh, phi)) << k;
     tensile += (mode == MODE_TENSILE);
     shear += (mode == MODE_SHEAR);
     intact += (mode == MODE_INTACT);
-    const bool b = failure_intact_bound_mohr_coulomb_cs(s1, s3, p, cphi, sphi);
-    ASSERT_EQ(b, mc->intact_bound(s1, s3, p)) << k;
+    // the bound's own formula, with the cos and sin computed here
+    const double g = 0.5 * (s1 - s3) + 0.5 * (s1 + s3) * sphi - coh * cphi;
+    const bool b = s1 < sigt && g < -1e-12 * (std::fabs(s1) + std::fabs(s3) + coh);
+    ASSERT_EQ(b, failure_intact_bound(k_mc, s1, s3, p)) << k;
     bounded += b;
   }
   EXPECT_GT(tensile, 1000);
@@ -198,21 +308,19 @@ TEST(FailureRegistry, MohrCoulombWithGivenCosSinIsTheSameCheck)
 
 TEST(FailureRegistry, NonlocalTensionFromTheAverageShearLocal)
 {
-  FailureParams p;
-  p.sigt = 1e6;
-  p.coh = 3e6;
-  p.phi = 30.0 * SPHFRAC_PI / 180.0;
-  const FailureModel *nl = find_failure_model("nonlocal");
+  const FailureParams p = params_of("nonlocal", {1e6, 3e6, 30.0}, {"KIc", "3e5"});
+  const int k_nl = find_failure_model("nonlocal")->kind;
+  auto nlcheck = [&](const FailureInput &in) { return failure_check(k_nl, in, p); };
   // locally above the strength, average below: intact (no local tensile nor shear failure)
-  EXPECT_EQ(nl->check({3e6, 0.0, 0.9e6}, p), MODE_INTACT);
-  EXPECT_EQ(nl->check({5e6, -1e6, 0.99e6}, p), MODE_INTACT);
+  EXPECT_EQ(nlcheck({3e6, 0.0, 0.9e6}), MODE_INTACT);
+  EXPECT_EQ(nlcheck({5e6, -1e6, 0.99e6}), MODE_INTACT);
   // the average reaches the strength: tensile, also where the particle itself is below it
-  EXPECT_EQ(nl->check({1.2e6, 0.0, 1e6}, p), MODE_TENSILE);
-  EXPECT_EQ(nl->check({0.8e6, 0.0, 1.05e6}, p), MODE_TENSILE);
+  EXPECT_EQ(nlcheck({1.2e6, 0.0, 1e6}), MODE_TENSILE);
+  EXPECT_EQ(nlcheck({0.8e6, 0.0, 1.05e6}), MODE_TENSILE);
   // compression: the local Mohr-Coulomb check, as in the paper (UCS 10.39 MPa)
-  const double ucs = mc_ucs(p.coh, p.phi);
-  EXPECT_EQ(nl->check({0.0, -1.01 * ucs, 0.0}, p), MODE_SHEAR);
-  EXPECT_EQ(nl->check({0.0, -0.99 * ucs, 0.0}, p), MODE_INTACT);
+  const double ucs = mc_ucs(3e6, p.coeff[FailureNonlocal::PHI]);
+  EXPECT_EQ(nlcheck({0.0, -1.01 * ucs, 0.0}), MODE_SHEAR);
+  EXPECT_EQ(nlcheck({0.0, -0.99 * ucs, 0.0}), MODE_INTACT);
 }
 
 TEST(FailureRegistry, NonlocalLocalisationChoosesTheMostStressedParticle)
@@ -237,11 +345,101 @@ TEST(FailureRegistry, NonlocalLocalisationChoosesTheMostStressedParticle)
     std::next_permutation(order, order + 6);
   }
   // the chosen particle fails once its own s1 reaches sigma_t
-  FailureParams p;
-  p.sigt = 1e6;
+  const FailureParams p = params_of("nonlocal", {1e6, 3e6, 30.0}, {"KIc", "3e5"});
   EXPECT_TRUE(nonlocal_chosen_fails(1e6, p));
   EXPECT_TRUE(nonlocal_chosen_fails(3e6, p));
   EXPECT_FALSE(nonlocal_chosen_fails(0.999e6, p));
+}
+
+// ---- failure hoek/brown: sigma1' = sigma3' + sigma_ci sqrt(m sigma3'/sigma_ci + s), compression
+// positive (sigma1' = -s3, sigma3' = -s1); m = 10, s = 1, sigma_ci = 100 MPa throughout
+
+TEST(HoekBrown, HandComputedStrengths)
+{
+  const FailureParams p = params_of("hoek/brown", {10.0, 1.0, 100e6});
+  const int k = find_failure_model("hoek/brown")->kind;
+  auto mode = [&](double s1, double s3) { return failure_check(k, FailureInput{s1, s3, s1}, p); };
+  // uniaxial compression: sigma_ci sqrt(s) = 100 MPa
+  EXPECT_EQ(mode(0.0, -99e6), MODE_INTACT);
+  EXPECT_EQ(mode(0.0, -101e6), MODE_SHEAR);
+  // confined by 10 MPa: 10 + 100 sqrt(10 * 10/100 + 1) = 10 + 100 sqrt(2) = 151.42 MPa
+  EXPECT_EQ(mode(-10e6, -151.3e6), MODE_INTACT);
+  EXPECT_EQ(mode(-10e6, -151.5e6), MODE_SHEAR);
+  // uniaxial tension: T^2 + m sigma_ci T - s sigma_ci^2 = 0, T = sigma_ci (sqrt(m^2 + 4 s) - m)/2
+  // = 50 (sqrt(104) - 10) MPa = 9.90195 MPa, on the envelope (shear branch)
+  EXPECT_EQ(mode(9.90e6, 0.0), MODE_INTACT);
+  EXPECT_EQ(mode(9.91e6, 0.0), MODE_SHEAR);
+  // equal biaxial tension: the cut-off s sigma_ci / m = 10 MPa, where the root vanishes
+  EXPECT_EQ(mode(9.99e6, 9.99e6), MODE_INTACT);
+  EXPECT_EQ(mode(10e6, 10e6), MODE_TENSILE);
+  EXPECT_EQ(mode(12e6, -50e6), MODE_TENSILE);
+  EXPECT_EQ(p.sigt, 10e6);
+  // s < 1 (a rock mass): s = 0.04 -> uniaxial compressive strength 100 sqrt(0.04) = 20 MPa
+  const FailureParams q = params_of("hoek/brown", {10.0, 0.04, 100e6});
+  EXPECT_EQ(failure_check(k, FailureInput{0.0, -19.9e6, 0.0}, q), MODE_INTACT);
+  EXPECT_EQ(failure_check(k, FailureInput{0.0, -20.1e6, 0.0}, q), MODE_SHEAR);
+}
+
+TEST(HoekBrown, ShearPlaneAtTheInstantaneousFrictionAngle)
+{
+  // sin(phi_i) = m / (m + 4 sqrt(q)), q = s - m s1 / sigma_ci
+  const FailureParams p = params_of("hoek/brown", {10.0, 1.0, 100e6});
+  const int k = find_failure_model("hoek/brown")->kind;
+  const double ucs[6] = {0.0, -100e6, 0.0, 0.0, 0.0, 0.0};    // s1 = 0: q = 1, sin = 10/14
+  EXPECT_NEAR(failure_friction_angle(k, p, ucs, PLANE_STRESS), std::asin(10.0 / 14.0), 1e-14);
+  const double conf[6] = {-10e6, -151.5e6, -10e6, 0.0, 0.0, 0.0};    // q = 2
+  EXPECT_NEAR(failure_friction_angle(k, p, conf, PLANE_STRAIN), std::asin(10.0 / (10.0 + 4.0 * std::sqrt(2.0))),
+              1e-14);
+  EXPECT_NEAR(failure_friction_angle(k, p, conf, SOLID_3D), std::asin(10.0 / (10.0 + 4.0 * std::sqrt(2.0))), 1e-14);
+  const double ten[6] = {10e6, 10e6, 0.0, 0.0, 0.0, 0.0};    // at the cut-off: the tension-crack plane
+  EXPECT_EQ(failure_friction_angle(k, p, ten, PLANE_STRAIN), 0.5 * SPHFRAC_PI);
+  // the angle falls with confinement (the envelope flattens)
+  double prev = 0.5 * SPHFRAC_PI;
+  for (double s1 = 9e6; s1 > -200e6; s1 -= 10e6) {
+    const double s[6] = {s1, s1 - 50e6, s1, 0.0, 0.0, 0.0};
+    const double a = failure_friction_angle(k, p, s, PLANE_STRAIN);
+    EXPECT_LT(a, prev) << s1;
+    prev = a;
+  }
+}
+
+TEST(HoekBrown, IntactBoundNeverHidesAFailure)
+{
+  const FailureModel *hb = find_failure_model("hoek/brown");
+  ASSERT_TRUE(hb->has_intact_bound);
+  Rnd11 rnd{2718};
+  int proved = 0;
+  for (int k = 0; k < 100000; k++) {
+    const FailureParams p =
+        params_of("hoek/brown", {5.0 + 20.0 * 0.5 * (rnd() + 1.0), 0.01 + 0.99 * 0.5 * (rnd() + 1.0), 100e6});
+    const double span = (k % 3 == 0) ? 1e7 : 2e8;
+    const double s1hi = span * rnd(), s3lo = s1hi - span * 0.5 * (rnd() + 1.0);
+    const bool b = failure_intact_bound(hb->kind, s1hi, s3lo, p);
+    // for finite values: check() at the corner
+    EXPECT_EQ(b, failure_check(hb->kind, FailureInput{s1hi, s3lo, s1hi}, p) == MODE_INTACT);
+    if (!b) continue;
+    proved++;
+    for (int m = 0; m < 4; m++) {
+      const double s1 = s3lo + (s1hi - s3lo) * 0.5 * (rnd() + 1.0);
+      const double s3 = s3lo + (s1 - s3lo) * 0.5 * (rnd() + 1.0);
+      ASSERT_EQ(failure_check(hb->kind, FailureInput{s1, s3, s1}, p), MODE_INTACT) << s1 << " " << s3;
+    }
+  }
+  EXPECT_GT(proved, 10000);
+  const FailureParams p = params_of("hoek/brown", {10.0, 1.0, 100e6});
+  EXPECT_FALSE(failure_intact_bound(hb->kind, NAN, 0.0, p));
+  EXPECT_FALSE(failure_intact_bound(hb->kind, 0.0, NAN, p));
+}
+
+TEST(HoekBrown, CoefficientRanges)
+{
+  EXPECT_EQ(read_error("hoek/brown", {"10", "1", "100e6"}), "");
+  EXPECT_EQ(read_error("hoek/brown", {"0", "1", "100e6"}), "m = 0 must be > 0");
+  EXPECT_EQ(read_error("hoek/brown", {"10", "0", "100e6"}), "s = 0 must lie in (0, 1]");
+  EXPECT_EQ(read_error("hoek/brown", {"10", "1.5", "100e6"}), "s = 1.5 must lie in (0, 1]");
+  EXPECT_EQ(read_error("hoek/brown", {"10", "1", "-5"}), "sigma_ci = -5 must be > 0");
+  EXPECT_EQ(read_error("hoek/brown", {"10", "1", "100e6"}, {"KIc", "3e5"}),
+            "pair_coeff gives KIc, which failure hoek/brown does not use; select 'failure nonlocal' or remove it");
 }
 
 TEST(Toughness, MaterialLengthAndFractureEnergy)

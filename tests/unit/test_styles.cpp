@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -84,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"astress_eps", "astress 2 4", "2600 17e9 0.2 1e6 3e6 30", "", "allowed 0 <= epsilon <= 1"},
         BadInput{"astress_n", "astress 0.3 0", "2600 17e9 0.2 1e6 3e6 30", "", "exponent 0: must be > 0"},
         BadInput{"correct", "correct maybe", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes, no or full"},
-        BadInput{"failure", "failure 1", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes, no or a criterion (mohr/coulomb, nonlocal)"},
+        BadInput{"failure", "failure 1", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes, no or a criterion (mohr/coulomb, nonlocal, hoek/brown)"},
         BadInput{"crackcut_word", "crackcut maybe", G.c_str(), "", "crackcut maybe: expected no, yes or a half extent"},
         BadInput{"crackcut_zero", "crackcut 0", G.c_str(), "", "0 < value <= 3"},
         BadInput{"crackcut_large", "crackcut 5", G.c_str(), "", "0 < value <= 3"},
@@ -113,7 +114,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"cohesion", "", "2600 17e9 0.2 1e6 -3 30", "", "cohesion c = -3 must be > 0"},
         BadInput{"phi_negative", "", "2600 17e9 0.2 1e6 3e6 -1", "", "must lie in [0, 90)"},
         BadInput{"phi_90", "", "2600 17e9 0.2 1e6 3e6 90", "", "must lie in [0, 90)"},
-        BadInput{"coeff_9th", "", "2600 17e9 0.2 1e6 3e6 30 broken", "", "unknown argument 'broken', allowed: KIc value, Gf value, prefailed"},
+        BadInput{"coeff_9th", "", "2600 17e9 0.2 1e6 3e6 30 broken", "", "unknown argument 'broken', allowed: prefailed"},
+        BadInput{"coeff_9th_nonlocal", "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5 broken", "", "unknown argument 'broken', allowed: KIc value, Gf value, prefailed"},
+        BadInput{"coeff_of_other_criterion", "", G.c_str(), "pair_style sphfrac h 0.012 failure hoek/brown\nrun 0\n", "pair_coeff of type 1 was given the coefficients of failure mohr/coulomb (sigma_t c phi), failure hoek/brown needs m s sigma_ci"},
+        BadInput{"kic_dropped_by_pair_style", "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5", "pair_style sphfrac h 0.012\nrun 0\n", "pair_coeff of type 1 gives KIc, which failure mohr/coulomb does not use; select 'failure nonlocal'"},
+        BadInput{"hb_count", "failure hoek/brown", "2600 17e9 0.2 10 1", "", "pair_coeff I J rho0 E nu m s sigma_ci [prefailed] (failure hoek/brown) expects at least 8 arguments, got 7"},
+        BadInput{"hb_m", "failure hoek/brown", "2600 17e9 0.2 0 1 100e6", "", "m = 0 must be > 0"},
+        BadInput{"hb_s_zero", "failure hoek/brown", "2600 17e9 0.2 10 0 100e6", "", "s = 0 must lie in (0, 1]"},
+        BadInput{"hb_s_above_one", "failure hoek/brown", "2600 17e9 0.2 10 1.5 100e6", "", "s = 1.5 must lie in (0, 1]"},
+        BadInput{"hb_sigma_ci", "failure hoek/brown", "2600 17e9 0.2 10 1 -5", "", "sigma_ci = -5 must be > 0"},
+        BadInput{"hb_value", "failure hoek/brown", "2600 17e9 0.2 10 soft 100e6", "", "Expected floating point"},
+        BadInput{"hb_kic", "failure hoek/brown", "2600 17e9 0.2 10 1 100e6 KIc 3e5", "", "gives KIc, which failure hoek/brown does not use; select 'failure nonlocal' or remove it"},
         BadInput{"coeff_value", "", "2600 abc 0.2 1e6 3e6 30", "", "Expected floating point"},
         BadInput{"coeff_cross", "", "2600 17e9 0.2 1e6 3e6 30", "pair_coeff 1 2 2600 17e9 0.2 1e6 3e6 30\n", "use I I"},
         BadInput{"ghost_velocity", "", "2600 17e9 0.2 1e6 3e6 30", "comm_modify vel no\nrun 0\n", "comm_modify vel yes"},
@@ -226,6 +237,83 @@ TEST(Restart, SplitRunMatchesUnsplitRun)
   EXPECT_LT(max_abs_diff(ref.rho, got.rho), 1e-12);
   EXPECT_LT(max_abs_diff(ref.vy, got.vy), 1e-12 * max_abs(ref.vy));
   EXPECT_NEAR(disp, disp_ref, 1e-15);
+}
+
+// ---- failure hoek/brown: a criterion with coefficients of its own (m s sigma_ci) -------------
+
+static std::string hoek_brown_plate()
+{
+  // weak intact rock (m = 10, s = 1, sigma_ci = 2 MPa: uniaxial tensile strength
+  // sigma_ci (sqrt(m^2 + 4 s) - m)/2 = 19.8 kPa, as the weak plate of the Restart tests) that fails
+  // during the pull
+  return plate_commands(12, 16, 0.005, "failgroup body failure hoek/brown", "2600 17e9 0.2 10 1 2e6") + PULL;
+}
+
+TEST(HoekBrown, PlateFailsAndRestartResumesExactly)
+{
+  const std::string file = tmp_path("hoek_brown.restart");
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, hoek_brown_plate() + "run 400\n");
+  const State ref = snapshot(lmp);
+  close_lammps(lmp);
+
+  lmp = open_lammps();
+  run_commands(lmp, hoek_brown_plate() + "run 200\nwrite_restart " + file + "\n");
+  close_lammps(lmp);
+  // the restart file holds the criterion and its coefficients: no pair_style or pair_coeff here
+  lmp = open_lammps();
+  run_commands(lmp, "read_restart " + file + "\n" + "comm_modify vel yes\nneighbor 0.0015 bin\n" + PULL + "run 200\n");
+  const State got = snapshot(lmp);
+  close_lammps(lmp);
+  std::remove(file.c_str());
+
+  int nfailed = 0, intact = 0;
+  for (double m : ref.mode) {
+    nfailed += (m >= 3);
+    intact += (m == 1);
+  }
+  EXPECT_GT(nfailed, 0) << "the reference run should contain failures";
+  EXPECT_GT(intact, 0);
+  EXPECT_EQ(ref.mode, got.mode);
+  // as Restart.SplitRunMatchesUnsplitRun: the resumed run sums in another neighbour order
+  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
+  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
+}
+
+TEST(HoekBrown, StrongerRockFailsLater)
+{
+  // the same pull, sigma_ci ten times larger: fewer failures (the criterion's coefficients are
+  // used; sigma_ci = 200 MPa: tensile strength 2 MPa)
+  auto failed = [](const char *coeff) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate_commands(12, 16, 0.005, "failgroup body failure hoek/brown", coeff) + PULL + "run 400\n");
+    const int n = count_failed(gather(lmp, "mode"));
+    close_lammps(lmp);
+    return n;
+  };
+  const int weak = failed("2600 17e9 0.2 10 1 2e6"), strong = failed("2600 17e9 0.2 10 1 200e6");
+  printf("[ measured ] hoek/brown plate after 400 steps: %d failed (sigma_ci 2 MPa), %d (200 MPa)\n", weak, strong);
+  EXPECT_GT(weak, strong);
+}
+
+TEST(Prefailed, TypeNeedsNoToughness)
+{
+  // failure nonlocal: only the types that can fail need KIc (a prefailed type never fails)
+  auto deck = [](const char *word) {
+    return plate_commands(20, 24, 0.005, "failure nonlocal failgroup body", "2600 17e9 0.2 1e6 3e6 30 KIc 0.1e6",
+                          "region notch block INF 6 12 13 INF INF\nset region notch type 2\n") +
+        "pair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30 " + word + "\n" + PULL + "run 10\n";
+  };
+  LAMMPS *lmp = open_lammps();
+  EXPECT_EQ(error_of(lmp, deck("prefailed")), "");
+  const std::vector<double> mode = gather(lmp, "mode");
+  const int fissure = (int) std::count(mode.begin(), mode.end(), 2.0);
+  close_lammps(lmp);
+  EXPECT_EQ(fissure, 6);    // the notch
+  // the same type without prefailed can fail, and needs a toughness
+  lmp = open_lammps();
+  EXPECT_NE(error_of(lmp, deck("")).find("add 'KIc value' (or 'Gf value') to pair_coeff of type 2"), std::string::npos);
+  close_lammps(lmp);
 }
 
 TEST(Restart, WriteDataKeepsKappa)
