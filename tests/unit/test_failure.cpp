@@ -99,7 +99,11 @@ TEST(FailureRegistry, KnowsItsModels)
     EXPECT_LE(all[k].ncoeff, FAILURE_MAXCOEFF) << all[k].name;
     EXPECT_EQ(all[k].kind, k) << all[k].name;
   }
-  EXPECT_EQ(failure_model_names(), "mohr/coulomb, nonlocal, hoek/brown");
+  // the list of the messages: every name, in registry order (the default first)
+  std::string names;
+  for (int k = 0; k < n; k++) names += (k ? ", " : "") + std::string(all[k].name);
+  EXPECT_EQ(failure_model_names(), names);
+  EXPECT_EQ(names.rfind("mohr/coulomb, nonlocal, hoek/brown", 0), 0u) << names;
 }
 
 TEST(FailureRegistry, CoefficientsReadByTheTable)

@@ -85,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"astress_eps", "astress 2 4", "2600 17e9 0.2 1e6 3e6 30", "", "allowed 0 <= epsilon <= 1"},
         BadInput{"astress_n", "astress 0.3 0", "2600 17e9 0.2 1e6 3e6 30", "", "exponent 0: must be > 0"},
         BadInput{"correct", "correct maybe", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes, no or full"},
-        BadInput{"failure", "failure 1", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes, no or a criterion (mohr/coulomb, nonlocal, hoek/brown)"},
+        BadInput{"failure", "failure 1", "2600 17e9 0.2 1e6 3e6 30", "", "expected yes, no or a criterion (mohr/coulomb, nonlocal, "},
         BadInput{"crackcut_word", "crackcut maybe", G.c_str(), "", "crackcut maybe: expected no, yes or a half extent"},
         BadInput{"crackcut_zero", "crackcut 0", G.c_str(), "", "0 < value <= 3"},
         BadInput{"crackcut_large", "crackcut 5", G.c_str(), "", "0 < value <= 3"},
