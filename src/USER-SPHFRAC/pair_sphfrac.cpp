@@ -47,7 +47,6 @@
 using namespace LAMMPS_NS;
 using namespace SPHFRAC_NS;
 
-static constexpr double DEG2RAD = SPHFRAC_PI / 180.0;
 // default half extent of a failed particle's crack plane, in particle spacings: covers the gaps of
 // 45-degree staircase cracks of a square lattice (0.707) and of {111} planes of a cubic one (0.816)
 static constexpr double CRACKCUT_DEFAULT_EXTENT = 0.85;
