@@ -10,8 +10,9 @@
 2. opens LAMMPS with lammps(name="sphfrac") (build/python/lammps/liblammps_sphfrac.so: the
    project's LAMMPS with USER-SPHFRAC built in) and runs examples/tension/in.tension on it with
    lmp.file(); the deck stops by itself after the peak,
-3. reads the result through LAMMPS' numpy interface: the global vectors of fix top
-   (sphfrac/pull: peak stress) and compute st (sphfrac/status: failure counts) with
+3. reads the result: the deck's peak (lmp.extract_variable) and, through LAMMPS' numpy
+   interface, the global vectors of fix top (sphfrac/pull: the grip's running peak) and
+   compute st (sphfrac/status: failure counts) with
    lmp.numpy.extract_fix / extract_compute, the per-atom positions, failure modes (i_mode),
    failure times (d_tfail) and stresses (d_sxx, d_syy, d_sxy) as numpy arrays with
    lmp.numpy.extract_atom,
@@ -104,9 +105,12 @@ def run_in(args, out):
     lmp.file(DECK)
     wall = time.time() - t0
 
-    # global vectors through the numpy interface: fix sphfrac/pull (element 8 = peak stress, 9 =
-    # time) and compute sphfrac/status (intact, fissure, tensile, shear, failed, ...)
-    peak = lmp.numpy.extract_fix("top", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, nrow=7)
+    # the deck's peak (equal-style variable: the largest mean stress of both grips over the
+    # stress_strain.csv samples, the peak of the DONE line and of tools/sphfrac); global vectors
+    # through the numpy interface: fix sphfrac/pull (element 8 = the top grip's own running peak,
+    # every step) and compute sphfrac/status (intact, fissure, tensile, shear, failed, ...)
+    peak = lmp.extract_variable("peak")
+    peak_top = lmp.numpy.extract_fix("top", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, nrow=7)
     # a view of the compute's own vector: copied, it goes with the instance
     status = lmp.numpy.extract_compute("st", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR).copy()
     strain = lmp.extract_variable("strain")
@@ -132,7 +136,7 @@ def run_in(args, out):
         "scheme": args.scheme, "seed": args.seed, "nx": args.nx, "natoms": int(nlocal),
         "library": os.path.basename(lib), "lammps_version": version,
         "final_step": int(step), "final_strain": strain, "final_stress_Pa": stress,
-        "peak_stress_Pa": float(peak),
+        "peak_stress_Pa": float(peak), "peak_stress_top_grip_Pa": float(peak_top),
         "n_fissure": int(np.sum(mode == MODE_FISSURE)),
         "n_tensile": int(np.sum(mode == MODE_TENSILE)), "n_shear": int(np.sum(mode == MODE_SHEAR)),
         "n_failed": int(np.sum(failed)),
@@ -151,7 +155,8 @@ def run_in(args, out):
           % (summary["library"], version, args.scheme, args.seed, args.nx, nlocal))
     print("  run: %d steps, %.1f s; final strain %.4e, stress %.4e Pa"
           % (step, wall, strain, stress))
-    print("  peak stress (fix top, element 8):  %.6e Pa" % peak)
+    print("  peak stress (deck, mean of grips): %.6e Pa" % peak)
+    print("  top grip's running peak (fix top): %.6e Pa" % peak_top)
     print("  failed particles from i_mode:      %d (%d tensile, %d shear); %d fissure particles"
           % (summary["n_failed"], summary["n_tensile"], summary["n_shear"], summary["n_fissure"]))
     print("  compute st (sphfrac/status):       %d intact, %d fissure, %d tensile, %d shear"
