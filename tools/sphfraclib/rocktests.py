@@ -586,6 +586,8 @@ def run_case(test, args, out, progress=True, command=None):
     files.append(plot_stages(out, dump, extra["pos"], spec, res["stages"], title))
     summ["images"] = [os.path.basename(p) for p in files]
     summ["wall_time_s"] = time.time() - t_start
+    from . import casesettings      # what sweep compares before it counts the case as done
+    summ["settings"] = casesettings.rock_settings(test, args, out)
     runmod.write_json(os.path.join(out, "summary.json"), summ)
     return summ
 
@@ -725,10 +727,12 @@ def analyze_dir(root, test, stream=None):
     from . import run as runmod
     stream = stream or sys.stdout
     rows = []
+    dirs = []
     for d in sw.find_cases(root):
         s = runmod.read_json(os.path.join(d, "summary.json"))
         if s.get("test") != test:
             continue
+        dirs.append(d)
         r = {"case": os.path.basename(d), "scheme": s.get("scheme"), "seed": s.get("seed"),
              "nx": s.get("nx"), "np": s.get("np")}
         for k in SUMMARY_KEYS[test]:
@@ -737,6 +741,7 @@ def analyze_dir(root, test, stream=None):
         rows.append(r)
     if not rows:
         raise an.AnalysisError("no case directories with --test %s results under %s" % (test, root))
+    sw.check_settings(root, dirs, stream)      # no table of cases run with different settings
     keys = list(rows[0].keys())
     with open(os.path.join(root, "summary_%s.csv" % test), "w") as fh:
         fh.write(",".join(keys) + "\n")
@@ -761,16 +766,17 @@ def sweep(args, schemes, seeds):
     items = [(s, seed) for s in schemes for seed in (seeds if s != "intact" else seeds[:1])]
     if args.test != "ucs":
         items = [("intact", seeds[0])]
+    from . import casesettings
+    from . import sweep as sw
+    cases = []
     for s, seed in items:
         a = copy.copy(args)
         a.scheme, a.seed = s, seed
         d = os.path.join(args.out, case_name(args.test, a))
-        try:
-            with open(os.path.join(d, "summary.json")) as fh:
-                if json.load(fh).get("status") == "ok":
-                    continue            # done; failed or interrupted cases run again
-        except (OSError, ValueError):
-            pass
+        cases.append((d, casesettings.rock_settings(args.test, a, d), (a, d)))
+    # done: status ok and the same settings; failed or interrupted cases run again
+    todo, _done = sw.split_done(cases, args.out, getattr(args, "rerun_changed", False))
+    for a, d in todo:
         try:
             summ = run_case(args.test, a, d, progress=False, command=["sphfrac"] + sys.argv[1:])
             sys.stderr.write("%s: %s\n" % (os.path.basename(d), headline(summ)))

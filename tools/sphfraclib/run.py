@@ -527,6 +527,8 @@ def run_case(cfg, progress=True, stream=None):
     summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
     summ["images"] = [os.path.basename(p) for p in plot_case_any(out, res, summ)]
     summ["wall_time_s"] = time.time() - t_start
+    from . import casesettings      # what sweep compares before it counts the case as done
+    summ["settings"] = casesettings.tension_settings(cfg, out)
     write_json(os.path.join(out, "summary.json"), summ)
     if no_load:
         raise RunError("the run carried no load (%s); marked failed in %s"

@@ -23,6 +23,7 @@ import threading
 import time
 
 from . import analysis as an
+from . import casesettings
 from . import presets as presets_mod
 from . import rocktests
 from . import run as runmod
@@ -153,6 +154,7 @@ def analyze(root, out_stream=None, figures=True):
     cases = find_cases(root)
     if not cases:
         raise an.AnalysisError("no case directories with summary.json in %s" % root)
+    check_settings(root, cases, out_stream)
     loaded = []
     for d in cases:
         try:
@@ -266,6 +268,11 @@ def add_parser(subparsers):
                    help="run the intact plate for every seed (default: only the first seed, "
                         "since its specimen does not depend on the seed)")
     p.add_argument("--no-figures", action="store_true", help="only summary.csv and summary.md")
+    p.add_argument("--rerun-changed", action="store_true",
+                   help="run again the finished cases of DIR that were run with other settings "
+                        "(default: refuse, naming the setting that differs)")
+    p.add_argument("--wait", action="store_true",
+                   help="if another sweep is writing into DIR, wait for it to end (default: refuse)")
     p.set_defaults(handler=handle, subparser=p, nx=None)
 
     q = subparsers.add_parser(
@@ -283,6 +290,13 @@ def add_parser(subparsers):
 def handle_analyze(args, parser):
     if not os.path.isdir(args.dir):
         parser.error("%s is not a directory" % args.dir)
+    try:
+        lock = casesettings.lock_directory(args.dir, ["sphfrac"] + sys.argv[1:])
+    except casesettings.LockError as e:
+        if os.access(args.dir, os.W_OK):
+            sys.stderr.write("sphfrac analyze: error: %s\n" % e)
+            return 1
+        lock = None     # a read-only directory: nothing to lock (writing the tables fails anyway)
     try:
         if args.test != "tension":
             rocktests.analyze_dir(args.dir, args.test)
@@ -304,7 +318,14 @@ def handle(args, parser):
             runmod.check_fissure_width_args(args)     # rock tests do not take it
             os.makedirs(args.out, exist_ok=True)
             runmod.install_signal_handlers()
-            return rocktests.sweep(args, schemes, seeds)
+            lock = lock_out(args)
+            if not hasattr(lock, "fileno"):
+                return lock
+            try:
+                return rocktests.sweep(args, schemes, seeds)
+            except SettingsConflict as e:
+                sys.stderr.write("sphfrac sweep: error: %s\n" % e)
+                return 2
         runmod.validate_common(args)
         runmod.check_nx(args.nx, args.dim)
         jobs = args.jobs if args.jobs is not None else max(1, (os.cpu_count() or 1) // args.np)
@@ -323,16 +344,21 @@ def handle(args, parser):
         sys.stderr.write("sphfrac sweep: error: cannot create %s: %s\n" % (args.out, e))
         return 1
 
+    lock = lock_out(args)
+    if not hasattr(lock, "fileno"):
+        return lock
     command = ["sphfrac"] + sys.argv[1:]
-    todo, skipped = [], []
+    cases = []
     for s in schemes:
         # the intact plate does not depend on the seed: one run (the first seed) is enough
         for seed in (seeds[:1] if s == "intact" and not args.intact_all_seeds else seeds):
             d = os.path.join(args.out, runmod.case_name(s, seed, args.nx))
-            if case_status(d) == "ok":
-                skipped.append(d)
-            else:
-                todo.append((s, seed, d))      # new, failed or interrupted: (re)run
+            cases.append((d, tension_case_settings(args, s, seed, d), (s, seed, d)))
+    try:
+        todo, skipped = split_done(cases, args.out, args.rerun_changed)
+    except SettingsConflict as e:
+        sys.stderr.write("sphfrac sweep: error: %s\n" % e)
+        return 2
     meta_path = os.path.join(args.out, "sweep.json")
     prev = {}
     if os.path.isfile(meta_path):
@@ -417,3 +443,87 @@ def handle(args, parser):
         return 1
     sys.stderr.write("sphfrac sweep: done in %s\n" % runmod.fmt_seconds(meta["elapsed_s"]))
     return 0
+
+
+# ---------------------------------------------------------------- settings of the cases, lock of DIR
+
+class SettingsConflict(Exception):
+    """Finished cases of the sweep directory were run with other settings (exit code 2)."""
+
+
+def tension_case_settings(args, scheme, seed, d):
+    """The settings record (casesettings) that case directory d of this tension sweep gets."""
+    cfg = {"scheme": scheme, "seed": seed, "nx": args.nx, "np": args.np, "lmp": args.lmp,
+           "deck": args.deck, "generator": args.generator, "vars": args.var, "dim": args.dim,
+           "fissure_width": args.fissure_width}
+    return casesettings.tension_settings(cfg, d)
+
+
+def split_done(cases, out, rerun_changed=False):
+    """cases: [(case directory, its settings for this sweep, item)].  Returns (items to run, case
+    directories done already): a case is done when its summary.json has status ok and the same
+    settings; new, failed and interrupted cases run.  A finished case with other settings, or a
+    finished case of another sweep in `out` whose settings differ in more than scheme, seed and nx
+    (analyze could not put both in one table), raises SettingsConflict -- unless rerun_changed,
+    which runs the cases of this sweep again (the other cases still conflict)."""
+    todo, skipped, conflicts = [], [], []
+    for d, want, item in cases:
+        if case_status(d) != "ok":
+            todo.append(item)
+            continue
+        diffs = casesettings.differences(casesettings.recorded(d), want)
+        if not diffs:
+            skipped.append(d)
+        elif rerun_changed:
+            todo.append(item)
+        else:
+            conflicts.append((d, diffs))
+    if conflicts:
+        raise SettingsConflict(casesettings.conflicts_message(conflicts, out))
+    if cases:
+        mine = {os.path.abspath(d) for d, _w, _i in cases}
+        want = cases[0][1]
+        common = {k: v for k, v in want.items() if k not in casesettings.CASE_KEYS}
+        others = []
+        for d in find_cases(out):
+            if os.path.abspath(d) in mine:
+                continue
+            rec = casesettings.recorded(d)
+            if rec is not None and rec.get("test") != want.get("test"):
+                continue        # a case of another test: tables of its own (analyze --test)
+            diffs = casesettings.differences(rec, common, skip=casesettings.CASE_KEYS)
+            if diffs:
+                others.append((d, diffs))
+        if others:
+            raise SettingsConflict(
+                "%s holds %d finished case(s) of another sweep with other settings, which "
+                "analyze cannot put in one table with this sweep's cases; first: %s: %s; use "
+                "another --out for these settings" % (out, len(others), os.path.basename(others[0][0]),
+                                                      "; ".join(others[0][1][:6])))
+    return todo, skipped
+
+
+def check_settings(root, cases, stream):
+    """analyze: refuse cases of different settings (other than scheme, seed, nx); warn about
+    cases without a settings record."""
+    try:
+        missing = casesettings.check_consistent(cases)
+    except ValueError as e:
+        raise an.AnalysisError("%s: %s" % (root, e)) from None
+    if missing:
+        sys.stderr.write("sphfrac analyze: warning: %d case(s) have no settings record (written by an "
+                         "older sphfrac), so it cannot be checked that they were run with the "
+                         "settings of the others: %s\n"
+                         % (len(missing), ", ".join(os.path.basename(d) for d in missing[:6])
+                            + (", ..." if len(missing) > 6 else "")))
+
+
+def lock_out(args):
+    """Take the lock of the sweep directory args.out; returns the open lock file (held until the
+    process ends) or, when another process holds it, an exit code after the message."""
+    try:
+        return casesettings.lock_directory(args.out, ["sphfrac"] + sys.argv[1:],
+                                           wait=getattr(args, "wait", False), stream=sys.stderr)
+    except casesettings.LockError as e:
+        sys.stderr.write("sphfrac sweep: error: %s\n" % e)
+        return 1

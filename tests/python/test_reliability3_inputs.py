@@ -1,0 +1,216 @@
+"""Issue 24 (reliability III), the fissure-input and sweep side:
+
+* defect 2: summary.json records the settings of a case; sweep counts a case as done only with the
+  same settings (else refuses, naming the setting, or reruns it with --rerun-changed); analyze
+  refuses a table of cases of different settings;
+* defect 10: a sweep locks its directory (a second one refuses, naming the holder's PID, or waits
+  with --wait; a lock left by a dead process blocks nothing);
+* defect 3: the rock tests refuse --fissure-list rows outside their specimen;
+* defect 11: 3D placement has a progress line and a total bound; a specimen without intact
+  particles is refused; '1_0' is not a number; duplicated rows are named in a warning.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import REPO, TOOLS, run_tool
+from sphfraclib import casesettings as cs
+from sphfraclib import run as runmod
+from sphfraclib import sweep as sweepmod
+
+LMP = os.path.join(REPO, "build", "lmp")
+HAVE_LMP = os.path.isfile(LMP) and os.access(LMP, os.X_OK)
+
+
+def need_lmp():
+    if not HAVE_LMP:
+        if os.environ.get("CI"):
+            pytest.fail("build/lmp is missing but CI is set")
+        pytest.skip("build/lmp is missing")
+
+
+@pytest.fixture
+def fake_lmp(tmp_path):
+    """An executable that is not LAMMPS: enough for everything a sweep does before it runs one."""
+    p = tmp_path / "fake_lmp"
+    p.write_text("#!/bin/sh\necho 'not LAMMPS' >&2\nexit 3\n")
+    p.chmod(0o755)
+    return str(p)
+
+
+class Args:
+    """The attributes of a parsed 'sphfrac sweep' that the settings of a tension case use."""
+
+    def __init__(self, lmp, var=(), **kw):
+        self.nx, self.np, self.lmp, self.deck, self.generator = 40, 1, lmp, None, None
+        self.var, self.dim, self.fissure_width = [list(v) for v in var], 2, "auto"
+        self.__dict__.update(kw)
+
+
+def fake_done_case(root, lmp, scheme="A2", seed=1, nx=40, var=(), settings=True):
+    """A finished case directory (status ok) as the given sweep settings would leave it."""
+    d = os.path.join(str(root), runmod.case_name(scheme, seed, nx))
+    os.makedirs(d)
+    summ = {"status": "ok", "scheme": scheme, "seed": seed, "nx": nx, "np": 1,
+            "E_Pa": 1.4e10, "peak_stress_Pa": 3.1e5, "strain_at_peak": 2.2e-5, "wall_time_s": 1.0}
+    if settings:
+        summ["settings"] = sweepmod.tension_case_settings(Args(lmp, var, nx=nx), scheme, seed, d)
+    runmod.write_json(os.path.join(d, "summary.json"), summ)
+    return d
+
+
+# ---------------------------------------------------------------- defect 2: settings
+
+def test_settings_record_names_what_differs(fake_lmp, tmp_path):
+    a = sweepmod.tension_case_settings(Args(fake_lmp), "A2", 1, str(tmp_path))
+    b = sweepmod.tension_case_settings(Args(fake_lmp, [("KIc", "0.3e6")]), "A2", 1, str(tmp_path))
+    assert a["variables"]["KIc"] == "none" and a["fissure_width"] == "dx/2"
+    assert a["lmp"]["sha256"] and a["deck"]["sha256"] and a["np"] == 1 and a["nx"] == 40
+    assert cs.differences(a, a) == []
+    d = cs.differences(a, b)
+    assert "deck variable KIc: none -> 0.3e6" in d
+    assert "fissure width (--fissure-width): dx/2 -> 0.0" in d
+    # the same number written differently is the same setting; a rebuilt binary is not
+    c = sweepmod.tension_case_settings(Args(fake_lmp, [("KIc", "300000")]), "A2", 1, str(tmp_path))
+    assert cs.differences(b, c) == []
+    with open(fake_lmp, "a") as fh:
+        fh.write("# rebuilt\n")
+    e = sweepmod.tension_case_settings(Args(fake_lmp), "A2", 1, str(tmp_path))
+    assert [x for x in cs.differences(a, e) if x.startswith("LAMMPS executable")]
+    assert cs.differences(a, dict(a, np=2)) == ["MPI ranks (--np): 1 -> 2"]
+
+
+def test_sweep_refuses_a_case_run_with_other_settings(fake_lmp, tmp_path):
+    out = tmp_path / "D"
+    fake_done_case(out, fake_lmp)                        # done without --var KIc
+    r = run_tool("sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "40", "--out", out,
+                 "--lmp", fake_lmp, "--no-figures", "--var", "KIc", "0.3e6")
+    assert r.returncode == 2, r.stderr
+    assert "done already" not in r.stderr
+    assert "A2_s1_nx40: " in r.stderr and "deck variable KIc: none -> 0.3e6" in r.stderr
+    assert "--rerun-changed" in r.stderr and "another --out" in r.stderr
+    # --np is a setting too
+    r = run_tool("sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "40", "--out", out,
+                 "--lmp", fake_lmp, "--no-figures", "--np", "2", "--mpirun", "true")
+    assert r.returncode == 2 and "MPI ranks (--np): 1 -> 2" in r.stderr
+
+
+def test_sweep_rerun_changed_runs_the_case_again(fake_lmp, tmp_path):
+    out = tmp_path / "D"
+    fake_done_case(out, fake_lmp)
+    r = run_tool("sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "40", "--out", out,
+                 "--lmp", fake_lmp, "--no-figures", "--var", "KIc", "0.3e6", "--rerun-changed")
+    # it runs (the fake LAMMPS fails): not skipped as done
+    assert "0 done already, 1 to run" in r.stderr and "A2_s1_nx40: FAILED" in r.stderr
+
+
+def test_sweep_refuses_a_case_without_settings_record(fake_lmp, tmp_path):
+    out = tmp_path / "D"
+    fake_done_case(out, fake_lmp, settings=False)
+    r = run_tool("sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "40", "--out", out,
+                 "--lmp", fake_lmp, "--no-figures")
+    assert r.returncode == 2 and "settings: not recorded" in r.stderr
+
+
+def test_sweep_refuses_other_cases_of_other_settings_in_its_directory(fake_lmp, tmp_path):
+    out = tmp_path / "D"
+    fake_done_case(out, fake_lmp, scheme="B1")           # another sweep, paper mode
+    r = run_tool("sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "40", "--out", out,
+                 "--lmp", fake_lmp, "--no-figures", "--var", "KIc", "0.3e6")
+    assert r.returncode == 2
+    assert "case(s) of another sweep" in r.stderr and "first: B1_s1_nx40: " in r.stderr
+    assert "deck variable KIc: none -> 0.3e6" in r.stderr
+    assert not os.path.exists(str(out / "A2_s1_nx40"))   # refused before running anything
+
+
+def test_analyze_refuses_cases_of_different_settings(fake_lmp, tmp_path):
+    fake_done_case(tmp_path, fake_lmp, scheme="A2")
+    fake_done_case(tmp_path, fake_lmp, scheme="B1", var=[("sigt", "2e6")])
+    r = run_tool("analyze", tmp_path, "--no-figures")
+    assert r.returncode == 1
+    assert "different settings" in r.stderr and "deck variable sigt: 1e6 -> 2e6" in r.stderr
+    assert not (tmp_path / "summary.md").exists()
+
+
+def test_analyze_warns_about_cases_without_record(fake_lmp, tmp_path):
+    fake_done_case(tmp_path, fake_lmp, scheme="A2")
+    fake_done_case(tmp_path, fake_lmp, scheme="B1", settings=False)
+    r = run_tool("analyze", tmp_path, "--no-figures")
+    assert r.returncode == 0, r.stderr
+    assert "1 case(s) have no settings record" in r.stderr and "B1_s1_nx40" in r.stderr
+
+
+def test_sweep_reruns_a_case_after_a_changed_var(tmp_path):
+    """The reproduction of issue 24 defect 2 with the real LAMMPS: the second sweep with --var KIc
+    is refused, not 'done already' with the paper-mode peak."""
+    need_lmp()
+    out = tmp_path / "D"
+    base = ["sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "24", "--out", out, "--no-figures"]
+    r = run_tool(*base)
+    assert r.returncode == 0, r.stderr
+    summ = json.loads((out / "A2_s1_nx24" / "summary.json").read_text())
+    assert summ["settings"]["variables"]["KIc"] == "none" and summ["settings"]["nx"] == 24
+    r = run_tool(*base)                                  # same settings: done
+    assert r.returncode == 0 and "1 done already, 0 to run" in r.stderr
+    r = run_tool(*base, "--var", "KIc", "0.3e6")
+    assert r.returncode == 2 and "deck variable KIc: none -> 0.3e6" in r.stderr
+
+
+# ---------------------------------------------------------------- defect 10: the directory lock
+
+HOLD = ("import sys, time; sys.path.insert(0, %r); from sphfraclib import casesettings as cs; "
+        "fh = cs.lock_directory(sys.argv[1], ['holder']); print('locked', flush=True); "
+        "time.sleep(float(sys.argv[2]))" % TOOLS)
+
+
+def hold_lock(d, seconds):
+    p = subprocess.Popen([sys.executable, "-c", HOLD, str(d), str(seconds)],
+                         stdout=subprocess.PIPE, universal_newlines=True)
+    assert p.stdout.readline().strip() == "locked"
+    return p
+
+
+def test_second_sweep_into_a_locked_directory_refuses(fake_lmp, tmp_path):
+    out = tmp_path / "D"
+    out.mkdir()
+    p = hold_lock(out, 60)
+    try:
+        r = run_tool("sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "40", "--out", out,
+                     "--lmp", fake_lmp, "--no-figures")
+        assert r.returncode == 1
+        assert "is in use by another sphfrac process, PID %d" % p.pid in r.stderr
+        assert "--wait" in r.stderr and "to run" not in r.stderr
+        r = run_tool("analyze", out, "--no-figures")
+        assert r.returncode == 1 and "PID %d" % p.pid in r.stderr
+    finally:
+        p.kill()
+        p.wait()
+
+
+def test_lock_of_a_dead_process_blocks_nothing(tmp_path):
+    p = hold_lock(tmp_path, 60)
+    with pytest.raises(cs.LockError, match="PID %d" % p.pid):
+        cs.lock_directory(str(tmp_path))
+    p.send_signal(signal.SIGKILL)                         # dies holding it: the file stays
+    p.wait()
+    assert os.path.isfile(str(tmp_path / cs.LOCK_NAME))
+    fh = cs.lock_directory(str(tmp_path), ["me"])
+    assert json.loads((tmp_path / cs.LOCK_NAME).read_text())["pid"] == os.getpid()
+    fh.close()
+
+
+def test_lock_wait_waits_for_the_holder(tmp_path):
+    import io
+    p = hold_lock(tmp_path, 1.5)
+    buf = io.StringIO()
+    t0 = time.time()
+    fh = cs.lock_directory(str(tmp_path), wait=True, stream=buf)
+    assert time.time() - t0 > 0.5 and p.wait() == 0
+    assert "waiting for it to end (--wait)" in buf.getvalue() and "PID %d" % p.pid in buf.getvalue()
+    fh.close()
