@@ -214,3 +214,39 @@ def test_lock_wait_waits_for_the_holder(tmp_path):
     assert time.time() - t0 > 0.5 and p.wait() == 0
     assert "waiting for it to end (--wait)" in buf.getvalue() and "PID %d" % p.pid in buf.getvalue()
     fh.close()
+
+
+# ---------------------------------------------------------------- defect 3: rows outside a rock test
+
+@pytest.mark.parametrize("test,where", [
+    ("brazilian", "outside the disc of diameter 0.05 m, whose origin is its centre (x, y within +-0.025 m"),
+    ("ucs", "outside the 0.6 x 0.6 m prism, whose origin is its lower-left corner (0 <= x <= 0.6 m"),
+    ("scb", "outside the half disc of radius 0.05 m, whose origin is the centre of its flat face")])
+def test_rock_specimen_refuses_a_fissure_outside(tmp_path, test, where):
+    lst = tmp_path / "f.csv"
+    lst.write_text("xc,yc,length,angle_deg\n0.01,0.02,0.005,30\n5,5,0.01,0\n")
+    r = run_tool("specimen", "--test", test, "--nx", "20", "--fissure-list", lst,
+                 "-o", tmp_path / "s.data")
+    assert r.returncode == 2, r.stdout
+    assert "--fissure-list %s line 3: the fissure (centre 5" % lst in r.stderr and where in r.stderr
+    assert not (tmp_path / "s.data").exists()
+
+
+def test_rock_run_refuses_a_fissure_outside_before_lammps(fake_lmp, tmp_path):
+    lst = tmp_path / "f.csv"
+    lst.write_text("0.04,0.0,0.01,0\n")        # right of the 0.05 m disc (x > R = 0.025)
+    r = run_tool("run", "--test", "brazilian", "--nx", "20", "--fissure-list", lst,
+                 "--lmp", fake_lmp, "--out", tmp_path / "c")
+    assert r.returncode == 2 and "lies completely outside the disc" in r.stderr
+
+
+@pytest.mark.parametrize("test,row", [("brazilian", "0.0,0.024,0.01,0"),     # near the top
+                                      ("brazilian", "0.03,0.0,0.02,0"),      # one end inside
+                                      ("scb", "0.02,0.01,0.01,90"),
+                                      ("ucs", "-0.01,0.3,0.04,0")])          # crosses the left face
+def test_rock_specimen_accepts_fissures_reaching_in(tmp_path, test, row):
+    lst = tmp_path / "f.csv"
+    lst.write_text(row + "\n")
+    r = run_tool("specimen", "--test", test, "--nx", "20", "--fissure-list", lst,
+                 "-o", tmp_path / "s.data")
+    assert r.returncode == 0, r.stderr

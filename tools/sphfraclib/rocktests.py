@@ -124,9 +124,10 @@ class UsageError(Exception):
     pass
 
 
-def _fissure_segments(args, width, height, nx):
+def _fissure_segments(args, width, height, nx, outline=None):
     """Segments of a --scheme preset (generated over the width x height specimen by the fissure
-    generator), --fissure-list and --flaw."""
+    generator), --fissure-list (each row must reach into the specimen `outline`, the info of
+    specimens.disc / rectangle / semidisc) and --flaw."""
     segs = []
     if args.scheme and args.scheme != "intact":
         from . import fissures
@@ -153,7 +154,14 @@ def _fissure_segments(args, width, height, nx):
             rows = fissures.read_fissure_list(args.fissure_list)
         except fissures.UsageError as e:
             raise UsageError(str(e)) from None
-        segs += [fissures.endpoints(xc, yc, length, angle) for _n, xc, yc, length, angle in rows]
+        for n, xc, yc, length, angle in rows:
+            seg = fissures.endpoints(xc, yc, length, angle)
+            if outline is not None and not sp.segment_in_specimen(outline, seg):
+                raise UsageError("--fissure-list %s line %d: the fissure (centre %s, %s, length %s) "
+                                 "lies completely outside %s"
+                                 % (args.fissure_list, n, sp.fmt(xc), sp.fmt(yc), sp.fmt(length),
+                                    sp.outline_text(outline)))
+            segs.append(seg)
     if getattr(args, "flaw", None):
         length, angle = args.flaw
         segs.append(sp.centred_flaw(0.5 * width, 0.5 * height, length, angle))
@@ -169,19 +177,19 @@ def build_specimen(test, args, path):
             D = args.diameter or d["diameter"]
             fa = d["flat_angle"] if args.flat_angle is None else args.flat_angle
             x, y, info = sp.disc(D, nx, fa)
-            segs = _fissure_segments(args, D, D, nx) if args.fissure_list else []
+            segs = _fissure_segments(args, D, D, nx, info) if args.fissure_list else []
         elif test == "ucs":
             W = args.width or d["width"]
             H = args.height or d["height"]
             x, y, info = sp.rectangle(W, H, nx)
-            segs = _fissure_segments(args, W, H, nx)
+            segs = _fissure_segments(args, W, H, nx, info)
             if args.flaw:
                 info["flaw"] = list(segs[-1])
         else:
             R = args.radius or d["radius"]
             a = args.notch if args.notch is not None else d["notch_ratio"] * R
             x, y, info = sp.semidisc(R, nx, a)
-            segs = [info["notch"]] + (_fissure_segments(args, 2 * R, R, nx) if args.fissure_list else [])
+            segs = [info["notch"]] + (_fissure_segments(args, 2 * R, R, nx, info) if args.fissure_list else [])
             s = args.span if args.span is not None else d["span_ratio"] * R
             info["span"] = s
             info["roller_radius"] = args.roller if args.roller is not None else d["roller_ratio"] * R

@@ -97,6 +97,40 @@ def semidisc(radius, nx, notch_length, notch_angle=0.0):
     return x, y, info
 
 
+def outline_text(info):
+    """The specimen of info (from disc, rectangle, semidisc) in words, with its coordinates."""
+    f = fmt
+    if info["shape"] == "disc":
+        R = info["radius"]
+        flats = ""
+        if info.get("flat_angle_deg"):
+            flats = ", flats at y = +-%.4g m" % (R * math.cos(math.radians(0.5 * info["flat_angle_deg"])))
+        return ("the disc of diameter %s m, whose origin is its centre (x, y within +-%s m%s)"
+                % (f(info["diameter"]), f(R), flats))
+    if info["shape"] == "semidisc":
+        R = info["radius"]
+        return ("the half disc of radius %s m, whose origin is the centre of its flat face "
+                "(x within +-%s m, 0 <= y <= %s m)" % (f(R), f(R), f(R)))
+    return ("the %s x %s m prism, whose origin is its lower-left corner (0 <= x <= %s m, "
+            "0 <= y <= %s m)" % (f(info["width"]), f(info["height"]), f(info["width"]),
+                                 f(info["height"])))
+
+
+def segment_in_specimen(info, seg):
+    """True if the segment (x1, y1, x2, y2) reaches into the specimen of info (disc, rectangle
+    or semidisc; the particles' outline, not the box)."""
+    from .fissures import clip_segment, point_segment_distance
+    if info["shape"] == "rectangle":
+        return clip_segment(*seg, 0.0, info["width"], 0.0, info["height"]) is not None
+    R = info["radius"]
+    if info["shape"] == "disc":
+        yb = R * math.cos(math.radians(0.5 * info.get("flat_angle_deg") or 0.0))
+        part = clip_segment(*seg, -R, R, -yb, yb)
+    else:
+        part = clip_segment(*seg, -R, R, 0.0, R)
+    return part is not None and point_segment_distance(0.0, 0.0, part) < R
+
+
 def box_of(x, y, dx):
     """Simulation box around the particles with the margin BOX_MARGIN."""
     size = max(x.max() - x.min(), y.max() - y.min()) + dx
