@@ -250,3 +250,104 @@ def test_rock_specimen_accepts_fissures_reaching_in(tmp_path, test, row):
     r = run_tool("specimen", "--test", test, "--nx", "20", "--fissure-list", lst,
                  "-o", tmp_path / "s.data")
     assert r.returncode == 0, r.stderr
+
+
+# ---------------------------------------------------------------- defect 11: fissure inputs
+
+def test_3d_placement_has_a_total_bound(tmp_path):
+    t0 = time.time()
+    r = run_tool("fissures", "--dim", "3", "--p32", "20", "--min-dist", "0.05", "--nx", "8",
+                 "--max-total-tries", "40", "-o", tmp_path / "x.data")
+    assert r.returncode == 1
+    assert "gave up after 40 redraws (discs refused by --min-dist/--edge-dist) in total " \
+           "(--max-total-tries)" in r.stderr and "of 20 1/m reached" in r.stderr
+    assert time.time() - t0 < 60 and os.listdir(str(tmp_path)) == []
+
+
+def test_3d_total_bound_counts_redraws_not_discs(tmp_path):
+    # about 40 discs for P32 3 without --min-dist: none is redrawn, so a bound of 1 is enough
+    r = run_tool("fissures", "--dim", "3", "--p32", "3", "--nx", "8", "--max-total-tries", "1",
+                 "-o", tmp_path / "x.data")
+    assert r.returncode == 0, r.stderr
+
+
+def test_3d_placement_progress_line():
+    import argparse
+    import io
+    from sphfraclib import fissures as fis
+    p = argparse.ArgumentParser()
+    fis.add_parser(p.add_subparsers(dest="command"))
+    cfg = fis.resolve(p.parse_args(["fissures", "--dim", "3", "--p32", "20", "--min-dist", "0.05",
+                                    "--nx", "8", "--max-total-tries", "30", "-o", "unused"]))
+    buf = io.StringIO()
+    cfg.update(progress=buf, progress_every_s=0.0)
+    with pytest.raises(fis.GenerationError, match="gave up after 30 redraws"):
+        fis.build(cfg)
+    lines = buf.getvalue().splitlines()
+    assert lines and all(ln.startswith("sphfrac fissures: placing disc ") for ln in lines)
+    assert "of 20 1/m reached): 30 redraws so far" in lines[-1] and "at most 30 in total" in lines[-1]
+
+
+def every_row_csv(path, nx, width=0.6):
+    """Full-width horizontal fissures through every lattice row of the nx x nx plate."""
+    path.write_text("".join("%r,%r,%r,0\n" % (width / 2, (j + 0.5) * width / nx, width)
+                            for j in range(nx)))
+    return path
+
+
+def test_fissure_list_flagging_every_particle_is_refused(tmp_path):
+    lst = every_row_csv(tmp_path / "all.csv", 16)
+    r = run_tool("fissures", "--nx", "16", "--fissure-list", lst, "-o", tmp_path / "x.data")
+    assert r.returncode == 1
+    assert "all 256 particles lie within the fissure width 0.01875 m of a fissure: no intact " \
+           "particle is left" in r.stderr
+    assert not (tmp_path / "x.data").exists()
+
+
+def test_3d_specimen_flagging_every_particle_is_refused(tmp_path):
+    r = run_tool("fissures", "--dim", "3", "--nx", "8", "--preset", "C2", "--fissure-width", "1",
+                 "-o", tmp_path / "x.data")
+    assert r.returncode == 1 and "all 512 particles lie within the fissure width 1" in r.stderr
+
+
+def test_rock_test_flagging_every_particle_is_refused_before_lammps(fake_lmp, tmp_path):
+    lst = every_row_csv(tmp_path / "all.csv", 16)
+    r = run_tool("run", "--test", "ucs", "--nx", "16", "--fissure-list", lst, "--lmp", fake_lmp,
+                 "--out", tmp_path / "c")
+    assert r.returncode == 2 and "no intact particle is left" in r.stderr
+    assert "not LAMMPS" not in r.stderr
+
+
+def test_mostly_fissure_particles_warns(tmp_path):
+    lst = every_row_csv(tmp_path / "all.csv", 16)
+    lst.write_text("".join(lst.read_text().splitlines(True)[:9]))
+    r = run_tool("fissures", "--nx", "16", "--fissure-list", lst, "-o", tmp_path / "x.data")
+    assert r.returncode == 0, r.stderr
+    assert "warning: 144 of 256 particles (56 %) are fissure particles" in r.stderr
+
+
+@pytest.mark.parametrize("field", ["1_0", "0.3_0", "\u0661\u0660"])     # float() reads 10, 0.30, 10
+def test_fissure_list_number_with_underscore_is_refused(tmp_path, field):
+    lst = tmp_path / "f.csv"
+    lst.write_text("0.3,0.3,0.1,0\n0.2,%s,0.1,0\n" % field, encoding="utf-8")
+    r = run_tool("fissures", "--nx", "20", "--fissure-list", lst, "-o", tmp_path / "x.data")
+    assert r.returncode == 2
+    assert "line 2: yc = %r is not a number (plain decimal numbers only" % field in r.stderr
+
+
+def test_fissure_file_number_with_underscore_is_a_problem():
+    from sphfraclib import fissurefile
+    kind, rows, problems = fissurefile.parse(["0 0 1 1", "0 0 1_0 1", "1e-3 .5 +2 -3.0"], dim=2)
+    assert rows == [[0, 0, 1, 1], [1e-3, 0.5, 2, -3]]
+    assert len(problems) == 1 and problems[0].startswith("FILE:2: expected 4 finite numbers")
+
+
+@pytest.mark.parametrize("sub", ["fissures", "specimen"])
+def test_duplicated_fissure_rows_warn_with_their_lines(tmp_path, sub):
+    lst = tmp_path / "f.csv"
+    lst.write_text("xc,yc,length,angle_deg\n0.3,0.3,0.1,30\n0.2,0.2,0.1,0\n0.3,0.3,0.1,210\n"
+                   "0.2,0.2,0.1,0\n0.2,0.2,0.1,1\n")
+    args = ["--nx", "20", "--fissure-list", lst, "-o", tmp_path / "x.data"]
+    r = run_tool(sub, *(["--test", "ucs"] if sub == "specimen" else []), *args)
+    assert r.returncode == 0, r.stderr
+    assert "2 row(s) repeat an earlier fissure (line 4 = line 2, line 5 = line 3)" in r.stderr

@@ -37,7 +37,7 @@ LABELS = {"test": "test", "dim": "dimension (--dim)", "scheme": "scheme", "seed"
           "fissure_list": "fissure list (--fissure-list)", "geometry": "specimen geometry",
           "variables": "deck variable", "version": "settings record version"}
 
-_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+_NUMBER = re.compile(r"^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$")
 _hash_cache = {}
 
 

@@ -419,6 +419,11 @@ def closer_than(a, b, dist):
 
 # ------------------------------------------------------------------ generation
 
+#: default --max-total-tries of the disc generator, which counts the redraws of discs refused by
+#: --min-dist/--edge-dist (not the discs placed: --p32 may need up to 1e6): a redraw tests the
+#: new disc against every kept one (disc distances), far dearer than a 2D segment test
+MAX_TOTAL_TRIES_3D = 5000
+
 class Disc:
     __slots__ = ("centre", "normal", "radius", "dip", "dipdir", "area_in")
 
@@ -460,6 +465,12 @@ def generate(cfg, rng, generation_error):
     ndropped = 0
     total_area = 0.0
     target = cfg["p32"] * cfg["gen_volume"] if cfg["p32"] is not None else None
+    from .fissures import PlacementBudget       # (fissures imports this module)
+    budget = PlacementBudget(cfg["number"], cfg.get("max_total_tries", MAX_TOTAL_TRIES_3D),
+                             cfg.get("progress"), cfg.get("progress_every_s", 2.0), what="disc",
+                             unit="redraws (discs refused by --min-dist/--edge-dist)",
+                             short_unit="redraws")
+    centres, radii = np.zeros((0, 3)), np.zeros(0)      # of the kept discs (grown in blocks)
     k = 0
     while True:
         if target is None:
@@ -468,6 +479,10 @@ def generate(cfg, rng, generation_error):
         elif total_area >= target:
             break
         for _attempt in range(cfg["max_tries"]):
+            if target is not None:
+                budget.target = "P32 %.4g of %.4g 1/m reached" % (total_area / cfg["gen_volume"],
+                                                                 cfg["p32"])
+            budget.attempt(k, len(kept), count=_attempt > 0)   # the bound counts redraws
             c = np.array([rng.uniform_range(gx0, gx1), rng.uniform_range(gy0, gy1),
                           rng.uniform_range(gz0, gz1)])
             d = sample_diameter(rng, cfg, generation_error)
@@ -477,9 +492,14 @@ def generate(cfg, rng, generation_error):
             if cfg["edge_dist"] > 0.0 and area_in > 0.0 and \
                     edge_distance(c, n, r, box) < cfg["edge_dist"]:
                 continue
-            if cfg["min_dist"] > 0.0 and area_in > 0.0 and \
-                    any(closer_than((c, n, r), f.tuple(), cfg["min_dist"]) for f in kept):
-                continue
+            if cfg["min_dist"] > 0.0 and area_in > 0.0 and kept:
+                # bounding spheres first, for all kept discs at once (the same test as
+                # closer_than's first line); the exact distance only for those that pass it
+                # (with a margin for round-off: closer_than decides those near the limit)
+                gap = np.linalg.norm(centres[:len(kept)] - c, axis=1) - radii[:len(kept)] - r
+                near = np.nonzero(gap < cfg["min_dist"] * (1.0 + 1e-9) + 1e-12 * r)[0]
+                if any(closer_than((c, n, r), kept[i].tuple(), cfg["min_dist"]) for i in near):
+                    continue
             break
         else:
             raise generation_error(
@@ -492,6 +512,11 @@ def generate(cfg, rng, generation_error):
         total_area += a
         k += 1
         if area_in > 0.0:
+            if len(kept) == len(radii):
+                centres = np.vstack([centres, np.zeros((len(radii) + 16, 3))])
+                radii = np.concatenate([radii, np.zeros(len(radii) + 16)])
+            centres[len(kept)] = c
+            radii[len(kept)] = r
             kept.append(Disc(c, n, r, area_in))
         else:
             ndropped += 1
@@ -736,7 +761,11 @@ def resolve(args, cfg, check, fmt, UsageError):
     check(args.min_dist >= 0.0, "--min-dist must be >= 0, got %s" % fmt(args.min_dist))
     check(args.edge_dist >= 0.0, "--edge-dist must be >= 0, got %s" % fmt(args.edge_dist))
     check(args.max_tries >= 1, "--max-tries must be >= 1, got %d" % args.max_tries)
-    cfg.update(min_dist=args.min_dist, edge_dist=args.edge_dist, max_tries=args.max_tries)
+    mtt = getattr(args, "max_total_tries", None)
+    mtt = MAX_TOTAL_TRIES_3D if mtt is None else mtt
+    check(mtt >= 1, "--max-total-tries must be >= 1, got %d" % mtt)
+    cfg.update(min_dist=args.min_dist, edge_dist=args.edge_dist, max_tries=args.max_tries,
+               max_total_tries=mtt)
     cfg["warnings"] = warnings
     return cfg
 
@@ -794,6 +823,11 @@ def build(cfg, rng, fmt, generation_error, given=None):
     result = {"natoms": natoms, "nfissure_particles": int(mask.sum()), "nfissures": len(kept),
               "dropped": ndropped, "fissures": kept, "mask": mask, "p32_specimen": p32_spec,
               "p32_generation": p32_gen, "lattice": (px, py, pz)}
+    from .fissures import intact_problem
+    err, warn = intact_problem(natoms, result["nfissure_particles"], cfg["fissure_width"])
+    if err:
+        raise generation_error(err)
+    result["warnings"] = [warn] if warn else []
     tokens = header_tokens(cfg, fmt)
     head, cur = [], "#"
     for tok in tokens:

@@ -14,13 +14,22 @@ normal, radius); ``#`` starts a comment; segments and discs are not mixed in one
 
 import math
 import os
+import re
 
 import numpy as np
 
 SEGMENT, DISC = 4, 7
 
 
+#: a number of the file: decimal with an optional exponent, ASCII only (float() alone would also
+#: take '1_0' as 10 and non-ASCII digits; inf and nan pass here and are refused as not finite)
+_NUMBER = re.compile(r"^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$|^[+-]?(inf|infinity|nan)$",
+                     re.IGNORECASE)
+
+
 def _num(tok):
+    if not _NUMBER.match(tok):
+        return None
     try:
         return float(tok)
     except ValueError:

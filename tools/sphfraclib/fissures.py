@@ -17,6 +17,7 @@ PNG preview.
 import argparse
 import math
 import os
+import re
 import signal
 import sys
 import tempfile
@@ -175,6 +176,26 @@ def edge_distance(seg, xlo, xhi, ylo, yhi):
 # ---------------------------------------------------------------------------
 # lattice
 
+#: a specimen with more than this fraction of fissure particles gets a warning
+FISSURE_FRACTION_WARN = 0.5
+
+
+def intact_problem(natoms, nfissure, width):
+    """(error, warning) about the share of fissure particles (pre-failed, kappa 0) of a specimen:
+    an error when no intact particle is left (the specimen would carry no load; LAMMPS refuses
+    it), a warning above FISSURE_FRACTION_WARN; None where there is nothing to say."""
+    if natoms > 0 and nfissure >= natoms:
+        return ("all %d particles lie within the fissure width %s m of a fissure: no intact particle "
+                "is left and the specimen would carry no load; use fewer or shorter fissures (or a "
+                "smaller --fissure-width where the tool takes one)" % (natoms, fmt(width)), None)
+    if natoms > 0 and nfissure > FISSURE_FRACTION_WARN * natoms:
+        return (None, "%d of %d particles (%.0f %%) are fissure particles (within %s m of a "
+                      "fissure): more than %.0f %% of the specimen starts failed"
+                      % (nfissure, natoms, 100.0 * nfissure / natoms, fmt(width),
+                         100 * FISSURE_FRACTION_WARN))
+    return None, None
+
+
 def lattice(nx, ny, dx, nz=None):
     """Particle coordinates, x fastest, then y, then z; atom id = index + 1."""
     xs = (np.arange(nx) + 0.5) * dx
@@ -242,29 +263,46 @@ class SegmentIndex:
         return any(segment_distance(seg, self.segs[i]) < dmin for i in near)
 
 
+#: default --max-total-tries of the 2D segment generator
+MAX_TOTAL_TRIES = 1000000
+
+
 class PlacementBudget:
     """Counts placement attempts: progress on a stream every few seconds once a placement takes
-    long, and a GenerationError after max_total attempts for all fissures together."""
+    long, and a GenerationError after max_total attempts for all fissures together.  number None:
+    the count is open (3D --p32: discs until an intensity is reached; `target` says which)."""
 
-    def __init__(self, number, max_total, stream=None, every_s=2.0):
+    def __init__(self, number, max_total, stream=None, every_s=2.0, what="fissure", target=None,
+                 unit="placement attempts", short_unit="attempts"):
         self.number, self.max_total, self.stream, self.every_s = number, max_total, stream, every_s
+        self.what, self.target, self.unit, self.short_unit = what, target, unit, short_unit
         self.total = 0
         self.t0 = self.last = time.time()
 
-    def attempt(self, k, nkept):
-        self.total += 1
+    def _placed(self, nkept):
+        if self.number is None:
+            return "%d %ss (%s)" % (nkept, self.what, self.target or "open count")
+        return "%d of %d %ss" % (nkept, self.number, self.what)
+
+    def attempt(self, k, nkept, count=True):
+        """One attempt at placing fissure k (nkept placed); count False: shown, not counted."""
+        self.total += 1 if count else 0
         if self.total > self.max_total:
             raise GenerationError(
-                "gave up after %d placement attempts in total (--max-total-tries): placed %d of %d "
-                "fissures; use fewer or shorter fissures, a smaller --min-dist/--edge-dist, or raise "
-                "--max-total-tries" % (self.max_total, nkept, self.number))
+                "gave up after %d %s in total (--max-total-tries): placed %s; use "
+                "fewer or %s %ss, a smaller --min-dist/--edge-dist, or raise --max-total-tries"
+                % (self.max_total, self.unit, self._placed(nkept),
+                   "smaller" if self.what == "disc" else "shorter", self.what))
         if self.stream is not None:
             now = time.time()
             if now - self.last >= self.every_s:
                 self.last = now
-                self.stream.write("%s: placing fissure %d of %d: %d attempts so far (%.0f s, at most "
-                                  "%d in total)\n" % (PROG, k + 1, self.number, self.total,
-                                                      now - self.t0, self.max_total))
+                which = ("%d of %d" % (k + 1, self.number) if self.number is not None
+                         else "%d (%s)" % (k + 1, self.target or "open count"))
+                self.stream.write("%s: placing %s %s: %d %s so far (%.0f s, at most "
+                                  "%d in total)\n" % (PROG, self.what, which, self.total,
+                                                      self.short_unit, now - self.t0,
+                                                      self.max_total))
                 self.stream.flush()
 
 
@@ -282,7 +320,7 @@ def generate(cfg, rng):
     max_tries = cfg["max_tries"]
     kept = []
     ndropped = 0
-    budget = PlacementBudget(cfg["number"], cfg.get("max_total_tries", 1000000), cfg.get("progress"))
+    budget = PlacementBudget(cfg["number"], cfg.get("max_total_tries", MAX_TOTAL_TRIES), cfg.get("progress"))
     index = SegmentIndex()
     for k in range(cfg["number"]):
         for _attempt in range(max_tries):
@@ -337,12 +375,34 @@ LIST_EXCLUSIVE = (("preset", None), ("number", None), ("density", None), ("gen_m
                   ("edge_dist", 0.0), ("paper_eq11", False))
 
 
+#: a number as the fissure list takes it: decimal, optional exponent, ASCII only (Python's float()
+#: also reads '1_0' as 10 and non-ASCII digits, which no other reader of the file would)
+_PLAIN_NUMBER = re.compile(r"^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$")
+
+
 def _is_number(text):
     try:
         float(text)
     except ValueError:
         return False
     return True
+
+
+def duplicate_rows_warning(rows, path):
+    """A warning naming the lines of --fissure-list rows that give the same fissure as an earlier
+    row (same centre and length, angle equal modulo 180 deg), or None."""
+    first, dups = {}, []
+    for n, xc, yc, length, angle in rows:
+        key = (xc, yc, length, round(math.fmod(angle, 180.0) % 180.0, 9) % 180.0)
+        if key in first:
+            dups.append("line %d = line %d" % (n, first[key]))
+        else:
+            first[key] = n
+    if not dups:
+        return None
+    return ("--fissure-list %s: %d row(s) repeat an earlier fissure (%s%s); each is drawn once "
+            "more on the same place" % (path, len(dups), ", ".join(dups[:8]),
+                                        ", ..." if len(dups) > 8 else ""))
 
 
 def read_fissure_list(path):
@@ -389,10 +449,13 @@ def read_fissure_list(path):
         vals = []
         for c, name in zip(cols, LIST_COLUMNS):
             try:
+                if not _PLAIN_NUMBER.match(fields[c]) and fields[c].lower().lstrip("+-") not in \
+                        ("inf", "infinity", "nan"):
+                    raise ValueError(fields[c])
                 v = float(fields[c])
             except ValueError:
-                raise UsageError("%s: %s = %r is not a number" % (where(n), name, fields[c])) \
-                    from None
+                raise UsageError("%s: %s = %r is not a number (plain decimal numbers only, e.g. "
+                                 "0.3, -2, 1.5e-2)" % (where(n), name, fields[c])) from None
             if not math.isfinite(v):
                 raise UsageError("%s: %s = %s is not finite" % (where(n), name, fields[c]))
             vals.append(v)
@@ -500,8 +563,10 @@ def add_parser(subparsers):
                    help="minimum distance of a fissure from the specimen edge [m] (default 0)")
     g.add_argument("--max-tries", type=int, default=10000,
                    help="attempts per fissure / per bounded sample (default 10000)")
-    g.add_argument("--max-total-tries", type=int, default=1000000,
-                   help="attempts for all fissures together before giving up (default 1000000)")
+    g.add_argument("--max-total-tries", type=int,
+                   help="attempts for all fissures together before giving up (default 1000000; "
+                        "3D discs: redraws after a --min-dist/--edge-dist rejection, default %d)"
+                        % dfn3d.MAX_TOTAL_TRIES_3D)
     g.add_argument("--max-atoms", type=int, default=20000000,
                    help="refuse lattices with more particles than this (default 2e7)")
     dfn3d.add_arguments(p)
@@ -686,13 +751,17 @@ def resolve(args):
     _check(args.min_dist >= 0.0, "--min-dist must be >= 0, got %s" % fmt(args.min_dist))
     _check(args.edge_dist >= 0.0, "--edge-dist must be >= 0, got %s" % fmt(args.edge_dist))
     _check(args.max_tries >= 1, "--max-tries must be >= 1, got %d" % args.max_tries)
-    _check(args.max_total_tries >= 1, "--max-total-tries must be >= 1, got %d" % args.max_total_tries)
+    mtt = MAX_TOTAL_TRIES if args.max_total_tries is None else args.max_total_tries
+    _check(mtt >= 1, "--max-total-tries must be >= 1, got %d" % mtt)
     cfg.update(min_dist=args.min_dist, edge_dist=args.edge_dist, max_tries=args.max_tries,
-               max_total_tries=args.max_total_tries)
+               max_total_tries=mtt)
     cfg["warnings"] = warnings
     if fissure_list is not None:
         cfg.update(fissure_list=fissure_list, fissure_rows=read_fissure_list(fissure_list),
                    preset="list")
+        dup = duplicate_rows_warning(cfg["fissure_rows"], fissure_list)
+        if dup:
+            warnings.append(dup)
         cfg["fissure_objs"] = list_fissures(cfg)
         cfg["number"] = len(cfg["fissure_objs"])
     return cfg
@@ -774,6 +843,10 @@ def build(cfg):
     natoms = px.size
     result = {"natoms": natoms, "nfissure_particles": int(mask.sum()), "nfissures": len(kept),
               "dropped": ndropped, "fissures": kept, "mask": mask}
+    err, warn = intact_problem(natoms, result["nfissure_particles"], cfg["fissure_width"])
+    if err:
+        raise GenerationError(err)
+    result["warnings"] = [warn] if warn else []
     head = header_lines(cfg, result)
     dx = cfg["dx"]
 
@@ -939,6 +1012,8 @@ def handle(args, parser):
         return 143 if str(e) == "SIGTERM" else 130
     finally:
         restore_signals(old_handlers)
+    for w in result.get("warnings") or []:
+        sys.stderr.write("%s: warning: %s\n" % (PROG, w))
     sys.stdout.write("%s: wrote %s (+ .fissures, .csv%s): %d atoms, %d fissure particles "
                      "(type 2), %d fissures, %d dropped outside the specimen\n"
                      % (PROG, args.output, ", " + args.png if args.png else "", result["natoms"],

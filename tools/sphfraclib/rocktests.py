@@ -154,6 +154,9 @@ def _fissure_segments(args, width, height, nx, outline=None):
             rows = fissures.read_fissure_list(args.fissure_list)
         except fissures.UsageError as e:
             raise UsageError(str(e)) from None
+        dup = fissures.duplicate_rows_warning(rows, args.fissure_list)
+        if dup:
+            sys.stderr.write("sphfrac: warning: %s\n" % dup)
         for n, xc, yc, length, angle in rows:
             seg = fissures.endpoints(xc, yc, length, angle)
             if outline is not None and not sp.segment_in_specimen(outline, seg):

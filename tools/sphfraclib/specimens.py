@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from .fissures import flag_fissure_particles, fmt
+from .fissures import flag_fissure_particles, fmt, intact_problem
 
 #: box margin around the specimen, as a fraction of its largest dimension
 BOX_MARGIN = 0.25
@@ -149,6 +149,8 @@ def write_specimen(path, x, y, dx, rho, segments=(), fissure_width=None, header=
         _check(len(s) == 4 and all(math.isfinite(v) for v in s),
                "a fissure segment needs 4 finite numbers x1 y1 x2 y2, got %r" % (s,))
     mask = flag_fissure_particles(x, y, segs, fw) if segs else np.zeros(x.shape, dtype=bool)
+    err, _warn = intact_problem(x.size, int(mask.sum()), fw)
+    _check(err is None, err)
     xlo, xhi, ylo, yhi = box_of(x, y, dx)
     lines = ["LAMMPS data file: USER-SPHFRAC rock-test specimen (sphfrac specimens)"]
     lines += ["# " + h for h in header]
