@@ -75,7 +75,7 @@ def test_settings_record_names_what_differs(fake_lmp, tmp_path):
     assert cs.differences(a, a) == []
     d = cs.differences(a, b)
     assert "deck variable KIc: none -> 0.3e6" in d
-    assert "fissure width (--fissure-width): dx/2 -> 0.0" in d
+    assert "fissure width (--fissure-width): dx/2 -> 0" in d
     # the same number written differently is the same setting; a rebuilt binary is not
     c = sweepmod.tension_case_settings(Args(fake_lmp, [("KIc", "300000")]), "A2", 1, str(tmp_path))
     assert cs.differences(b, c) == []
@@ -351,3 +351,21 @@ def test_duplicated_fissure_rows_warn_with_their_lines(tmp_path, sub):
     r = run_tool(sub, *(["--test", "ucs"] if sub == "specimen" else []), *args)
     assert r.returncode == 0, r.stderr
     assert "2 row(s) repeat an earlier fissure (line 4 = line 2, line 5 = line 3)" in r.stderr
+
+
+def test_rock_settings_resolve_the_geometry_defaults(fake_lmp):
+    import argparse
+    from sphfraclib import rocktests
+
+    def args(**kw):
+        a = argparse.Namespace(lmp=fake_lmp, var=[], np=1, scheme=None, seed=1, nx=None,
+                               generator=None, fissure_list=None, rho=2600.0)
+        for k in cs.ROCK_GEOMETRY[:-1]:
+            setattr(a, k, None)
+        a.__dict__.update(kw)
+        return a
+    a = cs.rock_settings("scb", args())
+    assert a["geometry"]["span"] == pytest.approx(0.04) and a["nx"] == rocktests.DEFAULTS["scb"]["nx"]
+    assert cs.differences(a, cs.rock_settings("scb", args(radius=0.05, span=0.04))) == []
+    assert cs.differences(a, cs.rock_settings("scb", args(roller=0.01))) == \
+        ["specimen geometry roller: 0.005 -> 0.01"]

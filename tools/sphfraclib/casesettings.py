@@ -124,6 +124,20 @@ def rock_settings(test, args, base=None):
     for k in ROCK_GEOMETRY:
         v = getattr(args, k, None)
         geometry[k] = list(v) if isinstance(v, (list, tuple)) else v
+    # the defaults as the specimen uses them, so that giving a default value changes nothing
+    d = rocktests.DEFAULTS[test]
+    if test == "brazilian":
+        geometry["diameter"] = geometry["diameter"] or d["diameter"]
+        if geometry["flat_angle"] is None:
+            geometry["flat_angle"] = d["flat_angle"]
+    elif test == "ucs":
+        geometry["width"] = geometry["width"] or d["width"]
+        geometry["height"] = geometry["height"] or d["height"]
+    else:
+        R = geometry["radius"] = geometry["radius"] or d["radius"]
+        for k, ratio in (("notch", "notch_ratio"), ("span", "span_ratio"), ("roller", "roller_ratio")):
+            if geometry[k] is None:
+                geometry[k] = d[ratio] * R
     flist = getattr(args, "fissure_list", None)
     return {"version": SETTINGS_VERSION, "test": test, "dim": 2, "np": int(args.np or 1),
             "scheme": args.scheme or "intact", "seed": args.seed,
@@ -142,8 +156,9 @@ def _same(a, b):
     if isinstance(a, (int, float, str)) and isinstance(b, (int, float, str)) \
             and not isinstance(a, bool) and not isinstance(b, bool):
         ta, tb = str(a).strip(), str(b).strip()
-        if _NUMBER.match(ta) and _NUMBER.match(tb):
-            return float(ta) == float(tb)
+        if _NUMBER.match(ta) and _NUMBER.match(tb):    # the same number (to round-off)
+            fa, fb = float(ta), float(tb)
+            return fa == fb or abs(fa - fb) <= 1e-12 * max(abs(fa), abs(fb))
     return False
 
 
@@ -154,7 +169,7 @@ def _show(v):
         return "%s (%d bytes, sha256 %s..., %s)" % (v.get("path"), v.get("size", 0),
                                                    v["sha256"][:12], v.get("mtime"))
     if isinstance(v, float) and math.isfinite(v):
-        return repr(v)
+        return "%.12g" % v
     return json.dumps(v) if not isinstance(v, str) else v
 
 
