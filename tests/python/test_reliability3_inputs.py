@@ -193,6 +193,33 @@ def test_second_sweep_into_a_locked_directory_refuses(fake_lmp, tmp_path):
         p.wait()
 
 
+def test_running_sweep_holds_the_lock_until_it_ends(tmp_path):
+    """Two sweeps into one directory: the second refuses while the first runs its cases (the lock
+    is held through the run, not only while the sweep starts)."""
+    slow = tmp_path / "slow_lmp"
+    slow.write_text("#!/bin/sh\nsleep 4\nexit 3\n")
+    slow.chmod(0o755)
+    out = tmp_path / "D"
+    from conftest import TOOL
+    args = ["sweep", "--schemes", "A2", "--nseeds", "1", "--nx", "40", "--out", str(out),
+            "--lmp", str(slow), "--no-figures"]
+    first = subprocess.Popen([sys.executable, TOOL] + args, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, universal_newlines=True)
+    try:
+        screen = out / "A2_s1_nx40" / "lammps.screen"
+        t0 = time.time()
+        while not screen.exists() and time.time() - t0 < 60:
+            time.sleep(0.05)
+        assert screen.exists() and first.poll() is None
+        r = run_tool(*args)
+        assert r.returncode == 1, r.stderr
+        assert "in use by another sphfrac process, PID %d" % first.pid in r.stderr
+    finally:
+        first.wait(timeout=120)
+    fh = cs.lock_directory(str(out))        # released when the first sweep has ended
+    fh.close()
+
+
 def test_lock_of_a_dead_process_blocks_nothing(tmp_path):
     p = hold_lock(tmp_path, 60)
     with pytest.raises(cs.LockError, match="PID %d" % p.pid):

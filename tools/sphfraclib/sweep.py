@@ -291,12 +291,12 @@ def handle_analyze(args, parser):
     if not os.path.isdir(args.dir):
         parser.error("%s is not a directory" % args.dir)
     try:
-        lock = casesettings.lock_directory(args.dir, ["sphfrac"] + sys.argv[1:])
+        dir_lock = casesettings.lock_directory(args.dir, ["sphfrac"] + sys.argv[1:])
     except casesettings.LockError as e:
         if os.access(args.dir, os.W_OK):
             sys.stderr.write("sphfrac analyze: error: %s\n" % e)
             return 1
-        lock = None     # a read-only directory: nothing to lock (writing the tables fails anyway)
+        dir_lock = None     # a read-only directory: nothing to lock (writing the tables fails anyway)
     try:
         if args.test != "tension":
             rocktests.analyze_dir(args.dir, args.test)
@@ -318,9 +318,9 @@ def handle(args, parser):
             runmod.check_fissure_width_args(args)     # rock tests do not take it
             os.makedirs(args.out, exist_ok=True)
             runmod.install_signal_handlers()
-            lock = lock_out(args)
-            if not hasattr(lock, "fileno"):
-                return lock
+            dir_lock = lock_out(args)
+            if not hasattr(dir_lock, "fileno"):
+                return dir_lock
             try:
                 return rocktests.sweep(args, schemes, seeds)
             except SettingsConflict as e:
@@ -344,9 +344,9 @@ def handle(args, parser):
         sys.stderr.write("sphfrac sweep: error: cannot create %s: %s\n" % (args.out, e))
         return 1
 
-    lock = lock_out(args)
-    if not hasattr(lock, "fileno"):
-        return lock
+    dir_lock = lock_out(args)
+    if not hasattr(dir_lock, "fileno"):
+        return dir_lock
     command = ["sphfrac"] + sys.argv[1:]
     cases = []
     for s in schemes:
