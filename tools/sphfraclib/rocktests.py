@@ -124,9 +124,10 @@ class UsageError(Exception):
     pass
 
 
-def _fissure_segments(args, width, height, nx):
+def _fissure_segments(args, width, height, nx, outline=None):
     """Segments of a --scheme preset (generated over the width x height specimen by the fissure
-    generator), --fissure-list and --flaw."""
+    generator), --fissure-list (each row must reach into the specimen `outline`, the info of
+    specimens.disc / rectangle / semidisc) and --flaw."""
     segs = []
     if args.scheme and args.scheme != "intact":
         from . import fissures
@@ -153,7 +154,17 @@ def _fissure_segments(args, width, height, nx):
             rows = fissures.read_fissure_list(args.fissure_list)
         except fissures.UsageError as e:
             raise UsageError(str(e)) from None
-        segs += [fissures.endpoints(xc, yc, length, angle) for _n, xc, yc, length, angle in rows]
+        dup = fissures.duplicate_rows_warning(rows, args.fissure_list)
+        if dup:
+            sys.stderr.write("sphfrac: warning: %s\n" % dup)
+        for n, xc, yc, length, angle in rows:
+            seg = fissures.endpoints(xc, yc, length, angle)
+            if outline is not None and not sp.segment_in_specimen(outline, seg):
+                raise UsageError("--fissure-list %s line %d: the fissure (centre %s, %s, length %s) "
+                                 "lies completely outside %s"
+                                 % (args.fissure_list, n, sp.fmt(xc), sp.fmt(yc), sp.fmt(length),
+                                    sp.outline_text(outline)))
+            segs.append(seg)
     if getattr(args, "flaw", None):
         length, angle = args.flaw
         segs.append(sp.centred_flaw(0.5 * width, 0.5 * height, length, angle))
@@ -169,19 +180,19 @@ def build_specimen(test, args, path):
             D = args.diameter or d["diameter"]
             fa = d["flat_angle"] if args.flat_angle is None else args.flat_angle
             x, y, info = sp.disc(D, nx, fa)
-            segs = _fissure_segments(args, D, D, nx) if args.fissure_list else []
+            segs = _fissure_segments(args, D, D, nx, info) if args.fissure_list else []
         elif test == "ucs":
             W = args.width or d["width"]
             H = args.height or d["height"]
             x, y, info = sp.rectangle(W, H, nx)
-            segs = _fissure_segments(args, W, H, nx)
+            segs = _fissure_segments(args, W, H, nx, info)
             if args.flaw:
                 info["flaw"] = list(segs[-1])
         else:
             R = args.radius or d["radius"]
             a = args.notch if args.notch is not None else d["notch_ratio"] * R
             x, y, info = sp.semidisc(R, nx, a)
-            segs = [info["notch"]] + (_fissure_segments(args, 2 * R, R, nx) if args.fissure_list else [])
+            segs = [info["notch"]] + (_fissure_segments(args, 2 * R, R, nx, info) if args.fissure_list else [])
             s = args.span if args.span is not None else d["span_ratio"] * R
             info["span"] = s
             info["roller_radius"] = args.roller if args.roller is not None else d["roller_ratio"] * R
@@ -629,6 +640,8 @@ def run_case(test, args, out, progress=True, command=None):
     if no_peak:
         withhold(summ)
     summ["wall_time_s"] = time.time() - t_start
+    from . import casesettings      # what sweep compares before it counts the case as done
+    summ["settings"] = casesettings.rock_settings(test, args, out)
     runmod.write_json(os.path.join(out, "summary.json"), summ)
     if no_peak:
         raise runmod.NoPeak("no peak: %s; marked no_peak in %s"
@@ -851,10 +864,12 @@ def analyze_dir(root, test, stream=None):
     stream = stream or sys.stdout
     rows = []
     left_out = sw.report_no_peak_cases(root, stream)
+    dirs = []
     for d in sw.find_cases(root):
         s = runmod.read_json(os.path.join(d, "summary.json"))
         if s.get("test") != test:
             continue
+        dirs.append(d)
         r = {"case": os.path.basename(d), "scheme": s.get("scheme"), "seed": s.get("seed"),
              "nx": s.get("nx"), "np": s.get("np")}
         for k in SUMMARY_KEYS[test]:
@@ -863,6 +878,7 @@ def analyze_dir(root, test, stream=None):
         rows.append(r)
     if not rows:
         raise an.AnalysisError("no case directories with --test %s results under %s" % (test, root))
+    sw.check_settings(root, dirs, stream)      # no table of cases run with different settings
     keys = list(rows[0].keys())
     with open(os.path.join(root, "summary_%s.csv" % test), "w") as fh:
         fh.write(",".join(keys) + "\n")
@@ -890,16 +906,17 @@ def sweep(args, schemes, seeds):
     items = [(s, seed) for s in schemes for seed in (seeds if s != "intact" else seeds[:1])]
     if args.test != "ucs":
         items = [("intact", seeds[0])]
+    from . import casesettings
+    from . import sweep as sw
+    cases = []
     for s, seed in items:
         a = copy.copy(args)
         a.scheme, a.seed = s, seed
         d = os.path.join(args.out, case_name(args.test, a))
-        try:
-            with open(os.path.join(d, "summary.json")) as fh:
-                if json.load(fh).get("status") == "ok":
-                    continue            # done; failed or interrupted cases run again
-        except (OSError, ValueError):
-            pass
+        cases.append((d, casesettings.rock_settings(args.test, a, d), (a, d)))
+    # done: status ok and the same settings; failed or interrupted cases run again
+    todo, _done = sw.split_done(cases, args.out, getattr(args, "rerun_changed", False))
+    for a, d in todo:
         try:
             summ = run_case(args.test, a, d, progress=False, command=["sphfrac"] + sys.argv[1:])
             sys.stderr.write("%s: %s\n" % (os.path.basename(d), headline(summ)))

@@ -558,6 +558,8 @@ def run_case(cfg, progress=True, stream=None):
     if no_peak:
         withhold_strength(summ, TENSION_STRENGTH_KEYS, res["peak_stress_Pa"])
     summ["wall_time_s"] = time.time() - t_start
+    from . import casesettings      # what sweep compares before it counts the case as done
+    summ["settings"] = casesettings.tension_settings(cfg, out)
     write_json(os.path.join(out, "summary.json"), summ)
     if no_load:
         raise RunError("the run carried no load (%s); marked failed in %s"
