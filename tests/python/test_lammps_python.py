@@ -116,4 +116,5 @@ def test_example_matches_cli(tmp_path, variant):
     last = (cli / "stress_strain.csv").read_text().splitlines()[-1].split(",")
     assert int(last[0]) == s["final_step"] and int(last[6]) == s["n_failed"]
     assert 0 < s["first_failure_s"] <= s["last_failure_s"]
-    assert "peak stress (fix top, element 8):  %.6e Pa" % s["peak_stress_Pa"] in r.stdout
+    assert "peak stress (deck, mean of grips): %.6e Pa" % s["peak_stress_Pa"] in r.stdout
+    assert s["peak_stress_top_grip_Pa"] > 0
