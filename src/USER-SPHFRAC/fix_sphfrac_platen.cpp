@@ -13,7 +13,7 @@
    through (px,py,pz) with the unit normal (nx,ny,nz) pointing into the
    specimen; 'cylinder' a roller of radius R with its axis along z through
    (cx,cy) (a disc in 2D).  Global vector: force on the atoms, load, travel,
-   peak load, atoms in contact, contact width, elapsed time.
+   peak load, atoms in contact, contact width, elapsed time, work.
 ------------------------------------------------------------------------- */
 
 #include "fix_sphfrac_platen.h"
@@ -46,7 +46,7 @@ static constexpr double OMEGA_DT_MAX = 1.0;
 
 FixSPHFracPlaten::FixSPHFracPlaten(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), shape(PLANE), kn(0.0), zeta(0.0), offset(0.0), radius(0.0), speed(0.0), width(0.0),
-    work(0.0)
+    work(0.0), work_last(0.0), work_step(-1)
 {
   if (narg < 5) error->all(FLERR, "Illegal fix sphfrac/platen command: {}", SYNTAX);
   if (domain->box_exist == 0) error->all(FLERR, "fix sphfrac/platen needs a simulation box");
@@ -116,7 +116,7 @@ FixSPHFracPlaten::FixSPHFracPlaten(LAMMPS *lmp, int narg, char **arg) :
   for (int k = 0; k < 4; k++) ftot[k] = 0.0;
 
   vector_flag = 1;
-  size_vector = 9;
+  size_vector = 10;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -127,7 +127,7 @@ FixSPHFracPlaten::FixSPHFracPlaten(LAMMPS *lmp, int narg, char **arg) :
 
 int FixSPHFracPlaten::setmask()
 {
-  return POST_FORCE;
+  return POST_FORCE | END_OF_STEP;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -204,8 +204,9 @@ void FixSPHFracPlaten::post_force(int /*vflag*/)
   for (int k = 0; k < 3; k++) vp[k] = fac * vel[k];
 
   double sum[4] = {0.0, 0.0, 0.0, 0.0};
-  double power = 0.0;
   double n[3], overlap;
+  cidx.clear();
+  cforce.clear();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     if (!contact(x[i], n, overlap)) continue;
@@ -213,19 +214,23 @@ void FixSPHFracPlaten::post_force(int /*vflag*/)
     const double closing = -((v[i][0] - vp[0]) * n[0] + (v[i][1] - vp[1]) * n[1] + (v[i][2] - vp[2]) * n[2]);
     const double c = (zeta > 0.0) ? contact_damping(zeta, kn, atom_mass(i)) : 0.0;
     const double fn = contact_force(overlap, kn, c, closing);
-    const double dtm = update->dt / atom_mass(i);
+    cidx.push_back(i);
     for (int k = 0; k < 3; k++) {
       f[i][k] += fn * n[k];
       sum[k] += fn * n[k];
-      // work over the coming step: the atom moves by dt (v + dt f/m) under this force
-      power += fn * n[k] * (v[i][k] + dtm * f[i][k]);
+      cforce.push_back(fn * n[k]);
     }
     sum[3] += 1.0;
   }
   MPI_Allreduce(sum, ftot, 4, MPI_DOUBLE, MPI_SUM, world);
-  double power_all = 0.0;
-  MPI_Allreduce(&power, &power_all, 1, MPI_DOUBLE, MPI_SUM, world);
-  work += update->dt * power_all;
+  // work = integral of F.v dt by the trapezoidal rule over the steps, sampled at the end of each
+  // step (end_of_step()); the first sample of a run, here at its setup, has the weight 1/2 (unless
+  // the last run ended at this step and took it)
+  if (update->setupflag && work_step != update->ntimestep) {
+    work_last = update->dt * contact_power();
+    work += 0.5 * work_last;
+    work_step = update->ntimestep;
+  }
 
   // contact width: extent of the atoms in contact along the in-plane tangent of the face
   // (for a roller: perpendicular to the total force)
@@ -256,9 +261,37 @@ void FixSPHFracPlaten::post_force(int /*vflag*/)
 }
 
 /* ----------------------------------------------------------------------
+   power of this step's contact forces: sum of F.v over the atoms in contact,
+   v their velocity at the end of the step.  Taken at end_of_step(), after
+   every fix has applied its forces and the integrator its second half-step:
+   at post_force the fixes after this one (another platen on the same atoms,
+   a grip that holds them) have not acted yet.  With fix nve, dt F_n.v_n =
+   F_n.(dx_n + dx_{n+1}) / 2, dx the displacements of the steps before and
+   after: the sum is the trapezoidal rule of the work along the trajectory.
+------------------------------------------------------------------------- */
+
+double FixSPHFracPlaten::contact_power() const
+{
+  double **v = atom->v;
+  double power = 0.0, power_all = 0.0;
+  for (size_t c = 0; c < cidx.size(); c++)
+    for (int k = 0; k < 3; k++) power += cforce[3 * c + k] * v[cidx[c]][k];
+  MPI_Allreduce(&power, &power_all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return power_all;
+}
+
+void FixSPHFracPlaten::end_of_step()
+{
+  work_last = update->dt * contact_power();
+  work += work_last;
+  work_step = update->ntimestep;
+}
+
+/* ----------------------------------------------------------------------
    1-3 force of the platen on the atoms, 4 load (plane: force along the normal;
    cylinder: magnitude of the force), 5 travel (distance moved), 6 peak load so far,
-   7 atoms in contact, 8 contact width, 9 time since the fix was defined (kept across restarts)
+   7 atoms in contact, 8 contact width, 9 time since the fix was defined (kept across restarts),
+   10 work done on the atoms since the fix was defined (not kept across restarts)
 ------------------------------------------------------------------------- */
 
 double FixSPHFracPlaten::compute_vector(int n)
@@ -281,6 +314,8 @@ double FixSPHFracPlaten::compute_vector(int n)
       return width;
     case 8:
       return motion.elapsed;
+    case 9:
+      return work_done();
     default:
       return 0.0;
   }

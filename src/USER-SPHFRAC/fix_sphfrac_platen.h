@@ -15,7 +15,10 @@ FixStyle(sphfrac/platen,FixSPHFracPlaten);
 #define LMP_FIX_SPHFRAC_PLATEN_H
 
 #include "fix.h"
+#include "update.h"
 #include "sphfrac_loading.h"
+
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -26,13 +29,15 @@ class FixSPHFracPlaten : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  void end_of_step() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
 
-  // work done on the atoms by the contact force since the fix was defined (J; not in the
-  // restart), for the blow-up check of pair sphfrac
-  double work_done() const { return work; }
+  // work done on the atoms by the contact force since the fix was defined, up to now (J; not in
+  // the restart), for the blow-up check of pair sphfrac; 'work' includes the full weight of the
+  // sample of work_step, of which half belongs to the step after it
+  double work_done() const { return (work_step == update->ntimestep) ? work - 0.5 * work_last : work; }
 
  protected:
   enum { PLANE, CYLINDER };
@@ -49,8 +54,16 @@ class FixSPHFracPlaten : public Fix {
   double ftot[4];         // force on the group atoms (x y z) and atoms in contact, all ranks
   double width;           // extent of the contact along the face
   double work;            // work of the contact force on the atoms
+  double work_last;       // the last sample dt F.v (end of step work_step)
+  bigint work_step;       // the step whose coming displacement was counted last (-1: none)
+  // the contact forces of this step on the local atoms (index, then fx fy fz), kept from
+  // post_force to end_of_step, where the work over the coming step is taken with the complete
+  // force on each atom (other fixes add theirs after this one)
+  std::vector<int> cidx;
+  std::vector<double> cforce;
 
   int contact(const double *x, double *n, double &overlap) const;
+  double contact_power() const;
   double atom_mass(int) const;
 };
 

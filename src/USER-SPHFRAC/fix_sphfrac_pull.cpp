@@ -118,6 +118,7 @@ FixSPHFracPull::FixSPHFracPull(LAMMPS *lmp, int narg, char **arg) :
   motion.step0 = update->ntimestep;
   fsum[0] = fsum[1] = fsum[2] = 0.0;
   fall[0] = fall[1] = fall[2] = 0.0;
+  fprev[0] = fprev[1] = fprev[2] = 0.0;
 
   vector_flag = 1;
   size_vector = 10;
@@ -205,10 +206,13 @@ void FixSPHFracPull::post_force(int /*vflag*/)
   }
   // reaction and running peak of the nominal stress (every step, so no peak is missed)
   MPI_Allreduce(fsum, fall, 3, MPI_DOUBLE, MPI_SUM, world);
-  // work of the grip on the rest of the system: reaction (-internal force) times grip velocity
+  // work of the grip on the rest of the system over the step that ended: the reaction (-internal
+  // force) by the trapezoidal rule, times the grip's displacement in the step (the velocity it
+  // imposed at the last step), as fix sphfrac/platen integrates its contact force
   if (moved)
     for (int k = 0; k < 3; k++)
-      if (vset[k]) work -= update->dt * fall[k] * 0.5 * (vprev[k] + vnow[k]);
+      if (vset[k]) work -= update->dt * 0.5 * (fprev[k] + fall[k]) * vprev[k];
+  for (int k = 0; k < 3; k++) fprev[k] = fall[k];
   const double stress = -(fall[0] * nvec[0] + fall[1] * nvec[1] + fall[2] * nvec[2]) / area;
   motion.record_peak(stress);
 }

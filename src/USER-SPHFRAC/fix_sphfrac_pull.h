@@ -46,6 +46,7 @@ class FixSPHFracPull : public Fix {
   double gmass;        // mass of the group
   double vnow[3];      // velocity imposed at the last step
   double fsum[3], fall[3];    // internal force on the group: local, all ranks
+  double fprev[3];            // fall of the previous step (or of the setup)
 
   void check_other_pulls();
   double cross_section() const;

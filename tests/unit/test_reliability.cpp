@@ -406,3 +406,76 @@ TEST(Checks, PureFunctions)
   EXPECT_FALSE(kappa_valid(2));
   EXPECT_FALSE(kappa_valid(-1));
 }
+
+// ---- issue 24: loading fixes, resumed runs, set-up checks ---------------------------------
+
+// a 12 x 16 plate (spacing 5 mm) between a bottom platen and `top` (platen commands at the top
+// face, group all), for `steps` steps; returns the named values afterwards
+static std::vector<double> platen_run(const std::string &top, const std::string &steps,
+                                      const std::vector<std::string> &values)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(12, 16, 0.005, "", "2600 17e9 0.2 1e9 3e9 30") +
+                        "fix nve all nve\n"
+                        "variable ytop equal $(bound(all,ymax)+0.0025)\n"
+                        "variable ybot equal $(bound(all,ymin)-0.0025)\n" +
+                        top + "fix b all sphfrac/platen 17e9 plane 0 ${ybot} 0 0 1 0 offset 0.0025\n" + steps);
+  std::vector<double> out;
+  for (const auto &v : values) out.push_back(evaluate(lmp, v));
+  close_lammps(lmp);
+  return out;
+}
+
+TEST(Platen, TwoOnOneFaceKeepTheEnergyBalance)
+{
+  // two platens of stiffness K/2 on the same face push as one of K; the work of each must be taken
+  // with the complete force on its atoms (both platens' forces), not the partial force array at its
+  // post_force (the first platen then saw the second one's force as missing and its work fell
+  // below zero: "numerical instability at step 521")
+  const std::string move = " plane 0 ${ytop} 0 0 -1 0 move 0 -0.05 0 ramp 2e-5 offset 0.0025\n";
+  const auto one = platen_run("fix t1 all sphfrac/platen 17e9" + move, "run 1500\n", {"f_t1[10]", "f_t1[4]", "f_b[4]"});
+  std::vector<double> two;
+  std::string msg;
+  try {
+    // in two runs: the run boundary must not count a step twice
+    two = platen_run("fix t1 all sphfrac/platen 8.5e9" + move + "fix t2 all sphfrac/platen 8.5e9" + move,
+                     "run 700\nrun 800\n", {"f_t1[10]", "f_t2[10]", "f_t1[4]", "f_t2[4]", "f_b[4]"});
+  } catch (std::runtime_error &e) {
+    msg = e.what();
+  }
+  ASSERT_EQ(msg, "") << "two platens on one face must pass the energy check";
+  printf("[ measured ] top load %.6g N (one platen) vs %.6g + %.6g N (two), bottom %.6g N; work %.8g J vs "
+         "%.8g + %.8g J\n", one[1], two[2], two[3], two[4], one[0], two[0], two[1]);
+  EXPECT_GT(one[1], 1e5) << "the platens must carry load";
+  EXPECT_NEAR(two[2] + two[3], one[1], 1e-9 * one[1]);
+  EXPECT_NEAR(two[0], two[1], 1e-12 * one[0]);
+  EXPECT_NEAR(two[0] + two[1], one[0], 1e-7 * one[0]);
+}
+
+TEST(Platen, PushingAGripAddsTheWorkOfTheGripAlone)
+{
+  // a grip (sphfrac/pull, top rows) compresses the plate against a held bottom grip; a platen
+  // pushes the top grip as well. The grip imposes the motion, so the plate evolves as without
+  // the platen, and the work put in (platen + grips) must equal the grips' work without it: the
+  // platen's force, which the grip absorbs, moves the held atoms at the grip's speed, no faster
+  const std::string grips = "fix t top sphfrac/pull NULL -0.05 NULL ramp 2e-5\nfix g bot sphfrac/pull NULL 0 NULL\n";
+  auto run = [&](bool platen) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate_commands(12, 16, 0.005, "", "2600 17e9 0.2 1e9 3e9 30") + "fix nve all nve\n" +
+                          (platen ? "fix p all sphfrac/platen 17e9 plane 0 $(bound(all,ymax)+0.0025) 0 0 -1 0 "
+                                    "move 0 -0.1 0 ramp 2e-5 offset 0.0025\n"
+                                  : "") +
+                          grips + "run 2000\n");
+    std::vector<double> out = {evaluate(lmp, "f_t[10]") + evaluate(lmp, "f_g[10]"), evaluate(lmp, "f_t[4]"),
+                               platen ? evaluate(lmp, "f_p[10]") : 0.0, platen ? evaluate(lmp, "f_p[4]") : 0.0};
+    close_lammps(lmp);
+    return out;
+  };
+  const auto alone = run(false), both = run(true);
+  printf("[ measured ] grip reaction %.8g N alone, %.8g N with the platen (platen load %.6g N); work %.8g J "
+         "alone, %.8g (grips) + %.8g (platen) = %.8g J\n", alone[1], both[1], both[3], alone[0], both[0], both[2],
+         both[0] + both[2]);
+  ASSERT_GT(both[3], 10 * std::fabs(alone[1])) << "the platen must push the grip hard";
+  EXPECT_NEAR(both[1] - both[3], alone[1], 1e-12 * both[3]) << "the grip absorbs the platen's force; the plate is unchanged";
+  EXPECT_NEAR(both[0] + both[2], alone[0], 1e-4 * alone[0]);
+}
