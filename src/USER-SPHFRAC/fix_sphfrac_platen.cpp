@@ -14,6 +14,8 @@
    specimen; 'cylinder' a roller of radius R with its axis along z through
    (cx,cy) (a disc in 2D).  Global vector: force on the atoms, load, travel,
    peak load, atoms in contact, contact width, elapsed time, work.
+   At its first setup (not after read_restart) the fix refuses a platen that
+   starts inside the specimen.
 ------------------------------------------------------------------------- */
 
 #include "fix_sphfrac_platen.h"
@@ -29,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -41,12 +44,17 @@ static const char SYNTAX[] = "expected 'fix ID group sphfrac/platen K plane px p
 
 // largest omega dt = sqrt(K/m) dt allowed for the lightest atom of the group
 static constexpr double OMEGA_DT_MAX = 1.0;
+// overlap allowed at the start, as a fraction of the contact distance 'offset' (the penetration
+// under the peak load of a test is about 1e-3 spacings, 2e-3 offsets), plus the round-off of the
+// coordinates (relative to the box size)
+static constexpr double START_OVERLAP_TOL = 1e-3;
+static constexpr double START_OVERLAP_ROUNDOFF = 1e-12;
 
 /* ---------------------------------------------------------------------- */
 
 FixSPHFracPlaten::FixSPHFracPlaten(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), shape(PLANE), kn(0.0), zeta(0.0), offset(0.0), radius(0.0), speed(0.0), width(0.0),
-    work(0.0), work_last(0.0), work_step(-1)
+    work(0.0), work_last(0.0), work_step(-1), overlap_checked(0)
 {
   if (narg < 5) error->all(FLERR, "Illegal fix sphfrac/platen command: {}", SYNTAX);
   if (domain->box_exist == 0) error->all(FLERR, "fix sphfrac/platen needs a simulation box");
@@ -157,7 +165,71 @@ void FixSPHFracPlaten::init()
 
 void FixSPHFracPlaten::setup(int vflag)
 {
+  if (!overlap_checked) check_initial_overlap();
   post_force(vflag);
+}
+
+/* ----------------------------------------------------------------------
+   a platen that starts inside the specimen (atoms of the group closer than
+   'offset' to its surface by more than a small tolerance) would throw them
+   out with K * overlap at the first step: refused at the first setup, with
+   where the face is and where the specimen surface it faces is
+------------------------------------------------------------------------- */
+
+void FixSPHFracPlaten::check_initial_overlap()
+{
+  overlap_checked = 1;
+  const double size = std::max(domain->xprd, std::max(domain->yprd, domain->zprd));
+  const double tol = START_OVERLAP_TOL * offset + START_OVERLAP_ROUNDOFF * size;
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  double n[3], overlap;
+  int count = 0, count_all = 0;
+  struct {
+    double value;
+    int rank;
+  } deep = {-1e300, comm->me}, deep_all;
+  int ideep = -1;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if (!contact(x[i], n, overlap)) continue;
+    if (overlap > tol) count++;
+    if (overlap > deep.value) {
+      deep.value = overlap;
+      ideep = i;
+    }
+  }
+  MPI_Allreduce(&count, &count_all, 1, MPI_INT, MPI_SUM, world);
+  if (count_all == 0) return;
+  MPI_Allreduce(&deep, &deep_all, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  double xd[4] = {0.0, 0.0, 0.0, 0.0};    // deepest atom: position, ID
+  if (comm->me == deep_all.rank && ideep >= 0) {
+    for (int k = 0; k < 3; k++) xd[k] = x[ideep][k];
+    xd[3] = (double) atom->tag[ideep];
+  }
+  MPI_Bcast(xd, 4, MPI_DOUBLE, deep_all.rank, world);
+  const double depth = deep_all.value;
+  const std::string atoms = fmt::format("{} atom(s) of group '{}' lie closer than the contact distance offset = "
+                                        "{:.6g} to its surface, the deepest (atom {:.0f} at ({:.6g}, {:.6g}, "
+                                        "{:.6g})) by {:.6g} (allowed at the start: {:.3g})",
+                                        count_all, group->names[igroup], offset, xd[3], xd[0], xd[1], xd[2], depth,
+                                        tol);
+  if (shape == PLANE) {
+    // the face where the deepest atom would just touch it: moved back along the normal by the depth
+    double s[3];
+    for (int k = 0; k < 3; k++) s[k] = pos[k] - depth * normal[k];
+    error->all(FLERR, "fix sphfrac/platen {}: the platen face starts inside the specimen: {}. The face passes "
+               "through ({:.6g}, {:.6g}, {:.6g}) with the normal ({:.6g}, {:.6g}, {:.6g}) into the specimen; the "
+               "specimen surface it faces (outermost atom + offset) is {:.6g} behind it, through ({:.6g}, {:.6g}, "
+               "{:.6g}): put the face there or further out, so that the platen starts touching without "
+               "overlap", id, atoms, pos[0], pos[1], pos[2], normal[0], normal[1], normal[2], depth, s[0], s[1],
+               s[2]);
+  }
+  const double r = radius + offset - depth;    // distance of the deepest atom from the axis
+  error->all(FLERR, "fix sphfrac/platen {}: the roller starts inside the specimen: {}. The roller surface is "
+             "{:.6g} from the axis through ({:.6g}, {:.6g}); the specimen surface (nearest atom - offset) is "
+             "{:.6g} from it: use a radius <= {:.6g} or move the axis away from the specimen, so that the roller "
+             "starts touching without overlap", id, atoms, radius, pos[0], pos[1], r - offset, r - offset);
 }
 
 /* ----------------------------------------------------------------------
@@ -341,4 +413,6 @@ void FixSPHFracPlaten::restart(char *buf)
   motion.peak = list[2];
   motion.elapsed = list[3];
   for (int k = 0; k < 3; k++) pos[k] = list[4 + k];
+  // a restored platen continues a contact that may carry load (atoms inside the contact distance)
+  overlap_checked = 1;
 }

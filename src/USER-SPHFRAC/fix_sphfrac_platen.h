@@ -61,8 +61,10 @@ class FixSPHFracPlaten : public Fix {
   // force on each atom (other fixes add theirs after this one)
   std::vector<int> cidx;
   std::vector<double> cforce;
+  int overlap_checked;    // the start was checked for atoms inside the platen (or restored from a restart)
 
   int contact(const double *x, double *n, double &overlap) const;
+  void check_initial_overlap();
   double contact_power() const;
   double atom_mass(int) const;
 };

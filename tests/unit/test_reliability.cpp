@@ -479,3 +479,70 @@ TEST(Platen, PushingAGripAddsTheWorkOfTheGripAlone)
   EXPECT_NEAR(both[1] - both[3], alone[1], 1e-12 * both[3]) << "the grip absorbs the platen's force; the plate is unchanged";
   EXPECT_NEAR(both[0] + both[2], alone[0], 1e-4 * alone[0]);
 }
+
+// a platen that starts inside the specimen is refused at its first setup with where the face and
+// the specimen surface are (it used to end in "reduce the timestep or increase artificial
+// viscosity"); one that starts touching runs, and a restored one (a loaded contact) is not checked
+// (Platen.SplitRunMatchesUnsplitRun in test_styles restarts with the contact loaded)
+struct PlatenStart {
+  const char *name, *fix;
+  std::vector<const char *> expect;
+};
+class PlatenStartInside : public ::testing::TestWithParam<PlatenStart> {};
+
+TEST_P(PlatenStartInside, IsRefusedWithTheOverlap)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, plate_commands(12, 16, 0.005) + "fix nve all nve\n" + GetParam().fix + "run 10\n");
+  close_lammps(lmp);
+  for (const char *e : GetParam().expect) EXPECT_NE(msg.find(e), std::string::npos) << "'" << e << "' not in: " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Overlap, PlatenStartInside,
+    ::testing::Values(
+        // top atoms at y = 0.0775, offset 0.0025: the face belongs at 0.08; at 0.07 the top two rows
+        // are inside, the top one by 0.01
+        PlatenStart{"plane", "fix top all sphfrac/platen 1.7e10 plane 0 0.07 0 0 -1 0 move 0 -0.1 0 offset 0.0025\n",
+                    {"fix sphfrac/platen top: the platen face starts inside the specimen: 24 atom(s) of group 'all'",
+                     "by 0.01 (allowed at the start: 2.5e-06)", "passes through (0, 0.07, 0) with the normal (0, -1, 0)",
+                     "is 0.01 behind it, through (0, 0.08, 0)"}},
+        // a roller of radius 0.01 with its axis 0.0075 above the top middle atom (0.0325, 0.0775)
+        PlatenStart{"roller", "fix roll all sphfrac/platen 1.7e10 cylinder 0.0325 0.085 0 0.01 offset 0.0025\n",
+                    {"fix sphfrac/platen roll: the roller starts inside the specimen:",
+                     "the deepest (atom 187 at (0.0325, 0.0775, 0)) by 0.005",
+                     "the specimen surface (nearest atom - offset) is 0.005 from it: use a radius <= 0.005"}}),
+    [](const ::testing::TestParamInfo<PlatenStart> &info) { return std::string(info.param.name); });
+
+TEST(Platen, StartingInTouchRuns)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, plate_commands(12, 16, 0.005) + "fix nve all nve\n"
+                                   "fix top all sphfrac/platen 1.7e10 plane 0 0.08 0 0 -1 0 move 0 -0.1 0 offset 0.0025\n"
+                                   "fix roll all sphfrac/platen 1.7e10 cylinder 0.0325 0.09 0 0.01 offset 0.0025\n"
+                                   "run 10\n");
+  close_lammps(lmp);
+  EXPECT_EQ(msg, "");
+}
+
+TEST(Platen, ResumedLoadedContactIsNotRefused)
+{
+  // at the restart the top row is pressed into the contact distance by the load (F/K per atom,
+  // here a soft K): the restored platen continues, its start is not checked again
+  const std::string file = tmp_path("platen_loaded.restart");
+  const std::string fixes = "fix nve all nve\n"
+                            "fix top all sphfrac/platen 1.7e9 plane 0 0.08 0 0 -1 0 move 0 -0.1 0 ramp 2e-5 offset 0.0025\n"
+                            "fix bot all sphfrac/platen 1.7e9 plane 0 0 0 0 1 0 offset 0.0025\n";
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(12, 16, 0.005, "failure no") + fixes + "run 600\nwrite_restart " + file + "\n");
+  const double load = evaluate(lmp, "f_top[4]");
+  close_lammps(lmp);
+  lmp = open_lammps();
+  const std::string msg = error_of(lmp, "read_restart " + file + "\nneighbor 0.0015 bin\n" + fixes + "run 10\n");
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  const double overlap = load / 12 / 1.7e9;    // the top row of 12 atoms
+  printf("[ measured ] load at the restart %.4g N: about %.3g m into the contact distance per atom\n", load, overlap);
+  EXPECT_GT(overlap, 2 * 1e-3 * 0.0025) << "the contact must be loaded beyond the start tolerance";
+  EXPECT_EQ(msg, "");
+}
