@@ -548,9 +548,12 @@ void PairSPHFrac::init_style()
   dim = domain->dimension;
   choose_isa();
   // diagnostic: SPHFRAC_NEARLIST=off makes the rate loop read the whole neighbor list (the same
-  // results, for checks)
+  // results, for checks); on (or unset) is the default
   const char *near_env = getenv("SPHFRAC_NEARLIST");
-  const int want_near = !(near_env && strcmp(near_env, "off") == 0);
+  const std::string near_want = (near_env && *near_env) ? near_env : "on";
+  if (near_want != "on" && near_want != "off")
+    error->all(FLERR, "pair sphfrac: environment variable SPHFRAC_NEARLIST = '{}' is not one of on, off", near_want);
+  const int want_near = (near_want == "on");
   if (want_near != near_enabled) near_epoch = -1;
   near_enabled = want_near;
   planar = (dim == 3) ? SOLID_3D : (plane_strain ? PLANE_STRAIN : PLANE_STRESS);
@@ -601,9 +604,12 @@ void PairSPHFrac::init_style()
                    "'failure nonlocal' or remove it", t, fp.kic > 0.0 ? "KIc" : "Gf", fmodel->name);
       continue;
     }
+    // a prefailed type cannot fail (its particles start as fissure particles): no toughness needed
+    if (!tough && prefailed[t]) continue;
     if (!tough)
       error->all(FLERR, "pair sphfrac: failure {} needs the fracture toughness of every type: add 'KIc value' "
-                 "(or 'Gf value') to pair_coeff of type {}", fmodel->name, t);
+                 "(or 'Gf value') to pair_coeff of type {} (only a 'prefailed' type, which cannot fail, needs "
+                 "none)", fmodel->name, t);
     const double kic = (fp.kic > 0.0) ? fp.kic : kic_from_gf(fp.gf, youngs[t], poisson[t], planar);
     fp.radius = nonlocal_radius(kic, fp.sigt, dim);
     const double boxmax = MAX(domain->xprd, MAX(domain->yprd, (dim == 3) ? domain->zprd : 0.0));

@@ -546,3 +546,55 @@ TEST(Platen, ResumedLoadedContactIsNotRefused)
   EXPECT_GT(overlap, 2 * 1e-3 * 0.0025) << "the contact must be loaded beyond the start tolerance";
   EXPECT_EQ(msg, "");
 }
+
+// SPHFRAC_NEARLIST accepts on and off (like SPHFRAC_ISA, any other value is refused, not taken as on)
+TEST(Environment, NearListValueIsChecked)
+{
+  const char *old = getenv("SPHFRAC_NEARLIST");
+  const std::string saved = old ? old : "";
+  std::string msg_bad, msg_on, msg_off;
+  for (auto *val : {"bogus", "on", "off"}) {
+    setenv("SPHFRAC_NEARLIST", val, 1);
+    LAMMPS *lmp = open_lammps();
+    const std::string msg = error_of(lmp, plate_commands(6, 6, 0.01) + "fix nve all nve\nrun 0\n");
+    close_lammps(lmp);
+    (std::string(val) == "bogus" ? msg_bad : (std::string(val) == "on" ? msg_on : msg_off)) = msg;
+  }
+  if (old) setenv("SPHFRAC_NEARLIST", saved.c_str(), 1);
+  else unsetenv("SPHFRAC_NEARLIST");
+  EXPECT_NE(msg_bad.find("environment variable SPHFRAC_NEARLIST = 'bogus' is not one of on, off"), std::string::npos)
+      << msg_bad;
+  EXPECT_EQ(msg_on, "");
+  EXPECT_EQ(msg_off, "");
+}
+
+// failure nonlocal asks the toughness of the types that can fail only: a prefailed type (the notch)
+// needs none (it was refused with "needs the fracture toughness of every type ... type 2")
+TEST(Toughness, PrefailedTypeNeedsNoToughness)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string deck =
+      plate_commands(20, 24, 0.005, "failure nonlocal failgroup body", "2600 17e9 0.2 1e6 3e6 30 KIc 2e5",
+                     "region notch block INF 6 12 13 INF INF\nset region notch type 2\n") +
+      "pair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30 prefailed\nfix nve all nve\n"
+      "fix top top sphfrac/pull 0 0.01 0 ramp 1e-4\nfix bot bot sphfrac/pull 0 -0.01 0 ramp 1e-4\nrun 20\n";
+  const std::string msg = error_of(lmp, deck);
+  const int natoms = (int) (msg.empty() ? evaluate(lmp, "count(all)") : 0.0);
+  const auto mode = msg.empty() ? gather(lmp, "mode") : std::vector<double>();
+  close_lammps(lmp);
+  ASSERT_EQ(msg, "");
+  int n2 = 0;
+  for (double m : mode) n2 += (m == 2.0);
+  EXPECT_EQ(natoms, 480);
+  EXPECT_EQ(n2, 6) << "the notch particles start as fissure particles";
+  // a type that can fail still needs it
+  lmp = open_lammps();
+  const std::string msg2 =
+      error_of(lmp, plate_commands(6, 6, 0.01, "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 2e5") +
+                        "pair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30\nrun 0\n");
+  close_lammps(lmp);
+  EXPECT_NE(msg2.find("needs the fracture toughness of every type: add 'KIc value' (or 'Gf value') to pair_coeff of "
+                      "type 2 (only a 'prefailed' type, which cannot fail, needs none)"),
+            std::string::npos)
+      << msg2;
+}
