@@ -1010,6 +1010,16 @@ void PairSPHFrac::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   grow_work();
   find_state_fields();
+  // the set-up checks of the specimen (spacing against h, mass against rho0) are for new particles:
+  // a state restored from a restart file (every particle has one) was checked when its first run
+  // began, and a damaged one (fragments) would not pass them
+  if (update->setupflag && !spacing_checked) {
+    const int *mode = atom->ivector[idx_mode];
+    int nnew = 0, nnew_all = 0;
+    for (int i = 0; i < atom->nlocal; i++) nnew += (mode[i] == MODE_UNSET);
+    MPI_Allreduce(&nnew, &nnew_all, 1, MPI_INT, MPI_SUM, world);
+    if (nnew_all == 0) spacing_checked = 1;
+  }
   init_new_atoms();
 
   // per-pair arrays aligned with the neighbor list: offsets, fissure cuts, cached kernel values

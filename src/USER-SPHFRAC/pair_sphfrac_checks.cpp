@@ -4,7 +4,8 @@
    - init:        kappa values are 0 or 1; a start with no intact particle
                   (a data file without its Kappa section, kappa never set) is an error
    - first setup: the particles have neighbours within the support 2h; the
-                  particle mass agrees with rho0 * spacing^dim
+                  particle mass agrees with rho0 * spacing^dim (not for a state
+                  restored from a restart file: checked when its run began)
    - every step:  kinetic + elastic energy stay below ENERGY_BLOWUP_FACTOR times the
                   energy put in (work of the sphfrac/pull grips, energy at the
                   run start): a numerical blow-up stops with its own message

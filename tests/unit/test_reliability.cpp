@@ -598,3 +598,34 @@ TEST(Toughness, PrefailedTypeNeedsNoToughness)
             std::string::npos)
       << msg2;
 }
+
+// a restart after heavy fragmentation resumes: the spacing check of the set-up (h against the
+// spacing of the intact particles) is for a new specimen, not for a damaged one (it refused it with
+// "h = 0.012 is too small: 9 of 9 intact particles have no neighbour within the support radius")
+TEST(Resume, FragmentedStateResumes)
+{
+  const std::string file = tmp_path("fragmented.restart");
+  LAMMPS *lmp = open_lammps();
+  // an 8 x 8 plate run a few steps, then every particle but one in three along x and y failed
+  // (mode 3): the 9 left intact are 3 spacings apart, beyond the support 2h = 2.4 spacings
+  run_commands(lmp, plate_commands(8, 8, 0.01) + "fix nve all nve\nrun 5\n"
+                    "variable keep atom \"(floor(x/0.01)%3==0)*(floor(y/0.01)%3==0)\"\n"
+                    "variable m atom \"1+2*(1-v_keep)\"\nset group all i_mode v_m\nwrite_restart " + file + "\n");
+  close_lammps(lmp);
+  lmp = open_lammps();
+  const std::string msg = error_of(lmp, "read_restart " + file + "\nneighbor 0.003 bin\nfix nve all nve\n"
+                                        "compute st all sphfrac/status\nthermo_style custom step c_st[1] c_st[3]\nrun 10\n");
+  const double intact = msg.empty() ? evaluate(lmp, "c_st[1]") : -1.0;
+  const double failed = msg.empty() ? evaluate(lmp, "c_st[3]") : -1.0;
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  EXPECT_EQ(msg, "") << "a fragmented state must resume";
+  EXPECT_EQ(intact, 9.0);
+  EXPECT_EQ(failed, 55.0);
+  // the same particles as a new specimen (no state yet) are still checked: h below the spacing
+  lmp = open_lammps();
+  const std::string msg2 = error_of(lmp, plate_commands(8, 8, 0.01, "", "2600 17e9 0.2 1e6 3e6 30") +
+                                             "pair_style sphfrac h 0.004\nfix nve all nve\ntimestep 1e-8\nrun 0\n");
+  close_lammps(lmp);
+  EXPECT_NE(msg2.find("h = 0.004 is too small: 64 of 64 intact particles have no neighbour"), std::string::npos) << msg2;
+}
