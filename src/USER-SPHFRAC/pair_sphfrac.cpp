@@ -73,7 +73,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
-    spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
+    clock_restored(0), restart_check(0), spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
 {
   fmodel = find_failure_model("mohr/coulomb");
   single_enable = 0;
@@ -169,10 +169,13 @@ void PairSPHFrac::settings(int narg, char **arg)
   energycheck = 1;
   failgroup = "all";
   seg.clear();
-  // the clock starts at LAMMPS' time of now
-  clock_t0 = update->atime + (update->ntimestep - update->atimestep) * update->dt;
-  clock_step0 = clock_last = update->ntimestep;
-  clock_dt = update->dt;
+  // the clock starts at LAMMPS' time of now; a pair style from a restart file keeps its own
+  // (LAMMPS 29Sep2021 starts its time at 0 again after read_restart)
+  if (!clock_restored) {
+    clock_t0 = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+    clock_step0 = clock_last = update->ntimestep;
+    clock_dt = update->dt;
+  }
   segstride = 4;
 
   int iarg = 0;
@@ -546,6 +549,7 @@ void PairSPHFrac::choose_isa()
 void PairSPHFrac::init_style()
 {
   dim = domain->dimension;
+  if (restart_check) check_resumed_settings();
   choose_isa();
   // diagnostic: SPHFRAC_NEARLIST=off makes the rate loop read the whole neighbor list (the same
   // results, for checks); on (or unset) is the default
@@ -1796,8 +1800,8 @@ void PairSPHFrac::write_restart(FILE *fp)
   for (int i = 1; i <= atom->ntypes; i++) {
     fwrite(&setflag[i][i], sizeof(int), 1, fp);
     if (setflag[i][i]) {
-      double vals[3 + FAILURE_MAXCOEFF] = {rho0[i], youngs[i], poisson[i]};
-      failure_params_pack(fpar[i], vals + 3);
+      double vals[3 + FAILURE_MAXCOEFF];
+      type_values(i, vals);
       fwrite(vals, sizeof(double), 3 + ncoeff, fp);
       fwrite(&prefailed[i], sizeof(int), 1, fp);
     }
@@ -1829,6 +1833,9 @@ void PairSPHFrac::read_restart(FILE *fp)
   }
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i + 1; j <= atom->ntypes; j++) setflag[i][j] = setflag[i][i] && setflag[j][j];
+  // the settings the resumed run is compared with at its first init
+  restart_ref = restart_settings();
+  restart_check = 1;
 }
 
 double PairSPHFrac::elapsed_time() const
@@ -1864,6 +1871,19 @@ void PairSPHFrac::sync_clock(bigint done_step)
 ------------------------------------------------------------------------- */
 
 namespace {
+// the real and integer settings of restart format 2 in file order (restart_values()), by name;
+// nullptr: the clock base, which is state, not a setting
+constexpr int RESTART_NREAL = 10, RESTART_NINT = 5;
+const char *const RESTART_REAL_NAMES[RESTART_NREAL] = {"h", "visc alpha", "visc beta", "astress epsilon",
+                                                        "astress n", "contact", "cfl", nullptr, nullptr,
+                                                        "crackcut"};
+const char *const RESTART_INT_NAMES[RESTART_NINT] = {"kernel", "plane", "correct", "failure", "dtcheck"};
+// settings a resumed run may change: numerical controls of the time step check
+bool changeable_on_resume(const std::string &name)
+{
+  return name == "cfl" || name == "dtcheck";
+}
+
 void write_string(FILE *fp, const std::string &str)
 {
   const int n = str.size() + 1;
@@ -1872,6 +1892,132 @@ void write_string(FILE *fp, const std::string &str)
 }
 }    // namespace
 
+void PairSPHFrac::restart_values(double *dvals, int *ivals) const
+{
+  const double d[RESTART_NREAL] = {h, alpha, beta, eps_as, npow, contact, cfl, clock_t0, (double) clock_step0,
+                                   crackcut};
+  const int iv[RESTART_NINT] = {kernel, plane_strain, correct, failure_on, dtcheck};
+  for (int k = 0; k < RESTART_NREAL; k++) dvals[k] = d[k];
+  for (int k = 0; k < RESTART_NINT; k++) ivals[k] = iv[k];
+}
+
+// per type (write_restart): rho0 E nu, then the failure model's coefficients
+void PairSPHFrac::type_values(int i, double *vals) const
+{
+  vals[0] = rho0[i];
+  vals[1] = youngs[i];
+  vals[2] = poisson[i];
+  failure_params_pack(fpar[i], vals + 3);
+}
+
+/* ----------------------------------------------------------------------
+   the settings a restart file keeps (write_restart: the same values), by
+   name, with the exact value (key) and the value as the input gives it
+------------------------------------------------------------------------- */
+
+std::vector<PairSPHFrac::NamedSetting> PairSPHFrac::restart_settings() const
+{
+  std::vector<NamedSetting> out;
+  auto add = [&](const std::string &name, const std::string &key, const std::string &shown) {
+    out.push_back({name, key, shown});
+  };
+  auto exact = [](double v) { return fmt::format("{:.17g}", v); };
+  auto num = [](double v) { return fmt::format("{:.10g}", v); };
+  auto num_or_no = [&](double v) { return v == 0.0 ? std::string("no") : num(v); };
+  double dvals[RESTART_NREAL];
+  int ivals[RESTART_NINT];
+  restart_values(dvals, ivals);
+  for (int k = 0; k < RESTART_NREAL; k++) {
+    if (!RESTART_REAL_NAMES[k]) continue;
+    const std::string name = RESTART_REAL_NAMES[k];
+    add(name, exact(dvals[k]), (name == "contact" || name == "crackcut") ? num_or_no(dvals[k]) : num(dvals[k]));
+  }
+  const char *kernels[] = {"cubic", "wendland"}, *planes[] = {"stress", "strain"}, *corr[] = {"no", "yes", "full"};
+  const char *dtc[] = {"no", "warn", "error"}, *yn[] = {"no", "yes"};
+  const char *const *words[RESTART_NINT] = {kernels, planes, corr, yn, dtc};
+  const int nwords[RESTART_NINT] = {2, 2, 3, 2, 3};
+  for (int k = 0; k < RESTART_NINT; k++) {
+    const int v = ivals[k];
+    add(RESTART_INT_NAMES[k], std::to_string(v), (v >= 0 && v < nwords[k]) ? words[k][v] : std::to_string(v));
+  }
+  add("failgroup", failgroup, failgroup);
+  add("failure criterion", fmodel->name, fmodel->name);
+  // fissures: every coordinate
+  const int nseg = seg.size() / segstride;
+  std::string key = std::to_string(segstride) + ":";
+  for (double v : seg) key += exact(v) + " ";
+  add("fissures", key,
+      nseg ? fmt::format("{} {}", nseg, segstride == SPHFRAC_NS::DISC_STRIDE ? "discs" : "segments")
+           : std::string("none"));
+  // per type: coefficients set or not, rho0 E nu, the model's coefficients, prefailed
+  const int ncoeff = fmodel->ncoeff;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    const std::string of = fmt::format(" of type {}", i);
+    const int set = allocated ? setflag[i][i] : 0;
+    add("pair_coeff" + of, std::to_string(set), set ? "set" : "not set");
+    if (!set) continue;
+    double vals[3 + FAILURE_MAXCOEFF];
+    type_values(i, vals);
+    const char *names[3] = {"rho0", "E", "nu"};
+    for (int k = 0; k < 3; k++) add(names[k] + of, exact(vals[k]), num(vals[k]));
+    for (int k = 0; k < ncoeff; k++) {
+      const std::string cname = FAILURE_COEFF_NAMES[k];
+      const double v = vals[3 + k];
+      std::string shown = num(v);
+      if (cname == "phi") shown = num(v / DEG2RAD);
+      if ((cname == "KIc" || cname == "Gf") && v == 0.0) shown = "none";
+      add(cname + of, exact(v), shown);
+    }
+    add("prefailed" + of, std::to_string(prefailed[i]), prefailed[i] ? "yes" : "no");
+  }
+  return out;
+}
+
+/* ----------------------------------------------------------------------
+   first init after read_restart: the settings in force (the restart's, or
+   those of a pair_style / pair_coeff given after read_restart) against the
+   restart's. The state of a resumed run was produced with the restart's
+   settings; continuing it under others would label the result with
+   settings that did not produce it, so a changed setting is an error.
+   Numerical controls that leave the state alone (cfl, dtcheck) may change.
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::check_resumed_settings()
+{
+  restart_check = 0;
+  const std::vector<NamedSetting> now = restart_settings();
+  auto find = [](const std::vector<NamedSetting> &list, const std::string &name) -> const NamedSetting * {
+    for (const auto &e : list)
+      if (e.name == name) return &e;
+    return nullptr;
+  };
+  std::vector<std::string> changed, applied;
+  auto compare = [&](const NamedSetting *ref, const NamedSetting *cur, const std::string &name) {
+    const std::string was = ref ? ref->shown : std::string("none"), is = cur ? cur->shown : std::string("none");
+    if (ref && cur && ref->key == cur->key) return;
+    // a value not kept for the restart's criterion (KIc of mohr/coulomb) and not given now
+    if ((!ref || !cur) && was == is) return;
+    std::string what = fmt::format("{}: {} in the restart, {} now", name, was, is);
+    if (was == is) what += " (different values)";
+    if (changeable_on_resume(name)) applied.push_back(what);
+    else changed.push_back(what);
+  };
+  for (const auto &ref : restart_ref) compare(&ref, find(now, ref.name), ref.name);
+  for (const auto &cur : now)
+    if (!find(restart_ref, cur.name)) compare(nullptr, &cur, cur.name);
+  if (!changed.empty()) {
+    std::string list;
+    for (const auto &c : changed) list += (list.empty() ? "" : "; ") + c;
+    error->all(FLERR, "pair sphfrac: the settings after read_restart differ from those the restart file was "
+               "written with: {}. The resumed state was produced with the restart's settings, and a run that "
+               "continued it under others would report results for settings that did not produce them: give "
+               "the settings of the run that wrote the restart (the same -var values), or start a new run from "
+               "the data file (only cfl, dtcheck and energycheck may change on resume)", list);
+  }
+  if (comm->me == 0)
+    for (const auto &a : applied) utils::logmesg(lmp, "pair sphfrac: resumed with a changed setting, applied: {}\n", a);
+}
+
 void PairSPHFrac::write_restart_settings(FILE *fp)
 {
   const int head[2] = {RESTART_MAGIC, RESTART_VERSION};
@@ -1879,9 +2025,10 @@ void PairSPHFrac::write_restart_settings(FILE *fp)
   // the simulated time is kept here (LAMMPS' own 'time' does not survive a restart in every
   // version): the clock base, so that the resumed run computes the same times bit for bit
   sync_clock(update->ntimestep);
-  const int nd = 10, ni = 5;
-  double dvals[nd] = {h, alpha, beta, eps_as, npow, contact, cfl, clock_t0, (double) clock_step0, crackcut};
-  int ivals[ni] = {kernel, plane_strain, correct, failure_on, dtcheck};
+  const int nd = RESTART_NREAL, ni = RESTART_NINT;
+  double dvals[nd];
+  int ivals[ni];
+  restart_values(dvals, ivals);
   const int counts[2] = {nd, ni};
   fwrite(counts, sizeof(int), 2, fp);
   fwrite(dvals, sizeof(double), nd, fp);
@@ -1909,7 +2056,7 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   if (head[1] != RESTART_VERSION)
     error->all(FLERR, "pair sphfrac: the restart file has format version {}, this build reads version {} only",
                head[1], RESTART_VERSION);
-  const int nd = 10, ni = 5;
+  const int nd = RESTART_NREAL, ni = RESTART_NINT;
   if (me == 0) utils::sfread(FLERR, head + 2, sizeof(int), 2, fp, nullptr, error);
   MPI_Bcast(head + 2, 2, MPI_INT, 0, world);
   if (head[2] != nd || head[3] != ni)
@@ -1965,6 +2112,7 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   clock_step0 = (bigint) dvals[8];
   clock_dt = update->dt;
   clock_last = update->ntimestep;
+  clock_restored = 1;
   crackcut = dvals[9];
   kernel = ivals[0];
   plane_strain = ivals[1];

@@ -170,6 +170,22 @@ class PairSPHFrac : public Pair {
 
   double elapsed_time() const;
   void sync_clock(bigint done_step);
+  int clock_restored;    // the clock came from a restart file: a re-issued pair_style keeps it
+
+  // resumed runs: every setting a restart file keeps, by name (key: exact value, shown: as the
+  // input gives it), taken at read_restart and compared at the first init with the settings then
+  // in force (pair_style / pair_coeff re-issued after read_restart): a changed material, failure
+  // or discretisation setting is an error, a changed numerical control (cfl, dtcheck) is applied
+  // and logged
+  struct NamedSetting {
+    std::string name, key, shown;
+  };
+  std::vector<NamedSetting> restart_ref;
+  int restart_check;
+  std::vector<NamedSetting> restart_settings() const;
+  void check_resumed_settings();
+  void restart_values(double *dvals, int *ivals) const;
+  void type_values(int i, double *vals) const;
   void allocate();
   void grow_work();
   void create_state_fix();

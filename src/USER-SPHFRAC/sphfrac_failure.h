@@ -38,6 +38,8 @@ struct FailureParams {
 };
 
 static constexpr int FAILURE_MAXCOEFF = 5;
+// names of the coefficients in failure_params_pack() order (messages; phi is packed in radians)
+static constexpr const char *FAILURE_COEFF_NAMES[FAILURE_MAXCOEFF] = {"sigma_t", "c", "phi", "KIc", "Gf"};
 
 inline void failure_params_pack(const FailureParams &p, double v[FAILURE_MAXCOEFF])
 {

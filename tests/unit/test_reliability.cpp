@@ -629,3 +629,127 @@ TEST(Resume, FragmentedStateResumes)
   close_lammps(lmp);
   EXPECT_NE(msg2.find("h = 0.004 is too small: 64 of 64 intact particles have no neighbour"), std::string::npos) << msg2;
 }
+
+// a resumed deck that changes a material or failure setting is refused by name, with the restart's
+// value and the new one (it ran silently with the restart's values); the same settings resume
+TEST(Resume, ChangedSettingsAreRefusedByName)
+{
+  const std::string dir = fresh_dir("resume_changed");
+  const std::vector<std::string> common = {"nx", "20", "dumpevery", "0", "every", "50", "thermoevery", "100000"};
+  auto first = common;
+  first.insert(first.end(), {"restartevery", "100", "maxstrain", "2e-5"});
+  run_example_deck(dir, first);
+  auto changed = common;
+  changed.insert(changed.end(), {"resume", "restart.tension.100", "KIc", "0.9e6", "crackcut", "yes", "sigt", "2e6"});
+  std::string msg;
+  try {
+    run_example_deck(dir, changed);
+  } catch (std::runtime_error &e) {
+    msg = e.what();
+  }
+  auto same = common;
+  same.insert(same.end(), {"resume", "restart.tension.100", "maxstrain", "3e-5"});
+  std::string msg_same;
+  try {
+    run_example_deck(dir, same);
+  } catch (std::runtime_error &e) {
+    msg_same = e.what();
+  }
+  remove_dir(dir);
+  for (const char *e : {"the settings after read_restart differ from those the restart file was written with",
+                        "crackcut: no in the restart, 0.85 now", "failure criterion: mohr/coulomb in the restart, nonlocal now",
+                        "sigma_t of type 1: 1000000 in the restart, 2000000 now", "KIc of type 1: none in the restart, 900000 now"})
+    EXPECT_NE(msg.find(e), std::string::npos) << "'" << e << "' not in: " << msg;
+  EXPECT_EQ(msg_same, "") << "the same settings must resume";
+}
+
+// every setting the restart keeps is compared: one changed at a time after read_restart is named;
+// cfl and dtcheck (numerical controls of the time step check) may change and are logged
+struct ResumeChange {
+  const char *name, *pair, *coeff, *expect;    // pair, coeff: the lines after read_restart ("" = unchanged)
+};
+class ResumeChanged : public ::testing::TestWithParam<ResumeChange> {};
+
+TEST_P(ResumeChanged, IsNamed)
+{
+  const ResumeChange &c = GetParam();
+  const std::string name = c.name;
+  const bool nonlocal = name.rfind("nl_", 0) == 0;
+  const std::string fiss = tmp_path("changed.fissures"), fiss2 = tmp_path("changed2.fissures");
+  write_file(fiss, "0.02 0.035 0.05 0.035\n");
+  write_file(fiss2, "0.02 0.035 0.05 0.045\n");
+  const std::string base_pair = std::string("pair_style sphfrac h 0.012 failgroup body") +
+                                (nonlocal ? " failure nonlocal" : "") + " fissures " + fiss;
+  const std::string base_coeff = std::string("pair_coeff * * 2600 17e9 0.2 1e6 3e6 30") + (nonlocal ? " KIc 2e5" : "");
+  const std::string file = tmp_path("changed_" + name + ".restart");
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(8, 8, 0.01) + base_pair + "\n" + base_coeff + "\nfix nve all nve\nrun 5\n"
+                    "write_restart " + file + "\n");
+  close_lammps(lmp);
+  std::string pair = std::string(c.pair).empty() ? base_pair : std::string(c.pair);
+  if (name == "fissures_moved") pair = base_pair.substr(0, base_pair.find(" fissures ")) + " fissures " + fiss2;
+  else if (!std::string(c.pair).empty() && name != "fissures_none") pair += " fissures " + fiss;
+  const std::string coeff = std::string(c.coeff).empty() ? base_coeff : std::string(c.coeff);
+  const std::string log = tmp_path("changed_" + name + ".log");
+  lmp = open_lammps({"-log", log});
+  const std::string msg =
+      error_of(lmp, "read_restart " + file + "\nneighbor 0.003 bin\nfix nve all nve\n" + pair + "\n" + coeff + "\nrun 0\n");
+  close_lammps(lmp);
+  std::string text;
+  for (const auto &l : read_lines(log)) text += l + "\n";
+  shell("rm -f " + file + " " + fiss + " " + fiss2 + " " + log);
+  const std::string expect = c.expect;
+  if (expect.empty() || expect.rfind("applied: ", 0) == 0) {
+    EXPECT_EQ(msg, "");
+    if (!expect.empty()) EXPECT_NE(text.find(expect), std::string::npos) << "'" << expect << "' not in the log:\n" << text;
+  } else {
+    EXPECT_NE(msg.find("the settings after read_restart differ"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(expect), std::string::npos) << "'" << expect << "' not in: " << msg;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Settings, ResumeChanged,
+    ::testing::Values(
+        ResumeChange{"same", "", "", ""},
+        ResumeChange{"nl_same", "", "", ""},
+        ResumeChange{"h", "pair_style sphfrac h 0.013 failgroup body", "", "h: 0.012 in the restart, 0.013 now"},
+        ResumeChange{"kernel", "pair_style sphfrac h 0.012 failgroup body kernel wendland", "",
+                     "kernel: cubic in the restart, wendland now"},
+        ResumeChange{"plane", "pair_style sphfrac h 0.012 failgroup body plane strain", "",
+                     "plane: stress in the restart, strain now"},
+        ResumeChange{"visc", "pair_style sphfrac h 0.012 failgroup body visc 1 0.5", "",
+                     "visc beta: 0 in the restart, 0.5 now"},
+        ResumeChange{"astress", "pair_style sphfrac h 0.012 failgroup body astress 0.2 4", "",
+                     "astress epsilon: 0.3 in the restart, 0.2 now"},
+        ResumeChange{"correct", "pair_style sphfrac h 0.012 failgroup body correct full", "",
+                     "correct: yes in the restart, full now"},
+        ResumeChange{"failure", "pair_style sphfrac h 0.012 failgroup body failure no", "",
+                     "failure: yes in the restart, no now"},
+        ResumeChange{"crackcut", "pair_style sphfrac h 0.012 failgroup body crackcut 0.5", "",
+                     "crackcut: no in the restart, 0.5 now"},
+        ResumeChange{"failgroup", "pair_style sphfrac h 0.012 failgroup all", "", "failgroup: body in the restart, all now"},
+        ResumeChange{"contact", "pair_style sphfrac h 0.012 failgroup body contact 0.5", "",
+                     "contact: no in the restart, 0.5 now"},
+        ResumeChange{"fissures_none", "pair_style sphfrac h 0.012 failgroup body", "",
+                     "fissures: 1 segments in the restart, none now"},
+        ResumeChange{"fissures_moved", "", "", "fissures: 1 segments in the restart, 1 segments now (different values)"},
+        ResumeChange{"rho0", "", "pair_coeff * * 2500 17e9 0.2 1e6 3e6 30", "rho0 of type 1: 2600 in the restart, 2500 now"},
+        ResumeChange{"E", "", "pair_coeff * * 2600 18e9 0.2 1e6 3e6 30", "E of type 1: 1.7e+10 in the restart, 1.8e+10 now"},
+        ResumeChange{"nu", "", "pair_coeff * * 2600 17e9 0.25 1e6 3e6 30", "nu of type 1: 0.2 in the restart, 0.25 now"},
+        ResumeChange{"sigt", "", "pair_coeff * * 2600 17e9 0.2 2e6 3e6 30",
+                     "sigma_t of type 1: 1000000 in the restart, 2000000 now"},
+        ResumeChange{"coh", "", "pair_coeff * * 2600 17e9 0.2 1e6 4e6 30", "c of type 1: 3000000 in the restart, 4000000 now"},
+        ResumeChange{"phi", "", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 35", "phi of type 1: 30 in the restart, 35 now"},
+        ResumeChange{"prefailed", "", "pair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30 prefailed",
+                     "prefailed of type 2: no in the restart, yes now"},
+        ResumeChange{"nl_kic", "", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 KIc 3e5",
+                     "KIc of type 1: 200000 in the restart, 300000 now"},
+        ResumeChange{"nl_gf", "", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 Gf 5", "Gf of type 1: none in the restart, 5 now"},
+        ResumeChange{"nl_to_local", "pair_style sphfrac h 0.012 failgroup body", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30",
+                     "failure criterion: nonlocal in the restart, mohr/coulomb now"},
+        ResumeChange{"cfl", "pair_style sphfrac h 0.012 failgroup body cfl 0.25", "",
+                     "applied: cfl: 0.3 in the restart, 0.25 now"},
+        ResumeChange{"dtcheck", "pair_style sphfrac h 0.012 failgroup body dtcheck warn", "",
+                     "applied: dtcheck: error in the restart, warn now"}),
+    [](const ::testing::TestParamInfo<ResumeChange> &info) { return std::string(info.param.name); });
