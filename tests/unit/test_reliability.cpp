@@ -406,3 +406,350 @@ TEST(Checks, PureFunctions)
   EXPECT_FALSE(kappa_valid(2));
   EXPECT_FALSE(kappa_valid(-1));
 }
+
+// ---- issue 24: loading fixes, resumed runs, set-up checks ---------------------------------
+
+// a 12 x 16 plate (spacing 5 mm) between a bottom platen and `top` (platen commands at the top
+// face, group all), for `steps` steps; returns the named values afterwards
+static std::vector<double> platen_run(const std::string &top, const std::string &steps,
+                                      const std::vector<std::string> &values)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(12, 16, 0.005, "", "2600 17e9 0.2 1e9 3e9 30") +
+                        "fix nve all nve\n"
+                        "variable ytop equal $(bound(all,ymax)+0.0025)\n"
+                        "variable ybot equal $(bound(all,ymin)-0.0025)\n" +
+                        top + "fix b all sphfrac/platen 17e9 plane 0 ${ybot} 0 0 1 0 offset 0.0025\n" + steps);
+  std::vector<double> out;
+  for (const auto &v : values) out.push_back(evaluate(lmp, v));
+  close_lammps(lmp);
+  return out;
+}
+
+TEST(Platen, TwoOnOneFaceKeepTheEnergyBalance)
+{
+  // two platens of stiffness K/2 on the same face push as one of K; the work of each must be taken
+  // with the complete force on its atoms (both platens' forces), not the partial force array at its
+  // post_force (the first platen then saw the second one's force as missing and its work fell
+  // below zero: "numerical instability at step 521")
+  const std::string move = " plane 0 ${ytop} 0 0 -1 0 move 0 -0.05 0 ramp 2e-5 offset 0.0025\n";
+  const auto one = platen_run("fix t1 all sphfrac/platen 17e9" + move, "run 1500\n", {"f_t1[10]", "f_t1[4]", "f_b[4]"});
+  std::vector<double> two;
+  std::string msg;
+  try {
+    // in two runs: the run boundary must not count a step twice
+    two = platen_run("fix t1 all sphfrac/platen 8.5e9" + move + "fix t2 all sphfrac/platen 8.5e9" + move,
+                     "run 700\nrun 800\n", {"f_t1[10]", "f_t2[10]", "f_t1[4]", "f_t2[4]", "f_b[4]"});
+  } catch (std::runtime_error &e) {
+    msg = e.what();
+  }
+  ASSERT_EQ(msg, "") << "two platens on one face must pass the energy check";
+  printf("[ measured ] top load %.6g N (one platen) vs %.6g + %.6g N (two), bottom %.6g N; work %.8g J vs "
+         "%.8g + %.8g J\n", one[1], two[2], two[3], two[4], one[0], two[0], two[1]);
+  EXPECT_GT(one[1], 1e5) << "the platens must carry load";
+  EXPECT_NEAR(two[2] + two[3], one[1], 1e-9 * one[1]);
+  EXPECT_NEAR(two[0], two[1], 1e-12 * one[0]);
+  EXPECT_NEAR(two[0] + two[1], one[0], 1e-7 * one[0]);
+}
+
+TEST(Platen, PushingAGripAddsTheWorkOfTheGripAlone)
+{
+  // a grip (sphfrac/pull, top rows) compresses the plate against a held bottom grip; a platen
+  // pushes the top grip as well. The grip imposes the motion, so the plate evolves as without
+  // the platen, and the work put in (platen + grips) must equal the grips' work without it: the
+  // platen's force, which the grip absorbs, moves the held atoms at the grip's speed, no faster
+  const std::string grips = "fix t top sphfrac/pull NULL -0.05 NULL ramp 2e-5\nfix g bot sphfrac/pull NULL 0 NULL\n";
+  auto run = [&](bool platen) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate_commands(12, 16, 0.005, "", "2600 17e9 0.2 1e9 3e9 30") + "fix nve all nve\n" +
+                          (platen ? "fix p all sphfrac/platen 17e9 plane 0 $(bound(all,ymax)+0.0025) 0 0 -1 0 "
+                                    "move 0 -0.1 0 ramp 2e-5 offset 0.0025\n"
+                                  : "") +
+                          grips + "run 2000\n");
+    std::vector<double> out = {evaluate(lmp, "f_t[10]") + evaluate(lmp, "f_g[10]"), evaluate(lmp, "f_t[4]"),
+                               platen ? evaluate(lmp, "f_p[10]") : 0.0, platen ? evaluate(lmp, "f_p[4]") : 0.0};
+    close_lammps(lmp);
+    return out;
+  };
+  const auto alone = run(false), both = run(true);
+  printf("[ measured ] grip reaction %.8g N alone, %.8g N with the platen (platen load %.6g N); work %.8g J "
+         "alone, %.8g (grips) + %.8g (platen) = %.8g J\n", alone[1], both[1], both[3], alone[0], both[0], both[2],
+         both[0] + both[2]);
+  ASSERT_GT(both[3], 10 * std::fabs(alone[1])) << "the platen must push the grip hard";
+  EXPECT_NEAR(both[1] - both[3], alone[1], 1e-12 * both[3]) << "the grip absorbs the platen's force; the plate is unchanged";
+  EXPECT_NEAR(both[0] + both[2], alone[0], 1e-4 * alone[0]);
+}
+
+// a platen that starts inside the specimen is refused at its first setup with where the face and
+// the specimen surface are (it used to end in "reduce the timestep or increase artificial
+// viscosity"); one that starts touching runs, and a restored one (a loaded contact) is not checked
+// (Platen.SplitRunMatchesUnsplitRun in test_styles restarts with the contact loaded)
+struct PlatenStart {
+  const char *name, *fix;
+  std::vector<const char *> expect;
+};
+class PlatenStartInside : public ::testing::TestWithParam<PlatenStart> {};
+
+TEST_P(PlatenStartInside, IsRefusedWithTheOverlap)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, plate_commands(12, 16, 0.005) + "fix nve all nve\n" + GetParam().fix + "run 10\n");
+  close_lammps(lmp);
+  for (const char *e : GetParam().expect) EXPECT_NE(msg.find(e), std::string::npos) << "'" << e << "' not in: " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Overlap, PlatenStartInside,
+    ::testing::Values(
+        // top atoms at y = 0.0775, offset 0.0025: the face belongs at 0.08; at 0.07 the top two rows
+        // are inside, the top one by 0.01
+        PlatenStart{"plane", "fix top all sphfrac/platen 1.7e10 plane 0 0.07 0 0 -1 0 move 0 -0.1 0 offset 0.0025\n",
+                    {"fix sphfrac/platen top: the platen face starts inside the specimen: 24 atom(s) of group 'all'",
+                     "by 0.01 (allowed at the start: 2.5e-06)", "passes through (0, 0.07, 0) with the normal (0, -1, 0)",
+                     "is 0.01 behind it, through (0, 0.08, 0)"}},
+        // a roller of radius 0.01 with its axis 0.0075 above the top middle atom (0.0325, 0.0775)
+        PlatenStart{"roller", "fix roll all sphfrac/platen 1.7e10 cylinder 0.0325 0.085 0 0.01 offset 0.0025\n",
+                    {"fix sphfrac/platen roll: the roller starts inside the specimen:",
+                     "the deepest (atom 187 at (0.0325, 0.0775, 0)) by 0.005",
+                     "the specimen surface (nearest atom - offset) is 0.005 from it: use a radius <= 0.005"}}),
+    [](const ::testing::TestParamInfo<PlatenStart> &info) { return std::string(info.param.name); });
+
+TEST(Platen, StartingInTouchRuns)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, plate_commands(12, 16, 0.005) + "fix nve all nve\n"
+                                   "fix top all sphfrac/platen 1.7e10 plane 0 0.08 0 0 -1 0 move 0 -0.1 0 offset 0.0025\n"
+                                   "fix roll all sphfrac/platen 1.7e10 cylinder 0.0325 0.09 0 0.01 offset 0.0025\n"
+                                   "run 10\n");
+  close_lammps(lmp);
+  EXPECT_EQ(msg, "");
+}
+
+TEST(Platen, ResumedLoadedContactIsNotRefused)
+{
+  // at the restart the top row is pressed into the contact distance by the load (F/K per atom,
+  // here a soft K): the restored platen continues, its start is not checked again
+  const std::string file = tmp_path("platen_loaded.restart");
+  const std::string fixes = "fix nve all nve\n"
+                            "fix top all sphfrac/platen 1.7e9 plane 0 0.08 0 0 -1 0 move 0 -0.1 0 ramp 2e-5 offset 0.0025\n"
+                            "fix bot all sphfrac/platen 1.7e9 plane 0 0 0 0 1 0 offset 0.0025\n";
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(12, 16, 0.005, "failure no") + fixes + "run 600\nwrite_restart " + file + "\n");
+  const double load = evaluate(lmp, "f_top[4]");
+  close_lammps(lmp);
+  lmp = open_lammps();
+  const std::string msg = error_of(lmp, "read_restart " + file + "\nneighbor 0.0015 bin\n" + fixes + "run 10\n");
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  const double overlap = load / 12 / 1.7e9;    // the top row of 12 atoms
+  printf("[ measured ] load at the restart %.4g N: about %.3g m into the contact distance per atom\n", load, overlap);
+  EXPECT_GT(overlap, 2 * 1e-3 * 0.0025) << "the contact must be loaded beyond the start tolerance";
+  EXPECT_EQ(msg, "");
+}
+
+// SPHFRAC_NEARLIST accepts on and off (like SPHFRAC_ISA, any other value is refused, not taken as on)
+TEST(Environment, NearListValueIsChecked)
+{
+  const char *old = getenv("SPHFRAC_NEARLIST");
+  const std::string saved = old ? old : "";
+  std::string msg_bad, msg_on, msg_off;
+  for (auto *val : {"bogus", "on", "off"}) {
+    setenv("SPHFRAC_NEARLIST", val, 1);
+    LAMMPS *lmp = open_lammps();
+    const std::string msg = error_of(lmp, plate_commands(6, 6, 0.01) + "fix nve all nve\nrun 0\n");
+    close_lammps(lmp);
+    (std::string(val) == "bogus" ? msg_bad : (std::string(val) == "on" ? msg_on : msg_off)) = msg;
+  }
+  if (old) setenv("SPHFRAC_NEARLIST", saved.c_str(), 1);
+  else unsetenv("SPHFRAC_NEARLIST");
+  EXPECT_NE(msg_bad.find("environment variable SPHFRAC_NEARLIST = 'bogus' is not one of on, off"), std::string::npos)
+      << msg_bad;
+  EXPECT_EQ(msg_on, "");
+  EXPECT_EQ(msg_off, "");
+}
+
+// failure nonlocal asks the toughness of the types that can fail only: a prefailed type (the notch)
+// needs none (it was refused with "needs the fracture toughness of every type ... type 2")
+TEST(Toughness, PrefailedTypeNeedsNoToughness)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string deck =
+      plate_commands(20, 24, 0.005, "failure nonlocal failgroup body", "2600 17e9 0.2 1e6 3e6 30 KIc 2e5",
+                     "region notch block INF 6 12 13 INF INF\nset region notch type 2\n") +
+      "pair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30 prefailed\nfix nve all nve\n"
+      "fix top top sphfrac/pull 0 0.01 0 ramp 1e-4\nfix bot bot sphfrac/pull 0 -0.01 0 ramp 1e-4\nrun 20\n";
+  const std::string msg = error_of(lmp, deck);
+  const int natoms = (int) (msg.empty() ? evaluate(lmp, "count(all)") : 0.0);
+  const auto mode = msg.empty() ? gather(lmp, "mode") : std::vector<double>();
+  close_lammps(lmp);
+  ASSERT_EQ(msg, "");
+  int n2 = 0;
+  for (double m : mode) n2 += (m == 2.0);
+  EXPECT_EQ(natoms, 480);
+  EXPECT_EQ(n2, 6) << "the notch particles start as fissure particles";
+  // a type that can fail still needs it
+  lmp = open_lammps();
+  const std::string msg2 =
+      error_of(lmp, plate_commands(6, 6, 0.01, "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 2e5") +
+                        "pair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30\nrun 0\n");
+  close_lammps(lmp);
+  EXPECT_NE(msg2.find("needs the fracture toughness of every type: add 'KIc value' (or 'Gf value') to pair_coeff of "
+                      "type 2 (only a 'prefailed' type, which cannot fail, needs none)"),
+            std::string::npos)
+      << msg2;
+}
+
+// a restart after heavy fragmentation resumes: the spacing check of the set-up (h against the
+// spacing of the intact particles) is for a new specimen, not for a damaged one (it refused it with
+// "h = 0.012 is too small: 9 of 9 intact particles have no neighbour within the support radius")
+TEST(Resume, FragmentedStateResumes)
+{
+  const std::string file = tmp_path("fragmented.restart");
+  LAMMPS *lmp = open_lammps();
+  // an 8 x 8 plate run a few steps, then every particle but one in three along x and y failed
+  // (mode 3): the 9 left intact are 3 spacings apart, beyond the support 2h = 2.4 spacings
+  run_commands(lmp, plate_commands(8, 8, 0.01) + "fix nve all nve\nrun 5\n"
+                    "variable keep atom \"(floor(x/0.01)%3==0)*(floor(y/0.01)%3==0)\"\n"
+                    "variable m atom \"1+2*(1-v_keep)\"\nset group all i_mode v_m\nwrite_restart " + file + "\n");
+  close_lammps(lmp);
+  lmp = open_lammps();
+  const std::string msg = error_of(lmp, "read_restart " + file + "\nneighbor 0.003 bin\nfix nve all nve\n"
+                                        "compute st all sphfrac/status\nthermo_style custom step c_st[1] c_st[3]\nrun 10\n");
+  const double intact = msg.empty() ? evaluate(lmp, "c_st[1]") : -1.0;
+  const double failed = msg.empty() ? evaluate(lmp, "c_st[3]") : -1.0;
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  EXPECT_EQ(msg, "") << "a fragmented state must resume";
+  EXPECT_EQ(intact, 9.0);
+  EXPECT_EQ(failed, 55.0);
+  // the same particles as a new specimen (no state yet) are still checked: h below the spacing
+  lmp = open_lammps();
+  const std::string msg2 = error_of(lmp, plate_commands(8, 8, 0.01, "", "2600 17e9 0.2 1e6 3e6 30") +
+                                             "pair_style sphfrac h 0.004\nfix nve all nve\ntimestep 1e-8\nrun 0\n");
+  close_lammps(lmp);
+  EXPECT_NE(msg2.find("h = 0.004 is too small: 64 of 64 intact particles have no neighbour"), std::string::npos) << msg2;
+}
+
+// a resumed deck that changes a material or failure setting is refused by name, with the restart's
+// value and the new one (it ran silently with the restart's values); the same settings resume
+TEST(Resume, ChangedSettingsAreRefusedByName)
+{
+  const std::string dir = fresh_dir("resume_changed");
+  const std::vector<std::string> common = {"nx", "20", "dumpevery", "0", "every", "50", "thermoevery", "100000"};
+  auto first = common;
+  first.insert(first.end(), {"restartevery", "100", "maxstrain", "2e-5"});
+  run_example_deck(dir, first);
+  auto changed = common;
+  changed.insert(changed.end(), {"resume", "restart.tension.100", "KIc", "0.9e6", "crackcut", "yes", "sigt", "2e6"});
+  std::string msg;
+  try {
+    run_example_deck(dir, changed);
+  } catch (std::runtime_error &e) {
+    msg = e.what();
+  }
+  auto same = common;
+  same.insert(same.end(), {"resume", "restart.tension.100", "maxstrain", "3e-5"});
+  std::string msg_same;
+  try {
+    run_example_deck(dir, same);
+  } catch (std::runtime_error &e) {
+    msg_same = e.what();
+  }
+  remove_dir(dir);
+  for (const char *e : {"the settings after read_restart differ from those the restart file was written with",
+                        "crackcut: no in the restart, 0.85 now", "failure criterion: mohr/coulomb in the restart, nonlocal now",
+                        "sigma_t of type 1: 1000000 in the restart, 2000000 now", "KIc of type 1: none in the restart, 900000 now"})
+    EXPECT_NE(msg.find(e), std::string::npos) << "'" << e << "' not in: " << msg;
+  EXPECT_EQ(msg_same, "") << "the same settings must resume";
+}
+
+// every setting the restart keeps is compared: one changed at a time after read_restart is named;
+// cfl and dtcheck (numerical controls of the time step check) may change and are logged
+struct ResumeChange {
+  const char *name, *pair, *coeff, *expect;    // pair, coeff: the lines after read_restart ("" = unchanged)
+};
+class ResumeChanged : public ::testing::TestWithParam<ResumeChange> {};
+
+TEST_P(ResumeChanged, IsNamed)
+{
+  const ResumeChange &c = GetParam();
+  const std::string name = c.name;
+  const bool nonlocal = name.rfind("nl_", 0) == 0;
+  const std::string fiss = tmp_path("changed.fissures"), fiss2 = tmp_path("changed2.fissures");
+  write_file(fiss, "0.02 0.035 0.05 0.035\n");
+  write_file(fiss2, "0.02 0.035 0.05 0.045\n");
+  const std::string base_pair = std::string("pair_style sphfrac h 0.012 failgroup body") +
+                                (nonlocal ? " failure nonlocal" : "") + " fissures " + fiss;
+  const std::string base_coeff = std::string("pair_coeff * * 2600 17e9 0.2 1e6 3e6 30") + (nonlocal ? " KIc 2e5" : "");
+  const std::string file = tmp_path("changed_" + name + ".restart");
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(8, 8, 0.01) + base_pair + "\n" + base_coeff + "\nfix nve all nve\nrun 5\n"
+                    "write_restart " + file + "\n");
+  close_lammps(lmp);
+  std::string pair = std::string(c.pair).empty() ? base_pair : std::string(c.pair);
+  if (name == "fissures_moved") pair = base_pair.substr(0, base_pair.find(" fissures ")) + " fissures " + fiss2;
+  else if (!std::string(c.pair).empty() && name != "fissures_none") pair += " fissures " + fiss;
+  const std::string coeff = std::string(c.coeff).empty() ? base_coeff : std::string(c.coeff);
+  const std::string log = tmp_path("changed_" + name + ".log");
+  lmp = open_lammps({"-log", log});
+  const std::string msg =
+      error_of(lmp, "read_restart " + file + "\nneighbor 0.003 bin\nfix nve all nve\n" + pair + "\n" + coeff + "\nrun 0\n");
+  close_lammps(lmp);
+  std::string text;
+  for (const auto &l : read_lines(log)) text += l + "\n";
+  shell("rm -f " + file + " " + fiss + " " + fiss2 + " " + log);
+  const std::string expect = c.expect;
+  if (expect.empty() || expect.rfind("applied: ", 0) == 0) {
+    EXPECT_EQ(msg, "");
+    if (!expect.empty()) EXPECT_NE(text.find(expect), std::string::npos) << "'" << expect << "' not in the log:\n" << text;
+  } else {
+    EXPECT_NE(msg.find("the settings after read_restart differ"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(expect), std::string::npos) << "'" << expect << "' not in: " << msg;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Settings, ResumeChanged,
+    ::testing::Values(
+        ResumeChange{"same", "", "", ""},
+        ResumeChange{"nl_same", "", "", ""},
+        ResumeChange{"h", "pair_style sphfrac h 0.013 failgroup body", "", "h: 0.012 in the restart, 0.013 now"},
+        ResumeChange{"kernel", "pair_style sphfrac h 0.012 failgroup body kernel wendland", "",
+                     "kernel: cubic in the restart, wendland now"},
+        ResumeChange{"plane", "pair_style sphfrac h 0.012 failgroup body plane strain", "",
+                     "plane: stress in the restart, strain now"},
+        ResumeChange{"visc", "pair_style sphfrac h 0.012 failgroup body visc 1 0.5", "",
+                     "visc beta: 0 in the restart, 0.5 now"},
+        ResumeChange{"astress", "pair_style sphfrac h 0.012 failgroup body astress 0.2 4", "",
+                     "astress epsilon: 0.3 in the restart, 0.2 now"},
+        ResumeChange{"correct", "pair_style sphfrac h 0.012 failgroup body correct full", "",
+                     "correct: yes in the restart, full now"},
+        ResumeChange{"failure", "pair_style sphfrac h 0.012 failgroup body failure no", "",
+                     "failure: yes in the restart, no now"},
+        ResumeChange{"crackcut", "pair_style sphfrac h 0.012 failgroup body crackcut 0.5", "",
+                     "crackcut: no in the restart, 0.5 now"},
+        ResumeChange{"failgroup", "pair_style sphfrac h 0.012 failgroup all", "", "failgroup: body in the restart, all now"},
+        ResumeChange{"contact", "pair_style sphfrac h 0.012 failgroup body contact 0.5", "",
+                     "contact: no in the restart, 0.5 now"},
+        ResumeChange{"fissures_none", "pair_style sphfrac h 0.012 failgroup body", "",
+                     "fissures: 1 segments in the restart, none now"},
+        ResumeChange{"fissures_moved", "", "", "fissures: 1 segments in the restart, 1 segments now (different values)"},
+        ResumeChange{"rho0", "", "pair_coeff * * 2500 17e9 0.2 1e6 3e6 30", "rho0 of type 1: 2600 in the restart, 2500 now"},
+        ResumeChange{"E", "", "pair_coeff * * 2600 18e9 0.2 1e6 3e6 30", "E of type 1: 1.7e+10 in the restart, 1.8e+10 now"},
+        ResumeChange{"nu", "", "pair_coeff * * 2600 17e9 0.25 1e6 3e6 30", "nu of type 1: 0.2 in the restart, 0.25 now"},
+        ResumeChange{"sigt", "", "pair_coeff * * 2600 17e9 0.2 2e6 3e6 30",
+                     "sigma_t of type 1: 1000000 in the restart, 2000000 now"},
+        ResumeChange{"coh", "", "pair_coeff * * 2600 17e9 0.2 1e6 4e6 30", "c of type 1: 3000000 in the restart, 4000000 now"},
+        ResumeChange{"phi", "", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 35", "phi of type 1: 30 in the restart, 35 now"},
+        ResumeChange{"prefailed", "", "pair_coeff 2 2 2600 17e9 0.2 1e6 3e6 30 prefailed",
+                     "prefailed of type 2: no in the restart, yes now"},
+        ResumeChange{"nl_kic", "", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 KIc 3e5",
+                     "KIc of type 1: 200000 in the restart, 300000 now"},
+        ResumeChange{"nl_gf", "", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 Gf 5", "Gf of type 1: none in the restart, 5 now"},
+        ResumeChange{"nl_to_local", "pair_style sphfrac h 0.012 failgroup body", "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30",
+                     "failure criterion: nonlocal in the restart, mohr/coulomb now"},
+        ResumeChange{"cfl", "pair_style sphfrac h 0.012 failgroup body cfl 0.25", "",
+                     "applied: cfl: 0.3 in the restart, 0.25 now"},
+        ResumeChange{"dtcheck", "pair_style sphfrac h 0.012 failgroup body dtcheck warn", "",
+                     "applied: dtcheck: error in the restart, warn now"}),
+    [](const ::testing::TestParamInfo<ResumeChange> &info) { return std::string(info.param.name); });
