@@ -52,6 +52,18 @@ def lammps_module():
     return lammps
 
 
+LMP = os.path.join(REPO, "build", "lmp")
+HAVE_LMP = os.path.isfile(LMP) and os.access(LMP, os.X_OK)
+
+
+def need_lmp():
+    """Skip a test that runs LAMMPS where build/lmp is missing; under CI that is a failure."""
+    if not HAVE_LMP:
+        if os.environ.get("CI"):
+            pytest.fail("build/lmp is missing but CI is set")
+        pytest.skip("build/lmp is missing")
+
+
 @pytest.fixture
 def sphfrac():
     return run_tool

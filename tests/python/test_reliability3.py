@@ -11,21 +11,12 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import REPO, run_tool
+from conftest import REPO, run_tool, LMP, HAVE_LMP, need_lmp
 from sphfraclib import analysis as an
 from sphfraclib import rocktests as rt
 from sphfraclib import run as runmod
 from sphfraclib import sweep as sweepmod
 
-LMP = os.path.join(REPO, "build", "lmp")
-HAVE_LMP = os.path.isfile(LMP) and os.access(LMP, os.X_OK)
-
-
-def need_lmp():
-    if not HAVE_LMP:
-        if os.environ.get("CI"):
-            pytest.fail("build/lmp is missing but CI is set")
-        pytest.skip("build/lmp is missing")
 
 
 def summary(d):

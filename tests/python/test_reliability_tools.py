@@ -11,22 +11,13 @@ import time
 
 import pytest
 
-from conftest import REPO, TOOL, run_tool
+from conftest import REPO, TOOL, run_tool, LMP, HAVE_LMP, need_lmp
 from sphfraclib import analysis as an
 from sphfraclib import check as checkmod
 from sphfraclib import fissures as fis
 from sphfraclib import run as runmod
 from sphfraclib import sweep as sweepmod
 
-LMP = os.path.join(REPO, "build", "lmp")
-HAVE_LMP = os.path.isfile(LMP) and os.access(LMP, os.X_OK)
-
-
-def need_lmp():
-    if not HAVE_LMP:
-        if os.environ.get("CI"):
-            pytest.fail("build/lmp is missing but CI is set")
-        pytest.skip("build/lmp is missing")
 
 
 @pytest.fixture(scope="module")
