@@ -31,7 +31,7 @@ struct FailureNonlocal {
   {
     if (p.coeff[KIC] > 0.0 || p.coeff[GF] > 0.0) return "";
     return "needs the fracture toughness of every type: add 'KIc value' (or 'Gf value') to pair_coeff of type " +
-        std::to_string(type);
+        std::to_string(type) + " (only a 'prefailed' type, which cannot fail, needs none)";
   }
 
   // K_Ic as given, or from G_f with the effective modulus of the geometry
