@@ -104,7 +104,9 @@ target_link_libraries(lammps_headers INTERFACE MPI::MPI_CXX)
 # ---- the package ----------------------------------------------------------
 set(PKG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/src/USER-SPHFRAC")
 add_library(sphfrac_core STATIC
-  ${PKG_DIR}/pair_sphfrac.cpp ${PKG_DIR}/fix_sphfrac_pull.cpp ${PKG_DIR}/fix_sphfrac_print.cpp
+  ${PKG_DIR}/pair_sphfrac.cpp ${PKG_DIR}/pair_sphfrac_settings.cpp ${PKG_DIR}/pair_sphfrac_cuts.cpp
+  ${PKG_DIR}/pair_sphfrac_nearlist.cpp ${PKG_DIR}/pair_sphfrac_nonlocal.cpp
+  ${PKG_DIR}/fix_sphfrac_pull.cpp ${PKG_DIR}/fix_sphfrac_print.cpp
   ${PKG_DIR}/fix_sphfrac_platen.cpp ${PKG_DIR}/pair_sphfrac_checks.cpp
   ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/sphfrac_register.cpp ${PKG_DIR}/pair_sphfrac_avx2.cpp
   ${PKG_DIR}/pair_sphfrac_fma.cpp ${PKG_DIR}/pair_sphfrac_avx512.cpp)

@@ -8,6 +8,10 @@ get_filename_component(SPHFRAC_PKG_DIR "${SPHFRAC_PKG_DIR}" ABSOLUTE)
 
 target_sources(lammps PRIVATE
   ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_settings.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_cuts.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_nearlist.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_nonlocal.cpp
   ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
   ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp
   ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp
@@ -29,7 +33,9 @@ endif()
 # numeric LAMMPS version for sphfrac_compat.h
 include(${CMAKE_CURRENT_LIST_DIR}/LAMMPSVersionNumber.cmake)
 sphfrac_lammps_version_number("${LAMMPS_SOURCE_DIR}/version.h" _sphfrac_num)
-set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
+set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_settings.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_cuts.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_nearlist.cpp
+  ${SPHFRAC_PKG_DIR}/pair_sphfrac_nonlocal.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
   ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp
   ${SPHFRAC_PKG_DIR}/fix_sphfrac_pull.cpp
   ${SPHFRAC_PKG_DIR}/fix_sphfrac_print.cpp ${SPHFRAC_PKG_DIR}/fix_sphfrac_platen.cpp
@@ -38,7 +44,9 @@ set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_
   APPEND PROPERTY COMPILE_DEFINITIONS LAMMPS_VERSION_NUMBER=${_sphfrac_num})
 # as in this project's own build: no errno from sqrt, no trapping FP (vectorised kernel stage)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang|IntelLLVM")
-  set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
+  set_property(SOURCE ${SPHFRAC_PKG_DIR}/pair_sphfrac.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_settings.cpp
+    ${SPHFRAC_PKG_DIR}/pair_sphfrac_cuts.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_nearlist.cpp
+    ${SPHFRAC_PKG_DIR}/pair_sphfrac_nonlocal.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx2.cpp
     ${SPHFRAC_PKG_DIR}/pair_sphfrac_fma.cpp ${SPHFRAC_PKG_DIR}/pair_sphfrac_avx512.cpp
     ${SPHFRAC_PKG_DIR}/pair_sphfrac_omp.cpp APPEND
     PROPERTY COMPILE_OPTIONS -fno-math-errno -fno-trapping-math)

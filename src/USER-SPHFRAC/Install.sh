@@ -4,7 +4,8 @@
 
 mode=$1
 # (sphfrac_failure*.h: the interface, the registry and one header per failure criterion)
-files="pair_sphfrac.cpp pair_sphfrac.h pair_sphfrac_avx2.cpp pair_sphfrac_fma.cpp pair_sphfrac_avx512.cpp sphfrac_isa_unit.h pair_sphfrac_loops.h fix_sphfrac_pull.cpp fix_sphfrac_pull.h
+files="pair_sphfrac.cpp pair_sphfrac.h pair_sphfrac_settings.cpp pair_sphfrac_cuts.cpp pair_sphfrac_nearlist.cpp
+       pair_sphfrac_nonlocal.cpp pair_sphfrac_avx2.cpp pair_sphfrac_fma.cpp pair_sphfrac_avx512.cpp sphfrac_isa_unit.h pair_sphfrac_loops.h fix_sphfrac_pull.cpp fix_sphfrac_pull.h
        fix_sphfrac_print.cpp fix_sphfrac_print.h pair_sphfrac_checks.cpp sphfrac_checks.h
        fix_sphfrac_platen.cpp fix_sphfrac_platen.h
        compute_sphfrac_status.cpp compute_sphfrac_status.h

@@ -27,6 +27,12 @@ struct FailureModel;
 
 namespace LAMMPS_NS {
 
+// The class is defined over several files, by responsibility: pair_sphfrac.cpp (the core: init,
+// the per-atom state, compute() and the drivers of its passes, communication, the clock),
+// pair_sphfrac_settings.cpp (pair_style, pair_coeff, init_one, restart), pair_sphfrac_cuts.cpp
+// (fissure file, fissure and crack cuts), pair_sphfrac_nearlist.cpp (the near list),
+// pair_sphfrac_nonlocal.cpp (the non-local failure), pair_sphfrac_checks.cpp (input and stability
+// checks) and the pair loops of pair_sphfrac_loops.h.
 class PairSPHFrac : public Pair {
  public:
   PairSPHFrac(class LAMMPS *);
@@ -131,13 +137,15 @@ class PairSPHFrac : public Pair {
   std::vector<double> near_x0;
   int near_epoch, near_all, near_enabled;    // near_enabled 0: environment SPHFRAC_NEARLIST=off
   double near_builds;    // (count; extract("near_builds"))
+  // (pair_sphfrac_nearlist.cpp)
   void update_near_list();
   bool near_moved() const;
 
   // indices of custom per-atom fields
   int idx_rho, idx_s[6], idx_mode, idx_tfail, idx_kappa, idx_vh[3], idx_cn[3];
 
-  // non-local failure: per-atom principal stresses of the step, own cell bins of local + ghost atoms
+  // non-local failure (pair_sphfrac_nonlocal.cpp): per-atom principal stresses of the step, own
+  // cell bins of local + ghost atoms
   double radius_max;      // largest averaging radius of all types
   double sigt_min;        // smallest tensile strength of all types
   std::vector<double> s1loc, s3loc;
@@ -173,7 +181,7 @@ class PairSPHFrac : public Pair {
   // input gives it), taken at read_restart and compared at the first init with the settings then
   // in force (pair_style / pair_coeff re-issued after read_restart): a changed material, failure
   // or discretisation setting is an error, a changed numerical control (cfl, dtcheck) is applied
-  // and logged
+  // and logged (pair_sphfrac_settings.cpp)
   struct NamedSetting {
     std::string name, key, shown;
   };
@@ -184,12 +192,13 @@ class PairSPHFrac : public Pair {
   void restart_values(double *dvals, int *ivals) const;
   void type_values(int i, double *vals) const;
   void allocate();
+  // (pair_sphfrac.cpp)
   void grow_work();
   void create_state_fix();
   void find_state_fields();
   void init_new_atoms();
 
-  // input and stability checks (sphfrac_checks.h): kappa values and an all-failed start at init,
+  // input and stability checks (pair_sphfrac_checks.cpp, sphfrac_checks.h): kappa values and an all-failed start at init,
   // particle spacing vs h and mass at the first setup, energy balance every step
   int spacing_checked;
   double energy_ref, work_ref;
@@ -205,13 +214,16 @@ class PairSPHFrac : public Pair {
   void energy_sums(int from, int to, double loc[3]);
   virtual void energy_local(double loc[3]);
   double grip_energy(double &work) const;
-  void build_pair_cuts();
+  // fissure file, fissure and crack cuts (pair_sphfrac_cuts.cpp)
   void read_fissure_file(const std::string &);
-  void ensure_ghost_cutoff();
-  void bin_atoms(double cut);
+  void build_pair_cuts();
   int count_cracked();
   void build_crack_cuts();
+  // the non-local failure (pair_sphfrac_nonlocal.cpp; instances for DIM 2 and 3)
+  void bin_atoms(double cut);
   template <int DIM> void nonlocal_failure();
+  // (pair_sphfrac.cpp)
+  void ensure_ghost_cutoff();
   void fail_atom(int i, int newmode, const double s[6], double time);
 
   // the step's three passes; the OpenMP style (pair_sphfrac_omp.cpp) overrides the drivers and

@@ -1,0 +1,329 @@
+/* ----------------------------------------------------------------------
+   USER-SPHFRAC: pair_style sphfrac, the non-local failure (toughness mode)
+
+   Run after the stress update by update_finish() for a non-local criterion:
+   - bin_atoms(): own cell bins of the intact local + ghost atoms, packed in
+     bin order (PackedAtom records)
+   - nonlocal_failure<DIM>(): the candidates (intact local atoms within the
+     averaging radius of a particle above the smallest tensile strength),
+     their averaged stress, the localisation (a triggered particle chooses
+     the particle of its disc that fails; chosen ghosts are marked on their
+     owners by a reverse comm) and the failures of the step
+------------------------------------------------------------------------- */
+
+#include "pair_sphfrac.h"
+
+#include "sphfrac_compat.h"
+#include "sphfrac_failure_models.h"
+#include "sphfrac_physics.h"
+
+#include "atom.h"
+#include "comm.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+using namespace SPHFRAC_NS;
+
+/* ----------------------------------------------------------------------
+   own cell bins of the intact local + ghost atoms, cell size >= cut
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::bin_atoms(double cut)
+{
+  double **x = atom->x;
+  const int *mode = atom->ivector[idx_mode];
+  const int nall = atom->nlocal + atom->nghost;
+  // bounding box of the local + ghost atoms: per work piece, then over the pieces (min and max
+  // are exact, so any split gives the same box)
+  const int npieces = work_pieces();
+  std::vector<double> plo(3 * (size_t) npieces, 0.0), phi(3 * (size_t) npieces, 0.0);
+  std::vector<int> pn(npieces, 0);
+  for_pieces(nall, [&](int from, int to, int piece) {
+    double l[3] = {0, 0, 0}, u[3] = {0, 0, 0};
+    for (int i = from; i < to; i++)
+      for (int d = 0; d < dim; d++) {
+        if (i == from || x[i][d] < l[d]) l[d] = x[i][d];
+        if (i == from || x[i][d] > u[d]) u[d] = x[i][d];
+      }
+    pn[piece] = to - from;
+    for (int d = 0; d < 3; d++) {
+      plo[3 * piece + d] = l[d];
+      phi[3 * piece + d] = u[d];
+    }
+  });
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool seen = false;
+  for (int piece = 0; piece < npieces; piece++) {
+    if (pn[piece] <= 0) continue;
+    for (int d = 0; d < dim; d++) {
+      if (!seen || plo[3 * piece + d] < lo[d]) lo[d] = plo[3 * piece + d];
+      if (!seen || phi[3 * piece + d] > hi[d]) hi[d] = phi[3 * piece + d];
+    }
+    seen = true;
+  }
+  binsize = cut;
+  // at most about 2 bins per atom: coarser bins for a small cut in a sparse domain
+  for (;;) {
+    double nb = 1.0;
+    for (int d = 0; d < dim; d++) nb *= floor((hi[d] - lo[d]) / binsize) + 1.0;
+    if (nb <= 2.0 * nall + 8.0) break;
+    binsize *= 1.5;
+  }
+  int ntot = 1;
+  for (int d = 0; d < 3; d++) {
+    binlo[d] = lo[d];
+    nbin[d] = (d < dim) ? (int) floor((hi[d] - lo[d]) / binsize) + 1 : 1;
+    ntot *= nbin[d];
+  }
+  // intact atoms only, packed bin by bin, in increasing index order within a bin (a fixed
+  // summation order); position, mass, density and stress of each copied for streaming access.
+  // The bin of each atom and its record are per atom (split over the work pieces); the slots
+  // (counting sort) are assigned in index order on this thread.
+  std::vector<int> slot(nall, -1);
+  for_pieces(nall, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      if (mode[i] != MODE_INTACT) continue;
+      int b = 0;
+      for (int d = dim - 1; d >= 0; d--) {
+        int c = (int) ((x[i][d] - binlo[d]) / binsize);
+        c = MAX(0, MIN(nbin[d] - 1, c));
+        b = b * nbin[d] + c;
+      }
+      slot[i] = b;
+    }
+  });
+  binstart.assign(ntot + 1, 0);
+  for (int i = 0; i < nall; i++)
+    if (slot[i] >= 0) binstart[slot[i] + 1]++;
+  for (int b = 0; b < ntot; b++) binstart[b + 1] += binstart[b];
+  packed.resize(binstart[ntot]);
+  std::vector<int> fill(binstart.begin(), binstart.end() - 1);
+  for (int i = 0; i < nall; i++)
+    if (slot[i] >= 0) slot[i] = fill[slot[i]]++;
+  const double *rho = atom->dvector[idx_rho];
+  const int *type = atom->type;
+  const int *amask = atom->mask;
+  for_pieces(nall, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      if (slot[i] < 0) continue;
+      PackedAtom &p = packed[slot[i]];
+      for (int d = 0; d < 3; d++) p.x[d] = x[i][d];
+      p.m = atom->mass[type[i]];
+      p.rho = rho[i];
+      for (int q = 0; q < 6; q++) p.s[q] = atom->dvector[idx_s[q]][i];
+      // the same function on the same stress for local and ghost atoms: identical on every rank
+      double s3;
+      principal_extremes(p.s, planar, p.s1, s3);
+      p.tag = atom->tag[i];
+      p.elig = (amask[i] & failbit) ? 1 : 0;
+      p.idx = i;
+    }
+  });
+}
+
+/* ----------------------------------------------------------------------
+   non-local tensile failure: the largest principal stress of the stress
+   averaged over the radius R of the particle's type with the bell weight
+   over the intact particles (failed and fissure particles are left out).  Since the largest principal
+   value of an average is at most the largest of the averaged ones, only
+   particles within R of a particle with s1 >= min sigma_t can fail in
+   tension: the average is evaluated for those only.  Localisation: a
+   particle whose average reaches sigma_t does not fail itself; it chooses
+   the particle of its disc that may fail with the largest local s1 (tie:
+   smaller tag), which fails if its own s1 >= sigma_t (nonlocal_prefers,
+   nonlocal_chosen_fails in sphfrac_failure_nonlocal.h; a chosen ghost is marked on
+   its owner by a reverse comm).  So a crack grows from its tip.
+------------------------------------------------------------------------- */
+
+template <int DIM> void PairSPHFrac::nonlocal_failure()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int *type = atom->type;
+  const int *amask = atom->mask;
+  int *mode = atom->ivector[idx_mode];
+  const double time = elapsed_time();
+  // the per-atom steps below are split over the work pieces (threads of the OpenMP style): each
+  // writes only its own atom, or marks into its piece's own array, merged in piece order, so the
+  // result is the same for any split (no sums are reordered)
+  const int npieces = work_pieces();
+
+  std::vector<int> hot_piece(npieces, 0);
+  for_pieces(nlocal, [&](int from, int to, int piece) {
+    int hot = 0;
+    for (int i = from; i < to && !hot; i++)
+      if (mode[i] == MODE_INTACT && s1loc[i] >= sigt_min) hot = 1;
+    hot_piece[piece] = hot;
+  });
+  int hot = 0;
+  for (int h_ : hot_piece) hot |= h_;
+  int anyhot = 0;
+  MPI_Allreduce(&hot, &anyhot, 1, MPI_INT, MPI_MAX, world);
+
+  std::vector<int> newmode(nlocal, MODE_INTACT);
+  std::vector<double> savg;    // averaged stress of the candidates that fail in tension
+  if (anyhot) {
+    // ghosts need this step's stress
+    forward_comm_pair(comm, this);
+    double **x = atom->x;
+    const double *sp[6];
+    for (int k = 0; k < 6; k++) sp[k] = atom->dvector[idx_s[k]];
+    // cells of R/2: a stencil of 5 x 5 (x 5) cells less the corners beyond R
+    bin_atoms(0.5 * radius_max);
+    const double R2max = radius_max * radius_max;
+    int span[3] = {0, 0, 0};
+    for (int d = 0; d < DIM; d++) span[d] = (int) ceil(radius_max / binsize);
+    // squared distance from a cell offset (in cells) to the nearest point of that cell
+    auto celld2 = [&](int ox, int oy, int oz) {
+      const double gx = MAX(std::abs(ox) - 1, 0), gy = MAX(std::abs(oy) - 1, 0), gz = MAX(std::abs(oz) - 1, 0);
+      return (gx * gx + gy * gy + gz * gz) * binsize * binsize;
+    };
+    auto cell = [&](int i, int c[3]) {
+      for (int d = 0; d < 3; d++) {
+        c[d] = (d < DIM) ? (int) ((x[i][d] - binlo[d]) / binsize) : 0;
+        c[d] = MAX(0, MIN(nbin[d] - 1, c[d]));
+      }
+    };
+    // candidates: intact local atoms of the failgroup within radius_max of a hot atom (local or
+    // ghost); each piece of the hot atoms marks into its own array, merged by OR
+    cand_thr.assign((size_t) npieces * nlocal, 0);
+    for_pieces(nall, [&](int from, int to, int piece) {
+      unsigned char *cand = cand_thr.data() + (size_t) piece * nlocal;
+      for (int k = from; k < to; k++) {
+        if (mode[k] != MODE_INTACT) continue;
+        double s1;
+        if (k < nlocal) s1 = s1loc[k];
+        else {
+          double sk[6], s3;
+          for (int q = 0; q < 6; q++) sk[q] = sp[q][k];
+          principal_extremes(sk, planar, s1, s3);
+        }
+        if (s1 < sigt_min) continue;
+        int c[3];
+        cell(k, c);
+        for (int cz = MAX(0, c[2] - span[2]); cz <= MIN(nbin[2] - 1, c[2] + span[2]); cz++)
+          for (int cy = MAX(0, c[1] - span[1]); cy <= MIN(nbin[1] - 1, c[1] + span[1]); cy++)
+            for (int cx = MAX(0, c[0] - span[0]); cx <= MIN(nbin[0] - 1, c[0] + span[0]); cx++) {
+              if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2max) continue;
+              const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
+              for (int q = binstart[b]; q < binstart[b + 1]; q++) {
+                const int i = packed[q].idx;
+                if (i >= nlocal || cand[i] || !(amask[i] & failbit)) continue;
+                const double dx = x[i][0] - x[k][0], dy = x[i][1] - x[k][1];
+                const double dz = (DIM == 3) ? x[i][2] - x[k][2] : 0.0;
+                if (dx * dx + dy * dy + dz * dz < R2max) cand[i] = 1;
+              }
+            }
+      }
+    });
+    candidate.assign(nlocal, 0);
+    for_pieces(nlocal, [&](int from, int to, int) {
+      for (int i = from; i < to; i++) {
+        int c = 0;
+        for (int piece = 0; piece < npieces; piece++) c |= cand_thr[(size_t) piece * nlocal + i];
+        candidate[i] = c;
+      }
+    });
+    savg.assign(6 * (size_t) nlocal, 0.0);
+    chosen.assign(nall, 0.0);
+    chosen_thr.resize(npieces);
+    for (auto &c : chosen_thr) c.clear();
+    // per candidate i: its average (own record, same summation order for any split) and the
+    // particle it chooses (kept in its piece's list)
+    for_pieces(nlocal, [&](int from, int to, int piece) {
+      std::vector<int> &chose = chosen_thr[piece];
+      for (int i = from; i < to; i++) {
+        if (!candidate[i]) continue;
+        const FailureParams &fp = fpar[type[i]];
+        const double R2 = fp.radius * fp.radius;
+        double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
+        // localisation: the intact particle of the disc that may fail with the largest local s1
+        const PackedAtom *best = nullptr;
+        const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+        int c[3];
+        cell(i, c);
+        const int sp_i = (int) ceil(fp.radius / binsize);
+        for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
+          for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
+            for (int cx = MAX(0, c[0] - sp_i); cx <= MIN(nbin[0] - 1, c[0] + sp_i); cx++) {
+              if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2) continue;
+              // intact atoms only: failed and fissure particles are no material (see the doc)
+              const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
+              const PackedAtom *pj = packed.data() + binstart[b], *pend = packed.data() + binstart[b + 1];
+              for (; pj < pend; pj++) {
+                const double dx = xi0 - pj->x[0], dy = xi1 - pj->x[1];
+                const double dz = (DIM == 3) ? xi2 - pj->x[2] : 0.0;
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 >= R2) continue;
+                const double w = nonlocal_weight(r2, R2);
+                const double wv = w * pj->m / pj->rho;
+                wsum += wv;
+                // 2D: xx yy zz xy only (xz yz stay 0)
+                sum[0] += wv * pj->s[0];
+                sum[1] += wv * pj->s[1];
+                sum[2] += wv * pj->s[2];
+                sum[3] += wv * pj->s[3];
+                if (DIM == 3) {
+                  sum[4] += wv * pj->s[4];
+                  sum[5] += wv * pj->s[5];
+                }
+                if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
+              }
+            }
+        double *a = &savg[6 * (size_t) i];
+        for (int q = 0; q < 6; q++) a[q] = sum[q] / wsum;
+        double s3;
+        FailureInput in;
+        in.s1 = s1loc[i];
+        in.s3 = s3loc[i];
+        principal_extremes(a, planar, in.s1avg, s3);
+        if (failure_check(fmodel->kind, in, fp) == MODE_TENSILE) {
+          // the tension criterion is met in the disc of i: i chooses the particle that fails
+          if (best) chose.push_back(best->idx);
+          in.s1avg = -HUGE_VAL;    // i itself: its local (shear) check only
+        }
+        newmode[i] = failure_check(fmodel->kind, in, fp);
+      }
+    });
+    // a mark is a mark: the set of chosen atoms does not depend on the order
+    for (const auto &c : chosen_thr)
+      for (int idx : c) chosen[idx] = 1.0;
+    // a ghost chosen here is an atom of another rank (or a periodic image): mark its owner
+    comm_chosen = 1;
+    const int save = comm_reverse;
+    comm_reverse = 1;
+    reverse_comm_pair(comm, this);
+    comm_reverse = save;
+    comm_chosen = 0;
+  }
+  // per atom: the chosen candidates fail in tension if their own stress is above the strength
+  // (always so when all particles of the disc may fail: the largest principal value of an average
+  // is at most the largest of the averaged ones); shear (and any criterion's local part) for the
+  // non-candidates, whose average is below sigma_t; then the failures of the step
+  for_pieces(nlocal, [&](int from, int to, int) {
+    for (int i = from; i < to; i++) {
+      const bool cand = anyhot && candidate[i];
+      if (cand && chosen[i] > 0.0 && nonlocal_chosen_fails(s1loc[i], fpar[type[i]])) newmode[i] = MODE_TENSILE;
+      if (!cand && mode[i] == MODE_INTACT && (amask[i] & failbit)) {
+        FailureInput in;
+        in.s1 = s1loc[i];
+        in.s3 = s3loc[i];
+        in.s1avg = s1loc[i];
+        newmode[i] = failure_check(fmodel->kind, in, fpar[type[i]]);
+      }
+      if (newmode[i] == MODE_INTACT) continue;
+      double s[6];
+      // crack normal of a tensile failure from the averaged stress, of a shear failure from its own
+      if (newmode[i] == MODE_TENSILE && cand)
+        for (int q = 0; q < 6; q++) s[q] = savg[6 * (size_t) i + q];
+      else
+        for (int q = 0; q < 6; q++) s[q] = atom->dvector[idx_s[q]][i];
+      fail_atom(i, newmode[i], s, time);
+    }
+  });
+}
+
+// the instances that update_finish() (pair_sphfrac.cpp) calls
+template void PairSPHFrac::nonlocal_failure<2>();
+template void PairSPHFrac::nonlocal_failure<3>();
