@@ -74,6 +74,9 @@ def open_lammps(args, data):
     cmdargs = ["-log", "log.lammps", "-screen", "none", "-nocite",
                "-var", "data", data, "-var", "dumpevery", "0", "-var", "thermoevery", "500"]
     if args.plugin:
+        if not os.path.isfile(args.plugin):
+            sys.exit("tension_from_python: plugin %s not found (build the project first, or give "
+                     "--plugin PATH)" % args.plugin)
         lmp = lammps.lammps(cmdargs=cmdargs)
         lmp.command("plugin load %s" % os.path.abspath(args.plugin))
     else:
@@ -83,6 +86,8 @@ def open_lammps(args, data):
 
 def run(args):
     out = os.path.abspath(args.out)
+    if args.plugin:
+        args.plugin = os.path.abspath(args.plugin)    # before the working directory changes
     os.makedirs(out, exist_ok=True)
     make_specimen(args, out)
     cwd = os.getcwd()

@@ -93,7 +93,7 @@ def test_example_matches_cli(tmp_path, variant):
     lammps_module()
     out = tmp_path / "py"
     args = [EXAMPLE, "--scheme", "A2", "--seed", "1", "--nx", "40", "--out", str(out)]
-    args += ["--plugin"] if variant == "plugin" else []
+    args += ["--plugin", os.path.join(BUILD, "sphfracplugin.so")] if variant == "plugin" else []
     args += ["--no-png"] if variant == "plugin" else []
     r = run_python(args)
     assert r.returncode == 0, r.stdout + r.stderr
