@@ -31,6 +31,7 @@ import gzip
 import math
 
 import numpy as np
+from .errors import AnalysisError  # noqa: F401
 
 #: default E-fit window as fractions of the peak stress
 E_FIT_RANGE = (0.2, 0.6)
@@ -48,10 +49,6 @@ STAGE_LABELS = {
     "postpeak_half": "50 % of peak (post-peak)",
     "end": "end of run",
 }
-
-
-class AnalysisError(Exception):
-    """Input files missing or unusable."""
 
 
 # ---------------------------------------------------------------- stress-strain

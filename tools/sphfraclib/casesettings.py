@@ -22,6 +22,7 @@ import math
 import os
 import platform
 import re
+from .errors import LockError  # noqa: F401
 
 SETTINGS_VERSION = 1
 
@@ -39,10 +40,6 @@ LABELS = {"test": "test", "dim": "dimension (--dim)", "scheme": "scheme", "seed"
 
 _NUMBER = re.compile(r"^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$")
 _hash_cache = {}
-
-
-class LockError(Exception):
-    """The directory is locked by another process (or the lock file cannot be made)."""
 
 
 # ---------------------------------------------------------------- file identity

@@ -24,13 +24,10 @@ import re
 import sys
 
 from . import fissurefile
+from .errors import CheckError  # noqa: F401
 
 PROG = "sphfrac check"
 MAX_REPORTED = 20
-
-
-class CheckError(Exception):
-    """The data file has problems (exit code 1)."""
 
 
 def _num(tok):

@@ -29,16 +29,9 @@ from . import __version__, catch_stop_signals, restore_signals
 from . import dfn3d
 from . import presets as presets_mod
 from .lcg import LCG, LCG_SETS, DEFAULT_SET, check_parameters
+from .errors import UsageError, GenerationError  # noqa: F401
 
 PROG = "sphfrac fissures"
-
-
-class UsageError(Exception):
-    """Bad command-line input (exit code 2)."""
-
-
-class GenerationError(Exception):
-    """Valid input that cannot be carried out (exit code 1)."""
 
 
 # ---------------------------------------------------------------------------

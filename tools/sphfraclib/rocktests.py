@@ -26,6 +26,7 @@ import numpy as np
 from . import __version__
 from . import analysis as an
 from . import specimens as sp
+from .errors import UsageError  # noqa: F401
 
 TESTS = ("brazilian", "ucs", "scb")
 TOOLS_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -119,9 +120,6 @@ def principal_direction_deg(x, y):
 
 
 # ---------------------------------------------------------------- specimens
-
-class UsageError(Exception):
-    pass
 
 
 def _fissure_segments(args, width, height, nx, outline=None):

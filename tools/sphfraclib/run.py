@@ -34,6 +34,7 @@ from . import __version__, catch_stop_signals
 from . import analysis as an
 from . import presets as presets_mod
 from . import rocktests
+from .errors import UsageError, RunError, NoPeak, Interrupted  # noqa: F401
 
 TOOLS_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REPO = os.path.dirname(TOOLS_DIR)
@@ -49,19 +50,6 @@ BUILD_HINT = ("build first with the README command: cmake -S . -B build && cmake
 SPECIMEN = "specimen"
 NX_MIN = 16
 NX_MAX = 4000
-
-
-class UsageError(Exception):
-    """Bad command-line input (exit code 2)."""
-
-
-class RunError(Exception):
-    """The run could not be carried out (exit code 1)."""
-
-
-class NoPeak(RunError):
-    """The run ended (at its hard stop) before the load passed its peak: summary.json has
-    status 'no_peak' and no strength (exit code 3)."""
 
 
 #: exit code of 'sphfrac run' for a case without a peak (status no_peak)
@@ -622,10 +610,6 @@ def no_load_reason(res):
 
 class Terminated(Exception):
     """SIGTERM (or SIGHUP) arrived: handled like Ctrl-C."""
-
-
-class Interrupted(RunError):
-    """The run was stopped by SIGINT/SIGTERM (exit code 130 / 143)."""
 
 
 _children = set()

@@ -34,6 +34,7 @@ import time
 
 from . import __version__
 from . import run as runmod
+from .errors import SlurmError  # noqa: F401
 
 SUBDIR = "slurm"
 #: squeue states of a task that will still run or is running
@@ -41,10 +42,6 @@ QUEUED = ("PENDING", "CONFIGURING", "RUNNING", "COMPLETING", "SUSPENDED", "REQUE
           "REQUEUE_HOLD", "REQUEUE_FED", "RESIZING", "SIGNALING", "STAGE_OUT", "STOPPED")
 #: exit codes of --status
 EXIT_ALL_OK, EXIT_NOT_OK, EXIT_QUEUED = 0, 1, 3
-
-
-class SlurmError(Exception):
-    """sbatch / squeue could not do what was asked (exit code 1)."""
 
 
 # ---------------------------------------------------------------- command line

@@ -18,13 +18,10 @@ import math
 import numpy as np
 
 from .fissures import flag_fissure_particles, fmt, intact_problem
+from .errors import SpecimenError  # noqa: F401
 
 #: box margin around the specimen, as a fraction of its largest dimension
 BOX_MARGIN = 0.25
-
-
-class SpecimenError(ValueError):
-    """Impossible specimen geometry."""
 
 
 def _check(cond, msg):

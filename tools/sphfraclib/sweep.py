@@ -28,6 +28,7 @@ from . import presets as presets_mod
 from . import rocktests
 from . import run as runmod
 from . import slurm
+from .errors import SettingsConflict  # noqa: F401
 
 FAMILIES = ("A", "B", "C")
 DEFAULT_SCHEMES = ["intact"] + [n for n in presets_mod.NAMES if n != "intact"]
@@ -475,9 +476,6 @@ def handle(args, parser):
 
 
 # ---------------------------------------------------------------- settings of the cases, lock of DIR
-
-class SettingsConflict(Exception):
-    """Finished cases of the sweep directory were run with other settings (exit code 2)."""
 
 
 def tension_case_settings(args, scheme, seed, d):

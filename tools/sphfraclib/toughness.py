@@ -29,15 +29,12 @@ import math
 import sys
 
 import numpy as np
+from .errors import UsageError  # noqa: F401
 
 WEIGHTS = ("bell", "uniform", "cubic", "wendland")
 #: s1avg: largest principal stress of the averaged tensor (pair sphfrac's nonlocal model);
 #: syy: the averaged stress normal to the crack; s1: the average of the point s1
 COMPONENTS = ("s1avg", "syy", "s1")
-
-
-class UsageError(Exception):
-    """Bad command-line input (exit code 2)."""
 
 
 # ---------------------------------------------------------------- closed forms
