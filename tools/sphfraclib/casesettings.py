@@ -22,6 +22,9 @@ import math
 import os
 import platform
 import re
+
+from . import caseparams
+from . import lammps
 from .errors import LockError  # noqa: F401
 
 SETTINGS_VERSION = 1
@@ -86,20 +89,19 @@ def _variables(defaults, tool_vars, pairs):
 
 def tension_settings(cfg, base=None):
     """Settings of a 'sphfrac run' tension case from its cfg (the dict given to run.run_case)."""
-    from . import run as runmod
-    deck = os.path.abspath(cfg.get("deck") or runmod.DECK)
-    lmp = runmod.find_lmp(cfg.get("lmp"))
+    deck = os.path.abspath(cfg.get("deck") or lammps.DECK)
+    lmp = lammps.find_lmp(cfg.get("lmp"))
     dim = int(cfg.get("dim") or 2)
-    variables = _variables(runmod.deck_defaults(deck), TENSION_TOOL_VARS, cfg.get("vars"))
+    variables = _variables(lammps.deck_defaults(deck), TENSION_TOOL_VARS, cfg.get("vars"))
     s = {"version": SETTINGS_VERSION, "test": "tension", "dim": dim, "np": int(cfg.get("np") or 1)}
     if cfg.get("data"):
         s["data"] = file_identity(cfg["data"], base)
         s["data_fissures"] = file_identity(cfg["data"] + ".fissures", base)
         s.update(scheme=None, seed=None, nx=None)
     else:
-        fw, _rule = runmod.fissure_width_rule(cfg.get("fissure_width"), cfg.get("vars"))
+        fw, _rule = caseparams.fissure_width_rule(cfg.get("fissure_width"), cfg.get("vars"))
         s.update(scheme=cfg.get("scheme"), seed=int(cfg["seed"]),
-                 nx=int(runmod.default_nx(cfg.get("nx"), dim)), generator=cfg.get("generator"),
+                 nx=int(caseparams.default_nx(cfg.get("nx"), dim)), generator=cfg.get("generator"),
                  fissure_width="dx/2" if fw is None else fw)
     s.update(variables=variables, deck=file_identity(deck, base), lmp=file_identity(lmp, base))
     return s
@@ -112,17 +114,15 @@ ROCK_GEOMETRY = ("diameter", "flat_angle", "width", "height", "flaw", "radius", 
 
 def rock_settings(test, args, base=None):
     """Settings of a 'sphfrac run --test brazilian|ucs|scb' case from its arguments."""
-    from . import rocktests
-    from . import run as runmod
-    deck = rocktests.deck_path(test)
-    lmp = runmod.find_lmp(args.lmp)
-    variables = _variables(runmod.deck_defaults(deck), ROCK_TOOL_VARS, args.var)
+    deck = caseparams.deck_path(test)
+    lmp = lammps.find_lmp(args.lmp)
+    variables = _variables(lammps.deck_defaults(deck), ROCK_TOOL_VARS, args.var)
     geometry = {}
     for k in ROCK_GEOMETRY:
         v = getattr(args, k, None)
         geometry[k] = list(v) if isinstance(v, (list, tuple)) else v
     # the defaults as the specimen uses them, so that giving a default value changes nothing
-    d = rocktests.DEFAULTS[test]
+    d = caseparams.DEFAULTS[test]
     if test == "brazilian":
         geometry["diameter"] = geometry["diameter"] or d["diameter"]
         if geometry["flat_angle"] is None:
@@ -138,7 +138,7 @@ def rock_settings(test, args, base=None):
     flist = getattr(args, "fissure_list", None)
     return {"version": SETTINGS_VERSION, "test": test, "dim": 2, "np": int(args.np or 1),
             "scheme": args.scheme or "intact", "seed": args.seed,
-            "nx": args.nx or rocktests.DEFAULTS[test]["nx"],
+            "nx": args.nx or caseparams.DEFAULTS[test]["nx"],
             "generator": getattr(args, "generator", None), "geometry": geometry,
             "fissure_list": file_identity(flist, base) if flist else None,
             "variables": variables, "deck": file_identity(deck, base),

@@ -36,6 +36,10 @@ import math
 import numpy as np
 
 from . import __version__
+from .errors import GenerationError, UsageError
+from .specimen.datafile import fmt, intact_problem, write_texts
+from .specimen.parameters import fissure_parameters, random_settings
+from .specimen.placement import PlacementBudget
 
 # ------------------------------------------------------------------ presets
 
@@ -84,7 +88,7 @@ SPECIMEN_KEYS = ("preset", "generator", "a", "c", "M", "seed", "dim", "nx", "ny"
 NX3D_MIN, NX3D_MAX = 16, 400
 
 
-def check_nx3d(nx, usage_error):
+def check_nx3d(nx, usage_error=UsageError):
     if not (NX3D_MIN <= nx <= NX3D_MAX):
         raise usage_error("--nx must be between %d and %d in 3D (the deck needs 6 grip + buffer "
                           "layers per end; %d^3 particles at most), got %d"
@@ -195,7 +199,7 @@ def fisher_cdf(theta, kappa):
 
 # ------------------------------------------------------------------ diameters
 
-def sample_diameter(rng, cfg, generation_error):
+def sample_diameter(rng, cfg, generation_error=GenerationError):
     """Diameter from cfg['diameter_dist']: normal or lognormal resampled into [min, max], or a
     truncated power law (inverse CDF, one uniform)."""
     dist = cfg["diameter_dist"]
@@ -448,7 +452,7 @@ def _canonical(n):
     return n
 
 
-def generate(cfg, rng, generation_error):
+def generate(cfg, rng, generation_error=GenerationError):
     """Draw the discs.  Returns (kept discs, number dropped outside the specimen, total area of
     all drawn discs in the generation domain).
 
@@ -465,7 +469,6 @@ def generate(cfg, rng, generation_error):
     ndropped = 0
     total_area = 0.0
     target = cfg["p32"] * cfg["gen_volume"] if cfg["p32"] is not None else None
-    from .fissures import PlacementBudget       # (fissures imports this module)
     budget = PlacementBudget(cfg["number"], cfg.get("max_total_tries", MAX_TOTAL_TRIES_3D),
                              cfg.get("progress"), cfg.get("progress_every_s", 2.0), what="disc",
                              unit="redraws (discs refused by --min-dist/--edge-dist)",
@@ -599,20 +602,28 @@ def add_arguments(p):
                         "(instead of --number/--density)")
 
 
+def _check(cond, message):
+    if not cond:
+        raise UsageError(message)
+
+
 def _given(args, name):
     return getattr(args, name, None) is not None
 
 
-def reject_3d_only(args, check):
+def reject_3d_only(args):
     """2D and --extrude: the disc options are errors."""
+    check = _check
     for name in OPTS3D:
         check(not _given(args, name),
               "--%s applies to 3D disc fissures only (--dim 3 without --extrude)"
               % name.replace("_", "-"))
 
 
-def resolve(args, cfg, check, fmt, UsageError):
-    """Validate the --dim 3 disc arguments; cfg holds the random-number settings already."""
+def resolve(args, cfg):
+    """Validate the --dim 3 disc arguments (a UsageError for the first bad one); cfg holds the
+    random-number settings already (specimen.parameters.random_settings)."""
+    check = _check
     for name in OPTS3D + ("width", "height", "dx", "rho", "fissure_width", "density",
                           "gen_margin", "min_dist", "edge_dist"):
         v = getattr(args, name, None)
@@ -770,7 +781,7 @@ def resolve(args, cfg, check, fmt, UsageError):
     return cfg
 
 
-def header_tokens(cfg, fmt):
+def header_tokens(cfg):
     t = ["preset=%s" % cfg["preset"], "generator=%s" % cfg["generator"], "a=%d" % cfg["a"],
          "c=%d" % cfg["c"], "M=%d" % cfg["M"], "seed=%d" % cfg["seed"], "normal=box-muller",
          "dim=3", "fissure_shape=disc", "nx=%d" % cfg["nx"], "ny=%d" % cfg["ny"],
@@ -801,7 +812,7 @@ def header_tokens(cfg, fmt):
     return t
 
 
-def build(cfg, rng, fmt, generation_error, given=None):
+def build(cfg, rng, given=None, generation_error=GenerationError):
     """Generate the block in memory.  Returns (result dict, {suffix: text}).  given: a list of
     Disc to use instead of random ones (then rng is not used)."""
     if given is None:
@@ -823,12 +834,11 @@ def build(cfg, rng, fmt, generation_error, given=None):
     result = {"natoms": natoms, "nfissure_particles": int(mask.sum()), "nfissures": len(kept),
               "dropped": ndropped, "fissures": kept, "mask": mask, "p32_specimen": p32_spec,
               "p32_generation": p32_gen, "lattice": (px, py, pz)}
-    from .fissures import intact_problem
     err, warn = intact_problem(natoms, result["nfissure_particles"], cfg["fissure_width"])
     if err:
         raise generation_error(err)
     result["warnings"] = [warn] if warn else []
-    tokens = header_tokens(cfg, fmt)
+    tokens = header_tokens(cfg)
     head, cur = [], "#"
     for tok in tokens:
         if len(cur) + 1 + len(tok) > 100 and cur != "#":
@@ -921,19 +931,12 @@ def specimen_with_discs(path, discs, width=CUBE, height=CUBE, thickness=CUBE, nx
     """Write a block (data file, .fissures, .csv) with the given discs instead of random ones:
     discs = [(centre, normal, radius), ...] (e.g. one penny crack for a validation).  The files
     have the format of 'sphfrac fissures --dim 3' (header preset=none number=<len(discs)>)."""
-    from . import fissures
-    import argparse
-    p = argparse.ArgumentParser(add_help=False)
-    sub = p.add_subparsers(dest="command")
-    fissures.add_parser(sub)
-    argv = ["fissures", "--dim", "3", "--width", repr(width), "--height", repr(height),
-            "--thickness", repr(thickness), "--nx", str(nx), "--rho", repr(rho),
-            "--number", str(len(discs)), "-o", path]
-    if fissure_width is not None:
-        argv += ["--fissure-width", repr(fissure_width)]
-    cfg = fissures.resolve(p.parse_args(argv))
+    args = fissure_parameters(dim=3, width=float(width), height=float(height),
+                              thickness=float(thickness), nx=int(nx), rho=float(rho),
+                              number=len(discs), output=path,
+                              fissure_width=None if fissure_width is None else float(fissure_width))
+    cfg = resolve(args, random_settings(args))
     kept = [Disc(c, n, r, disc_area_in_box(c, _canonical(n), r, cfg["box"])) for c, n, r in discs]
-    result, texts = build(cfg, None, fissures.fmt, fissures.GenerationError, given=kept)
-    fissures.write_atomically([(path + suf, fissures._text_writer(text))
-                               for suf, text in texts.items()])
+    result, texts = build(cfg, None, given=kept)
+    write_texts(path, texts)
     return cfg, result

@@ -14,44 +14,25 @@ pre-failed fissure particle, plus a ``Kappa`` section for
 PNG preview.
 """
 
-import argparse
 import math
-import os
 import re
 import signal
 import sys
-import tempfile
-import time
 
 import numpy as np
 
 from . import __version__, catch_stop_signals, restore_signals
 from . import dfn3d
 from . import presets as presets_mod
-from .lcg import LCG, LCG_SETS, DEFAULT_SET, check_parameters
+from .lcg import LCG, LCG_SETS, DEFAULT_SET, check_parameters  # noqa: F401
+from .specimen.datafile import (  # noqa: F401  (the names callers of this module use)
+    FISSURE_FRACTION_WARN, fmt, fmt_exact, intact_problem, text_writer, write_atomically,
+    write_texts)
+from .specimen.parameters import FISSURE_DEFAULTS, fissure_parameters, random_settings  # noqa: F401
+from .specimen.placement import PlacementBudget  # noqa: F401
 from .errors import UsageError, GenerationError  # noqa: F401
 
 PROG = "sphfrac fissures"
-
-
-# ---------------------------------------------------------------------------
-# number formatting (fixed, so files are byte-identical across machines)
-
-def fmt(value):
-    """'%.10g' with a trailing '.0' for integral values (0 -> '0.0')."""
-    s = "%.10g" % value
-    if s == "-0":
-        s = "0"
-    if not any(ch in s for ch in ".eEn"):
-        s += ".0"
-    return s
-
-
-def fmt_exact(value):
-    """Shortest representation that reads back to the same double (the CSV table, so that
-    --fissure-list FILE.csv reproduces the fissures bit for bit)."""
-    s = repr(float(value))
-    return "0.0" if s == "-0.0" else s
 
 
 # ---------------------------------------------------------------------------
@@ -169,25 +150,6 @@ def edge_distance(seg, xlo, xhi, ylo, yhi):
 # ---------------------------------------------------------------------------
 # lattice
 
-#: a specimen with more than this fraction of fissure particles gets a warning
-FISSURE_FRACTION_WARN = 0.5
-
-
-def intact_problem(natoms, nfissure, width):
-    """(error, warning) about the share of fissure particles (pre-failed, kappa 0) of a specimen:
-    an error when no intact particle is left (the specimen would carry no load; LAMMPS refuses
-    it), a warning above FISSURE_FRACTION_WARN; None where there is nothing to say."""
-    if natoms > 0 and nfissure >= natoms:
-        return ("all %d particles lie within the fissure width %s m of a fissure: no intact particle "
-                "is left and the specimen would carry no load; use fewer or shorter fissures (or a "
-                "smaller --fissure-width where the tool takes one)" % (natoms, fmt(width)), None)
-    if natoms > 0 and nfissure > FISSURE_FRACTION_WARN * natoms:
-        return (None, "%d of %d particles (%.0f %%) are fissure particles (within %s m of a "
-                      "fissure): more than %.0f %% of the specimen starts failed"
-                      % (nfissure, natoms, 100.0 * nfissure / natoms, fmt(width),
-                         100 * FISSURE_FRACTION_WARN))
-    return None, None
-
 
 def lattice(nx, ny, dx, nz=None):
     """Particle coordinates, x fastest, then y, then z; atom id = index + 1."""
@@ -258,45 +220,6 @@ class SegmentIndex:
 
 #: default --max-total-tries of the 2D segment generator
 MAX_TOTAL_TRIES = 1000000
-
-
-class PlacementBudget:
-    """Counts placement attempts: progress on a stream every few seconds once a placement takes
-    long, and a GenerationError after max_total attempts for all fissures together.  number None:
-    the count is open (3D --p32: discs until an intensity is reached; `target` says which)."""
-
-    def __init__(self, number, max_total, stream=None, every_s=2.0, what="fissure", target=None,
-                 unit="placement attempts", short_unit="attempts"):
-        self.number, self.max_total, self.stream, self.every_s = number, max_total, stream, every_s
-        self.what, self.target, self.unit, self.short_unit = what, target, unit, short_unit
-        self.total = 0
-        self.t0 = self.last = time.time()
-
-    def _placed(self, nkept):
-        if self.number is None:
-            return "%d %ss (%s)" % (nkept, self.what, self.target or "open count")
-        return "%d of %d %ss" % (nkept, self.number, self.what)
-
-    def attempt(self, k, nkept, count=True):
-        """One attempt at placing fissure k (nkept placed); count False: shown, not counted."""
-        self.total += 1 if count else 0
-        if self.total > self.max_total:
-            raise GenerationError(
-                "gave up after %d %s in total (--max-total-tries): placed %s; use "
-                "fewer or %s %ss, a smaller --min-dist/--edge-dist, or raise --max-total-tries"
-                % (self.max_total, self.unit, self._placed(nkept),
-                   "smaller" if self.what == "disc" else "shorter", self.what))
-        if self.stream is not None:
-            now = time.time()
-            if now - self.last >= self.every_s:
-                self.last = now
-                which = ("%d of %d" % (k + 1, self.number) if self.number is not None
-                         else "%d (%s)" % (k + 1, self.target or "open count"))
-                self.stream.write("%s: placing %s %s: %d %s so far (%.0f s, at most "
-                                  "%d in total)\n" % (PROG, self.what, which, self.total,
-                                                      self.short_unit, now - self.t0,
-                                                      self.max_total))
-                self.stream.flush()
 
 
 def generate(cfg, rng):
@@ -563,7 +486,7 @@ def add_parser(subparsers):
     g.add_argument("--max-atoms", type=int, default=20000000,
                    help="refuse lattices with more particles than this (default 2e7)")
     dfn3d.add_arguments(p)
-    p.set_defaults(handler=handle, subparser=p)
+    p.set_defaults(handler=handle, subparser=p, **FISSURE_DEFAULTS)
     return p
 
 
@@ -613,33 +536,13 @@ def resolve(args):
                  if getattr(args, k) != unset]
         _check(not given, "--fissure-list gives the fissures; it cannot be combined with the "
                "random-fissure option%s %s" % ("s" if len(given) > 1 else "", ", ".join(given)))
-    cfg = {}
-
-    # random numbers
-    custom = any(v is not None for v in (args.lcg_a, args.lcg_c, args.lcg_m))
-    gen = args.generator
-    if gen is None:
-        gen = "custom" if custom else DEFAULT_SET
-    if gen == "custom":
-        _check(args.lcg_a is not None and args.lcg_m is not None,
-               "--generator custom needs --lcg-a and --lcg-m (and optionally --lcg-c)")
-        a, c, m = args.lcg_a, (args.lcg_c if args.lcg_c is not None else 0), args.lcg_m
-    else:
-        _check(gen in LCG_SETS, "unknown generator %r (choose from %s, custom)"
-               % (gen, ", ".join(LCG_SETS)))
-        _check(not custom, "--lcg-a/--lcg-c/--lcg-m need --generator custom (or no --generator)")
-        m, a, c, _ = LCG_SETS[gen]
-    try:
-        check_parameters(a, c, m, args.seed)
-    except ValueError as e:
-        raise UsageError(str(e)) from None
-    cfg.update(generator=gen, a=a, c=c, M=m, seed=args.seed, paper_eq11=args.paper_eq11)
+    cfg = random_settings(args)
     if args.dim == 3 and not args.extrude:
         _check(fissure_list is None, "--fissure-list gives 2D fissure traces (xc,yc,length,angle_deg): "
                "with --dim 3 add --extrude (traces extruded through a slab); a list of 3D discs is "
                "not supported")
-        return dfn3d.resolve(args, cfg, _check, fmt, UsageError)
-    dfn3d.reject_3d_only(args, _check)
+        return dfn3d.resolve(args, cfg)
+    dfn3d.reject_3d_only(args)
     _check(not args.extrude or args.dim == 3, "--extrude needs --dim 3")
 
     # preset
@@ -825,7 +728,7 @@ def build(cfg):
     """Generate everything in memory.  Returns (result dict, {suffix: text})."""
     rng = LCG(cfg["a"], cfg["c"], cfg["M"], cfg["seed"], name=cfg["generator"])
     if cfg.get("discs3d"):
-        return dfn3d.build(cfg, rng, fmt, GenerationError)
+        return dfn3d.build(cfg, rng)
     if cfg.get("fissure_list") is not None:
         kept, ndropped = list(cfg["fissure_objs"]), 0
     else:
@@ -915,38 +818,6 @@ def _write_png(path, cfg, result):
     plt.close(fig)
 
 
-def write_atomically(outputs):
-    """outputs: list of (final path, writer(fileobj_path)).  All files are first
-    written as temporaries in the target directories and renamed at the end;
-    on any error the temporaries are removed and nothing is left behind."""
-    temps = []
-    try:
-        for final, writer in outputs:
-            d = os.path.dirname(os.path.abspath(final))
-            if os.path.isdir(final):
-                raise GenerationError("output path %s is a directory" % final)
-            try:
-                fd, tmp = tempfile.mkstemp(dir=d, prefix="." + os.path.basename(final) + ".",
-                                           suffix=".tmp")
-            except OSError as e:
-                raise GenerationError("cannot write output %s: %s" % (final, e.strerror or e)) from None
-            os.close(fd)
-            temps.append((tmp, final))
-            writer(tmp)
-        for tmp, final in temps:
-            os.chmod(tmp, 0o644 & ~_umask())
-            os.replace(tmp, final)
-        temps = []
-    except OSError as e:
-        raise GenerationError("cannot write output: %s" % e) from None
-    finally:
-        for tmp, _ in temps:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-
-
 class _Signalled(Exception):
     """SIGTERM/SIGHUP arrived while writing: unwind so that temporaries are removed."""
 
@@ -955,19 +826,6 @@ def _exit_on_signals():
     def handler(signum, _frame):
         raise _Signalled(signal.Signals(signum).name)
     return catch_stop_signals(handler)
-
-
-def _umask():
-    m = os.umask(0)
-    os.umask(m)
-    return m
-
-
-def _text_writer(text):
-    def w(path):
-        with open(path, "w", encoding="ascii", newline="\n") as fh:
-            fh.write(text)
-    return w
 
 
 def handle(args, parser):
@@ -991,7 +849,7 @@ def handle(args, parser):
     old_handlers = _exit_on_signals()
     try:
         result, texts = build(cfg)
-        outputs = [(args.output + suffix, _text_writer(text)) for suffix, text in texts.items()]
+        outputs = [(args.output + suffix, text_writer(text)) for suffix, text in texts.items()]
         if args.png:
             png = dfn3d.write_png if cfg.get("discs3d") else _write_png
             outputs.append((args.png, lambda p: png(p, cfg, result)))
@@ -1012,3 +870,13 @@ def handle(args, parser):
                      % (PROG, args.output, ", " + args.png if args.png else "", result["natoms"],
                         result["nfissure_particles"], result["nfissures"], result["dropped"]))
     return 0
+
+
+#: the old private name of specimen.datafile.text_writer
+_text_writer = text_writer
+
+
+def config(**params):
+    """The generator's config dict for the parameters of 'sphfrac fissures' given as keywords
+    (specimen.parameters.fissure_parameters), checked like the command line: UsageError."""
+    return resolve(fissure_parameters(**params))

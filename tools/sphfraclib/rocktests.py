@@ -15,7 +15,6 @@ The formulas are pure functions below (unit tested in tests/python/test_rocktest
 """
 
 import datetime
-import json
 import math
 import os
 import sys
@@ -26,27 +25,16 @@ import numpy as np
 from . import __version__
 from . import analysis as an
 from . import specimens as sp
-from .errors import UsageError  # noqa: F401
-
-TESTS = ("brazilian", "ucs", "scb")
-TOOLS_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-REPO = os.path.dirname(TOOLS_DIR)
-SPECIMEN = "specimen"
-
-#: geometry defaults per test (metres)
-DEFAULTS = {
-    "brazilian": {"diameter": 0.05, "flat_angle": 10.0, "nx": 100},
-    "ucs": {"width": 0.6, "height": 0.6, "nx": 100},
-    "scb": {"radius": 0.05, "notch_ratio": 0.5, "span_ratio": 0.8, "roller_ratio": 0.1, "nx": 80},
-}
-
-
-#: velocity ramp of the platens in wave transits of D (brazilian), H (ucs), R (scb)
-RAMP_TRANSITS = {"brazilian": 10.0, "ucs": 10.0, "scb": 60.0}
-
-
-def deck_path(test):
-    return os.path.join(REPO, "examples", test, "in." + test)
+from . import casesettings
+from . import engine
+from . import fissures
+from .lcg import LCG
+from . import lammps
+from . import runoptions
+from .caseparams import (  # noqa: F401
+    TESTS, TOOLS_DIR, REPO, SPECIMEN, DEFAULTS, RAMP_TRANSITS, deck_path, input_toughness,
+    SIZE_OVER_ELL_MIN, small_specimen_warning)
+from .errors import AnalysisError, Interrupted, NoPeak, RunError, UsageError  # noqa: F401
 
 
 # ---------------------------------------------------------------- formulas
@@ -99,15 +87,6 @@ def scb_toughness(load, radius, notch, span, thickness=1.0):
     return y * load * math.sqrt(math.pi * notch) / (2.0 * radius * thickness)
 
 
-def input_toughness(value):
-    """The deck's KIc variable as a number (toughness mode), or None ('none': the paper's criterion)."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        return None
-    return v if v > 0 and math.isfinite(v) else None
-
-
 def principal_direction_deg(x, y):
     """Angle (deg, 0..90) between the principal axis of the points and the y axis; NaN if < 3."""
     x, y = np.asarray(x, float), np.asarray(y, float)
@@ -128,18 +107,12 @@ def _fissure_segments(args, width, height, nx, outline=None):
     specimens.disc / rectangle / semidisc) and --flaw."""
     segs = []
     if args.scheme and args.scheme != "intact":
-        from . import fissures
-        import argparse
-        p = argparse.ArgumentParser(add_help=False)
-        sub = p.add_subparsers(dest="command")
-        fissures.add_parser(sub)
-        argv = ["fissures", "--preset", args.scheme, "--seed", str(args.seed), "--nx", str(nx),
-                "--width", repr(width), "--height", repr(height), "-o", "unused"]
+        params = {"preset": args.scheme, "seed": int(args.seed), "nx": int(nx),
+                  "width": float(width), "height": float(height), "output": "unused"}
         if getattr(args, "generator", None):
-            argv += ["--generator", args.generator]
+            params["generator"] = args.generator
         try:
-            cfg = fissures.resolve(p.parse_args(argv))
-            from .lcg import LCG
+            cfg = fissures.config(**params)
             rng = LCG(cfg["a"], cfg["c"], cfg["M"], cfg["seed"], name=cfg["generator"])
             kept, _ = fissures.generate(cfg, rng)
         except (fissures.UsageError, fissures.GenerationError) as e:
@@ -147,7 +120,6 @@ def _fissure_segments(args, width, height, nx, outline=None):
         segs += [f.seg for f in kept]
     if getattr(args, "fissure_list", None):
         # the same CSV rows as 'sphfrac fissures --fissure-list' (xc,yc,length,angle_deg)
-        from . import fissures
         try:
             rows = fissures.read_fissure_list(args.fissure_list)
         except fissures.UsageError as e:
@@ -552,12 +524,11 @@ def case_name(test, args):
 
 def run_case(test, args, out, progress=True, command=None):
     """Generate the specimen, run the deck in `out`, analyse, plot; returns summary.json's dict."""
-    from . import run as runmod
     t_start = time.time()
     out = os.path.abspath(out)
     deck = deck_path(test)
-    lmp = runmod.find_lmp(args.lmp)
-    prefix = runmod.mpi_prefix(args.np, args.mpirun)
+    lmp = lammps.find_lmp(args.lmp)
+    prefix = lammps.mpi_prefix(args.np, args.mpirun)
     os.makedirs(out, exist_ok=True)
     for f in os.listdir(out):
         if f in ("summary.json", "load.csv", "log.lammps", "lammps.screen", "load.png", "pattern.png",
@@ -565,7 +536,7 @@ def run_case(test, args, out, progress=True, command=None):
                 or (f.startswith("dump.%s." % test) and f.endswith(".gz")):
             os.unlink(os.path.join(out, f))
     spec = build_specimen(test, args, os.path.join(out, SPECIMEN))
-    defaults = runmod.deck_defaults(deck)
+    defaults = lammps.deck_defaults(deck)
     dvars = {"data": SPECIMEN, "dumpevery": str(args.dumpevery or 0)}
     if test == "scb":
         dvars.update(span=repr(spec["span"]), rroll=repr(spec["roller_radius"]))
@@ -585,15 +556,15 @@ def run_case(test, args, out, progress=True, command=None):
         raise UsageError("--var data is set by sphfrac run")
     allvars = dict(defaults)
     allvars.update(dvars)
-    cmd, cmd_str = runmod.lammps_command(prefix, lmp, deck, dvars)
+    cmd, cmd_str = lammps.lammps_command(prefix, lmp, deck, dvars)
     E = float(allvars.get("E", 17e9))
     eps = {"brazilian": 3 * float(allvars.get("sigt", 1e6)) / E,
            "ucs": ucs_mohr_coulomb(float(allvars.get("coh", 3e6)), float(allvars.get("phi", 30))) / E,
            "scb": 0.06}[test]
-    prog = runmod.Progress(os.path.basename(out), eps, float(allvars.get("stopfrac", 0.3)),
+    prog = lammps.Progress(os.path.basename(out), eps, float(allvars.get("stopfrac", 0.3)),
                            enabled=progress)
     cfg = {"scheme": args.scheme or "intact", "seed": args.seed, "nx": spec["nx"], "test": test,
-           "command": runmod.portable_argv(command, out)}
+           "command": lammps.portable_argv(command, out)}
     stream = sys.stderr
     warnings = []
     small = small_specimen_warning(test, spec, allvars)
@@ -602,12 +573,12 @@ def run_case(test, args, out, progress=True, command=None):
         stream.write("sphfrac run: WARNING: %s\n" % small)
         stream.flush()
     lmp_warnings = []
-    rc, done_line, lmp_wall = runmod.launch_lammps(
-        cmd, out, prog, lambda why: runmod.mark_interrupted(out, cfg, why), warnings=lmp_warnings)
-    runmod.report_lammps_warnings(lmp_warnings, warnings, stream)
+    rc, done_line, lmp_wall = lammps.launch_lammps(
+        cmd, out, prog, lambda why: lammps.mark_interrupted(out, cfg, why), warnings=lmp_warnings)
+    lammps.report_lammps_warnings(lmp_warnings, warnings, stream)
     if rc != 0 or done_line is None:
-        raise runmod.lammps_failure(rc, out, cmd_str)
-    done = runmod.parse_done(done_line)
+        raise lammps.lammps_failure(rc, out, cmd_str)
+    done = lammps.parse_done(done_line)
     res, ss, dump, extra = analyze_case(test, out, spec, allvars)
     no_peak = peak_status(test, ss, res, done, allvars)
     if no_peak:
@@ -621,15 +592,15 @@ def run_case(test, args, out, progress=True, command=None):
     summ.update(res)
     summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran), as 'sphfrac run' records them
-    rec = {lmp: runmod.rel_path(args.lmp or lmp, out, keep_bare=True), deck: runmod.rel_path(deck, out)}
+    rec = {lmp: lammps.rel_path(args.lmp or lmp, out, keep_bare=True), deck: lammps.rel_path(deck, out)}
     if prefix:
-        rec[prefix[0]] = runmod.rel_path(args.mpirun or "mpirun", out, keep_bare=True)
+        rec[prefix[0]] = lammps.rel_path(args.mpirun or "mpirun", out, keep_bare=True)
     rec_cmd = [rec.get(c, c) for c in cmd]
     summ["lammps"] = {"executable": rec[lmp], "deck": rec[deck], "command": rec_cmd,
-                      "command_line": " ".join(runmod._quote(c) for c in rec_cmd), "cwd": ".",
+                      "command_line": " ".join(lammps.quote(c) for c in rec_cmd), "cwd": ".",
                       "var_overrides": dict(args.var), "variables": allvars, "wall_time_s": lmp_wall}
-    summ["command"] = runmod.portable_argv(command, out)
-    summ["machine"] = runmod.machine_info()
+    summ["command"] = lammps.portable_argv(command, out)
+    summ["machine"] = lammps.machine_info()
     summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
     title = "%s, nx %d: %s" % (test, spec["nx"], headline(summ))
     files = plot_case(test, out, ss, dump, spec, res, title)
@@ -638,11 +609,10 @@ def run_case(test, args, out, progress=True, command=None):
     if no_peak:
         withhold(summ)
     summ["wall_time_s"] = time.time() - t_start
-    from . import casesettings      # what sweep compares before it counts the case as done
     summ["settings"] = casesettings.rock_settings(test, args, out)
-    runmod.write_json(os.path.join(out, "summary.json"), summ)
+    lammps.write_json(os.path.join(out, "summary.json"), summ)
     if no_peak:
-        raise runmod.NoPeak("no peak: %s; marked no_peak in %s"
+        raise NoPeak("no peak: %s; marked no_peak in %s"
                             % (no_peak, os.path.join(out, "summary.json")))
     return summ
 
@@ -669,60 +639,22 @@ def peak_status(test, ss, res, done, allvars):
     kind = an.peak_check(load, res["n_tensile"] + res["n_shear"], stopfrac, done.get("stopped"))
     if not kind:
         return None
-    from . import run as runmod
     name, unit, rule = HARD_STOPS[test]
-    limit = runmod.hard_stop_text(name, done.get(name, allvars.get(name)), allvars.get(name), unit, rule)
+    limit = lammps.hard_stop_text(name, done.get(name, allvars.get(name)), allvars.get(name), unit, rule)
     return an.no_peak_reason(kind, float(load[-1]), float(np.max(load)), limit, stopfrac)
 
 
 def withhold(summ):
     """No peak: the strength results of summary.json become null (the largest value is kept as
     largest_value_not_a_strength)."""
-    from . import run as runmod
     keys = STRENGTH_KEYS[summ["test"]]
-    runmod.withhold_strength(summ, keys, summ.get(keys[0]))
-
-
-#: toughness mode: the specimen size (D, the smaller side, R) should be at least this many material
-#: lengths l = (K_Ic/sigma_t)^2/pi, else a warning
-SIZE_OVER_ELL_MIN = 10.0
-
-
-def small_specimen_warning(test, spec, allvars):
-    """Toughness mode (--var KIc VALUE) on a specimen not much larger than the material length
-    l = (K_Ic/sigma_t)^2/pi: the warning text, else None.  The non-local criterion averages the
-    stress over 1.156 l, so a specimen of a few l measures the averaging, not the strength or the
-    toughness (the default Brazilian disc at K_Ic 0.3 MPa m^0.5: D = 1.7 l, 1.6 MPa without a
-    tensile failure; SCB R = 0.3 m = 10.5 l: K_Ic +33 %, R = 21 l: +17 %)."""
-    kic = input_toughness(allvars.get("KIc", "none"))
-    try:
-        sigt = float(allvars.get("sigt", 1e6))
-    except (TypeError, ValueError):
-        return None
-    if kic is None or not (sigt > 0):
-        return None
-    ell = (kic / sigt) ** 2 / math.pi
-    if test in ("ucs", "tension"):      # the plate or prism (2D), the block (3D: box_x/y/z)
-        sides = [spec.get(k) for k in ("width", "height", "box_x", "box_y", "box_z")]
-        sides = [float(v) for v in sides if isinstance(v, (int, float)) and v > 0]
-        size, what = (min(sides) if sides else None), "smaller side"
-    else:
-        size, what = {"brazilian": (spec.get("diameter"), "diameter D"),
-                      "scb": (spec.get("radius"), "radius R")}[test]
-    if not size or size >= SIZE_OVER_ELL_MIN * ell:
-        return None
-    return ("toughness mode: the specimen is too small for the material length l = (KIc/sigt)^2/pi "
-            "= %.4g m: %s = %.4g m is %.2f l (want >= %g l; the non-local criterion averages the "
-            "stress over 1.156 l = %.4g m, so the result measures the averaging radius, not the "
-            "material): use a larger specimen or the paper mode (KIc none)"
-            % (ell, what, size, size / ell, SIZE_OVER_ELL_MIN, 1.1562 * ell))
+    lammps.withhold_strength(summ, keys, summ.get(keys[0]))
 
 
 def replot_case(out):
     """Re-analyse a finished case directory (summary.json, load.csv, dump, specimen): results and
     images are re-written; returns the image paths."""
-    from . import run as runmod
-    summ = runmod.read_json(os.path.join(out, "summary.json"))
+    summ = lammps.read_json(os.path.join(out, "summary.json"))
     test, spec = summ["test"], summ["specimen"]
     allvars = summ["lammps"]["variables"]
     res, ss, dump, extra = analyze_case(test, out, spec, allvars)
@@ -733,7 +665,7 @@ def replot_case(out):
     summ["images"] = [os.path.basename(p) for p in files]
     if summ.get("status") == "no_peak":
         withhold(summ)
-    runmod.write_json(os.path.join(out, "summary.json"), summ)
+    lammps.write_json(os.path.join(out, "summary.json"), summ)
     return files
 
 
@@ -777,31 +709,30 @@ def add_test_options(p):
 
 def handle_run(args, parser):
     """'sphfrac run --test brazilian|ucs|scb'."""
-    from . import run as runmod
     test = args.test
     try:
         if not args.out:
             raise UsageError("--out DIR is required")
         check_args(test, args)
-        if os.path.abspath(args.deck or runmod.DECK) == os.path.abspath(runmod.DECK):
+        if os.path.abspath(args.deck or lammps.DECK) == os.path.abspath(lammps.DECK):
             args.deck = deck_path(test)     # --var names are those of the test's own deck
-        runmod.validate_common(args)
+        runoptions.validate_common(args)
         if args.data:
             raise UsageError("--data applies to --test tension only (the rock tests generate their "
                              "specimen; use --fissure-list for fissures)")
-    except (UsageError, runmod.UsageError) as e:
+    except UsageError as e:
         parser.error(str(e))
-    runmod.install_signal_handlers()
+    lammps.install_signal_handlers()
     try:
         s = run_case(test, args, args.out, progress=not args.quiet, command=["sphfrac"] + sys.argv[1:])
     except UsageError as e:
         parser.error(str(e))
-    except runmod.Interrupted as e:
+    except Interrupted as e:
         sys.stderr.write("sphfrac run: %s\n" % e)
-        return runmod.exit_code_of(e)
-    except runmod.NoPeak as e:
-        return runmod.report_no_peak(args.out, e)
-    except (runmod.RunError, an.AnalysisError) as e:
+        return lammps.exit_code_of(e)
+    except NoPeak as e:
+        return runoptions.report_no_peak(args.out, e)
+    except (RunError, an.AnalysisError) as e:
         sys.stderr.write("sphfrac run: error: %s\n" % e)
         return 1
     sys.stdout.write("sphfrac run --test %s: %s done in %.1f s: %s; %d tensile / %d shear failures -> %s\n"
@@ -857,14 +788,12 @@ SUMMARY_KEYS = {"brazilian": ("tensile_strength_Pa", "tensile_strength_error"),
 
 def analyze_dir(root, test, stream=None):
     """Table (summary_<test>.csv and .md) of the case directories of `root` run with --test."""
-    from . import sweep as sw
-    from . import run as runmod
     stream = stream or sys.stdout
     rows = []
-    left_out = sw.report_no_peak_cases(root, stream)
+    left_out = engine.report_no_peak_cases(root, stream)
     dirs = []
-    for d in sw.find_cases(root):
-        s = runmod.read_json(os.path.join(d, "summary.json"))
+    for d in engine.find_cases(root):
+        s = lammps.read_json(os.path.join(d, "summary.json"))
         if s.get("test") != test:
             continue
         dirs.append(d)
@@ -876,36 +805,33 @@ def analyze_dir(root, test, stream=None):
         rows.append(r)
     if not rows:
         raise an.AnalysisError("no case directories with --test %s results under %s" % (test, root))
-    sw.check_settings(root, dirs, stream)      # no table of cases run with different settings
+    engine.check_settings(root, dirs, stream)      # no table of cases run with different settings
     keys = list(rows[0].keys())
     with open(os.path.join(root, "summary_%s.csv" % test), "w") as fh:
         fh.write(",".join(keys) + "\n")
         for r in rows:
-            fh.write(",".join(sw._cell(r[k]) for k in keys) + "\n")
+            fh.write(",".join(engine.cell(r[k]) for k in keys) + "\n")
     with open(os.path.join(root, "summary_%s.md" % test), "w") as fh:
         fh.write("| " + " | ".join(keys) + " |\n|" + "---|" * len(keys) + "\n")
         for r in rows:
-            fh.write("| " + " | ".join(sw._cell(r[k]) for k in keys) + " |\n")
+            fh.write("| " + " | ".join(engine.cell(r[k]) for k in keys) + " |\n")
         if left_out:
             fh.write("\nLeft out (status no_peak: the run ended before the load passed its peak, no "
                      "strength): %s\n" % ", ".join(left_out))
     for r in rows:
-        stream.write("  ".join("%s=%s" % (k, sw._cell(r[k])) for k in keys) + "\n")
+        stream.write("  ".join("%s=%s" % (k, engine.cell(r[k])) for k in keys) + "\n")
     return rows
 
 
 def sweep(args, schemes, seeds):
     """'sphfrac sweep --test T': every scheme x seed (ucs) or every seed (one specimen otherwise)
     in DIR/<case>/, skipping cases with a summary.json; then analyze_dir."""
-    from . import run as runmod
     import copy
     check_args(args.test, args)
     failed = []
     items = [(s, seed) for s in schemes for seed in (seeds if s != "intact" else seeds[:1])]
     if args.test != "ucs":
         items = [("intact", seeds[0])]
-    from . import casesettings
-    from . import sweep as sw
     cases = []
     for s, seed in items:
         a = copy.copy(args)
@@ -913,15 +839,15 @@ def sweep(args, schemes, seeds):
         d = os.path.join(args.out, case_name(args.test, a))
         cases.append((d, casesettings.rock_settings(args.test, a, d), (a, d)))
     # done: status ok and the same settings; failed or interrupted cases run again
-    todo, _done = sw.split_done(cases, args.out, getattr(args, "rerun_changed", False))
+    todo, _done = engine.split_done(cases, args.out, getattr(args, "rerun_changed", False))
     for a, d in todo:
         try:
             summ = run_case(args.test, a, d, progress=False, command=["sphfrac"] + sys.argv[1:])
             sys.stderr.write("%s: %s\n" % (os.path.basename(d), headline(summ)))
-        except runmod.Interrupted as e:
+        except Interrupted as e:
             sys.stderr.write("sphfrac sweep: %s: %s\n" % (os.path.basename(d), e))
-            return runmod.exit_code_of(e)
-        except (runmod.RunError, UsageError, an.AnalysisError) as e:
+            return lammps.exit_code_of(e)
+        except (RunError, UsageError, an.AnalysisError) as e:
             sys.stderr.write("%s: FAILED: %s\n" % (os.path.basename(d), e))
             failed.append(d)
     analyze_dir(args.out, args.test, stream=sys.stderr)

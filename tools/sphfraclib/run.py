@@ -17,233 +17,73 @@ The data file is called ``specimen`` and LAMMPS runs in the case directory, so
 that every case directory has the same layout.
 """
 
-import argparse
 import datetime
-import json
 import math
 import os
-import platform
 import re
 import shutil
-import subprocess
 import sys
-import threading
 import time
 
-from . import __version__, catch_stop_signals
+from . import __version__
 from . import analysis as an
 from . import presets as presets_mod
+from . import check as checkmod
+from . import dfn3d
+from . import fissures
 from . import rocktests
-from .errors import UsageError, RunError, NoPeak, Interrupted  # noqa: F401
-
-TOOLS_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-REPO = os.path.dirname(TOOLS_DIR)
-DECK = os.path.join(REPO, "examples", "tension", "in.tension")
-DEFAULT_LMP = os.path.join(REPO, "build", "lmp")
-try:        # installed by 'cmake --install': the lmp and deck of the install prefix
-    from ._installed import DECK, DEFAULT_LMP  # noqa: F811
-except ImportError:
-    pass
-DEFAULT_LMP = os.environ.get("SPHFRAC_LMP") or DEFAULT_LMP     # e.g. the lmp of another build
-BUILD_HINT = ("build first with the README command: cmake -S . -B build && cmake --build build "
-              "(run from the repository root; scripts/install-deps.sh fetches LAMMPS once)")
-SPECIMEN = "specimen"
-NX_MIN = 16
-NX_MAX = 4000
-
-
-#: exit code of 'sphfrac run' for a case without a peak (status no_peak)
-EXIT_NO_PEAK = 3
+from .runoptions import (  # noqa: F401
+    EXIT_NO_PEAK, add_common_run_options, add_test_argument, check_fissure_width_args,
+    validate_common, report_no_peak)
+from .caseparams import (  # noqa: F401
+    SPECIMEN, NX_MIN, NX_MAX, default_every, check_scheme, default_nx, check_nx, toughness_mode,
+    fissure_width_rule, scheme_descriptions, small_specimen_warning)
+from .errors import GenerationError, Interrupted, NoPeak, RunError, UsageError  # noqa: F401
+from .specimen.datafile import write_texts
+# the launching layer, re-exported here under the names the callers of run used
+from .lammps import (  # noqa: F401
+    TOOLS_DIR, REPO, DECK, DEFAULT_LMP, BUILD_HINT, deck_defaults, machine_info, find_lmp,
+    mpi_prefix, last_error, write_json, read_json, Progress, fmt_seconds, withhold_strength,
+    parse_done, hard_stop_text, Terminated, interrupted_flag, interrupt_name, register_child,
+    unregister_child, stop_child, stop_all_children, MPI_JOB_PREFIXES, MPI_JOB_NAMES,
+    child_environment, lammps_command, lammps_warning, report_lammps_warnings, launch_lammps,
+    lammps_failure, mark_interrupted, install_signal_handlers, exit_code_of, PATH_OPTIONS,
+    rel_path, portable_argv, quote, check_var_names,)
 
 
 # ---------------------------------------------------------------- helpers
 
-def deck_defaults(deck=DECK):
-    """{name: default} of the deck's 'variable NAME index VALUE' lines."""
-    out = {}
-    try:
-        with open(deck) as fh:
-            for line in fh:
-                m = re.match(r"\s*variable\s+(\S+)\s+index\s+(\S+)", line)
-                if m:
-                    out[m.group(1)] = m.group(2)
-    except OSError:
-        pass
-    return out
-
-
-def machine_info():
-    model = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.lower().startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return {"nproc": os.cpu_count() or 1, "cpu_model": model, "hostname": platform.node()}
-
-
-def default_every(nx):
-    """stress_strain.csv interval: about 500 samples up to the peak at any nx."""
-    return max(1, int(round(nx / 20.0)))
-
-
-def check_scheme(name):
-    if name not in presets_mod.NAMES:
-        raise UsageError("unknown scheme %r (choose from %s)" % (name, ", ".join(presets_mod.NAMES)))
-    return name
-
-
-def default_nx(nx, dim=2):
-    """--nx not given: 200 across the 2D plate (paper resolution), 30 across the 3D cube."""
-    if nx is not None:
-        return nx
-    from . import dfn3d
-    return dfn3d.NX3D if dim == 3 else 200
-
-
-def check_nx(nx, dim=2):
-    if dim == 3:
-        from . import dfn3d
-        return dfn3d.check_nx3d(nx, UsageError)
-    if not (NX_MIN <= nx <= NX_MAX):
-        raise UsageError("--nx must be between %d and %d (the deck needs %d grip + buffer rows per "
-                         "end), got %d" % (NX_MIN, NX_MAX, 6, nx))
-    return nx
-
-
-def find_lmp(path):
-    if not path:
-        path = DEFAULT_LMP
-    if os.sep not in path:
-        found = shutil.which(path)
-        if found:
-            return found
-    if not (os.path.isfile(path) and os.access(path, os.X_OK)):
-        raise RunError("LAMMPS executable %s not found or not executable; %s" % (path, BUILD_HINT))
-    return os.path.abspath(path)
-
-
-def mpi_prefix(np_, mpirun="mpirun"):
-    if np_ <= 1:
-        return []
-    exe = shutil.which(mpirun)
-    if exe is None:
-        raise RunError("--np %d needs %s on PATH (or --mpirun PATH)" % (np_, mpirun))
-    cmd = [exe, "--oversubscribe"]
-    if hasattr(os, "geteuid") and os.geteuid() == 0:
-        cmd.append("--allow-run-as-root")
-    return cmd + ["-np", str(np_)]
-
-
-def last_error(*paths):
-    """Last 'ERROR' line (with the next line if it is 'Last command:') of the files; a deck's own
-    explanation ('in.NAME: ERROR: ...', printed before the deck stops itself with a jump to a
-    missing label) is preferred to the LAMMPS error of that jump."""
-    for p in paths:
-        try:
-            with open(p, errors="replace") as fh:
-                lines = fh.read().splitlines()
-        except OSError:
-            continue
-        own = [l.strip() for l in lines if re.match(r"^in\.\w+: ERROR", l)]
-        if own:
-            return own[-1]
-        for k in range(len(lines) - 1, -1, -1):
-            if "ERROR" in lines[k]:
-                msg = lines[k].strip()
-                if k + 1 < len(lines) and lines[k + 1].startswith("Last command:"):
-                    msg += " | " + lines[k + 1].strip()
-                return msg
-    return None
-
-
-def _json_clean(obj):
-    """NaN/inf -> None so that summary.json is strict JSON."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _json_clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_json_clean(v) for v in obj]
-    return obj
-
-
-def write_json(path, obj):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as fh:
-        json.dump(_json_clean(obj), fh, indent=2, sort_keys=False)
-        fh.write("\n")
-    os.replace(tmp, path)
-
-
-def read_json(path):
-    with open(path) as fh:
-        return json.load(fh)
-
 
 # ---------------------------------------------------------------- specimen
-
-def toughness_mode(pairs):
-    """True when the deck variables (list of (name, value)) select the toughness mode
-    (-var KIc VALUE, read as the rock tests read it: a positive number)."""
-    kic = dict((str(k), str(v)) for k, v in (pairs or [])).get("KIc", "none")
-    return rocktests.input_toughness(kic) is not None
-
-
-def fissure_width_rule(value, pairs):
-    """The width of the preset fissures' band of pre-failed particles for 'sphfrac run/sweep'
-    --fissure-width VALUE: a number [m] >= 0, or 'auto' (None) = dx/2 in the paper mode (the
-    paper's fissures: particles flagged failed) and 0 in the toughness mode (the fissures are
-    the pair cuts of their segments / discs alone, so the flaw geometry does not change with
-    dx).  Returns (width or None for dx/2, rule text)."""
-    if value is None or str(value).strip().lower() == "auto":
-        if toughness_mode(pairs):
-            return 0.0, "auto: 0 (toughness mode: fissures are pair cuts only)"
-        return None, "auto: dx/2 (paper mode: the particles within dx/2 of a fissure start failed)"
-    try:
-        w = float(value)
-    except ValueError:
-        raise UsageError("--fissure-width must be a length in m (>= 0) or 'auto', got %r" % value) from None
-    if not math.isfinite(w) or w < 0.0:
-        raise UsageError("--fissure-width must be a length in m (>= 0) or 'auto', got %r" % value)
-    return w, "given: %s m" % repr(w)
 
 
 def make_specimen(out_dir, scheme, seed, nx, generator=None, dim=2, fissure_width=None):
     """Write out_dir/specimen(.fissures,.csv) with the fissure generator; returns its parameters.
     fissure_width: None = the generator's default dx/2, else the width [m] (0 = pair cuts only)."""
-    from . import fissures
-    p = argparse.ArgumentParser(add_help=False)
-    sub = p.add_subparsers(dest="command")
-    fissures.add_parser(sub)
     path = os.path.join(out_dir, SPECIMEN)
+    params = {"preset": scheme, "seed": int(seed), "nx": int(nx), "output": path}
+    # the same specimen from the command line (recorded in summary.json)
     argv = ["fissures", "--preset", scheme, "--seed", str(seed), "--nx", str(nx), "-o", path]
     if dim == 3:
         argv[1:1] = ["--dim", "3"]
+        params["dim"] = 3
     if generator:
         argv += ["--generator", generator]
+        params["generator"] = generator
     if fissure_width is not None:
         argv += ["--fissure-width", repr(float(fissure_width))]
-    args = p.parse_args(argv)
-    try:
-        cfg = fissures.resolve(args)
-    except fissures.UsageError as e:
-        raise UsageError(str(e)) from None
+        params["fissure_width"] = float(fissure_width)
+    cfg = fissures.config(**params)
     try:
         result, texts = fissures.build(cfg)
-        fissures.write_atomically([(path + suf, fissures._text_writer(text))
-                                   for suf, text in texts.items()])
-    except fissures.GenerationError as e:
+        write_texts(path, texts)
+    except GenerationError as e:
         raise RunError("specimen generation failed: %s" % e) from None
     keep = ("preset", "generator", "a", "c", "M", "seed", "paper_eq11", "nx", "ny", "dx",
             "width", "height", "rho", "fissure_width", "number", "length_mean", "length_sigma",
             "length_min", "length_max", "angle_dist", "angle_mean", "angle_sigma", "min_dist",
             "edge_dist", "gen_margin", "center_dist")
     if dim == 3:
-        from . import dfn3d
         keep = dfn3d.SPECIMEN_KEYS
     info = {k: cfg[k] for k in keep if k in cfg}
     for k in ("p32_specimen", "p32_generation"):
@@ -267,10 +107,9 @@ def copy_specimen(src, out_dir):
         elif suf and not os.path.isfile(s) and os.path.isfile(dst + suf) \
                 and os.path.abspath(src) != os.path.abspath(dst):
             os.unlink(dst + suf)        # stale segment file of an earlier specimen
-    from .check import header_fields
     with open(dst, errors="replace") as fh:
         next(fh, None)                  # the title line
-        header = header_fields(fh)
+        header = checkmod.header_fields(fh)
     info = {"source": rel_path(src, out_dir), "header": header}
     for k in ("nx", "ny", "seed", "natoms", "nfissures", "nfissure_particles"):
         if k in header:
@@ -282,94 +121,6 @@ def copy_specimen(src, out_dir):
         if k in header:
             info[k] = header[k]
     return info
-
-
-# ---------------------------------------------------------------- progress
-
-class Progress:
-    """Parses thermo lines (Step Time v_strain v_stress v_peak v_nt v_ns CPULeft) and shows
-    one updating status line on stderr: strain vs the expected peak strain sigma_t/E before
-    the failure, stress drop towards the stop criterion after it."""
-
-    def __init__(self, label, eps_peak, stopfrac, stream=None, enabled=True):
-        self.label = label
-        self.eps_peak = eps_peak
-        self.stopfrac = stopfrac
-        self.stream = stream or sys.stderr
-        self.enabled = enabled
-        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self.cols = None
-        self.t0 = time.time()
-        self.last_decile = -1
-        self.width = 0
-        self.shown = False
-
-    def fraction(self, strain, stress, peak, nfail):
-        pre = 0.85 * min(max(strain / self.eps_peak, 0.0), 1.0) if self.eps_peak > 0 else 0.0
-        if nfail > 0 and peak > 0 and stress < 0.9 * peak:
-            drop = (peak - stress) / max((1.0 - self.stopfrac) * peak, 1e-300)
-            return max(pre, 0.85 + 0.15 * min(max(drop, 0.0), 1.0))
-        return pre
-
-    def feed(self, line):
-        tok = line.split()
-        if not tok:
-            return
-        if tok[0] == "Step" and "v_strain" in tok:
-            self.cols = tok
-            return
-        if self.cols is None or len(tok) != len(self.cols):
-            return
-        try:
-            vals = dict(zip(self.cols, (float(t) for t in tok)))
-        except ValueError:
-            return
-        strain, stress = vals.get("v_strain", 0.0), vals.get("v_stress", 0.0)
-        peak = vals.get("v_peak", stress)
-        nfail = vals.get("v_nt", 0.0) + vals.get("v_ns", 0.0)
-        f = self.fraction(strain, stress, peak, nfail)
-        el = time.time() - self.t0
-        eta = "ETA %s" % fmt_seconds(el * (1.0 - f) / f) if f > 0.02 else "ETA ?"
-        msg = ("%s: step %d  strain %.3e  stress %.3f MPa  peak %.3f MPa  failed %d  %3.0f%%  %s"
-               % (self.label, int(vals.get("Step", 0)), strain, stress * 1e-6, peak * 1e-6,
-                  int(nfail), 100 * f, eta))
-        self.show(msg, f)
-
-    def show(self, msg, f):
-        if not self.enabled:
-            return
-        if self.tty:
-            pad = max(self.width - len(msg), 0)
-            self.stream.write("\r" + msg + " " * pad)
-            self.width = len(msg)
-            self.stream.flush()
-            self.shown = True
-        else:
-            dec = int(10 * f)
-            if dec > self.last_decile:
-                self.last_decile = dec
-                self.stream.write(msg + "\n")
-                self.stream.flush()
-
-    def done(self, msg=None):
-        if not self.enabled:
-            return
-        if self.tty and self.shown:
-            self.stream.write("\r" + " " * self.width + "\r")
-        if msg:
-            self.stream.write(msg + "\n")
-        self.stream.flush()
-
-
-def fmt_seconds(s):
-    if not math.isfinite(s):
-        return "?"
-    s = int(round(s))
-    if s < 60:
-        return "%ds" % s
-    if s < 3600:
-        return "%dm%02ds" % (s // 60, s % 60)
-    return "%dh%02dm" % (s // 3600, (s % 3600) // 60)
 
 
 # ---------------------------------------------------------------- one case
@@ -423,7 +174,6 @@ def run_case(cfg, progress=True, stream=None):
         spec["fissure_width_rule"] = fw_rule
 
     # the specimen is checked before LAMMPS reads it (LAMMPS crashes on a cut Kappa section)
-    from . import check as checkmod
     try:
         spec_info, problems = checkmod.check_data(os.path.join(out, SPECIMEN))
     except checkmod.CheckError as e:
@@ -460,7 +210,7 @@ def run_case(cfg, progress=True, stream=None):
     allvars.update(dvars)
 
     cmd, cmd_str = lammps_command(prefix, lmp, deck, dvars)
-    small = rocktests.small_specimen_warning("tension", spec, allvars)
+    small = small_specimen_warning("tension", spec, allvars)
     if small:
         warnings.append(small)
         stream.write("sphfrac run: WARNING: %s\n" % small)
@@ -536,7 +286,7 @@ def run_case(cfg, progress=True, stream=None):
         rec[prefix[0]] = rel_path(cfg.get("mpirun") or "mpirun", out, keep_bare=True)
     rec_cmd = [rec.get(c, c) for c in cmd]
     summ["lammps"] = {"executable": rec[lmp], "deck": rec[deck], "command": rec_cmd,
-                      "command_line": " ".join(_quote(c) for c in rec_cmd),
+                      "command_line": " ".join(quote(c) for c in rec_cmd),
                       "cwd": ".", "var_overrides": dict(user_vars), "variables": allvars,
                       "wall_time_s": lmp_wall}
     summ["command"] = portable_argv(cfg.get("command"), out)
@@ -561,39 +311,6 @@ def run_case(cfg, progress=True, stream=None):
 TENSION_STRENGTH_KEYS = ("peak_stress_Pa", "peak_stress_MPa", "strain_at_peak", "time_at_peak_s")
 
 
-def withhold_strength(summ, keys, largest):
-    """A case without a peak: its strength results become null and the largest load is kept as
-    largest_value_not_a_strength (in the unit of the first key)."""
-    for k in keys:
-        if k in summ:
-            summ[k] = None
-    summ["largest_value_not_a_strength"] = largest
-
-
-def parse_done(done_line):
-    """{key: value} of the deck's 'SPHFRAC DONE key=value ...' line (numbers as floats)."""
-    done = {}
-    for tok in (done_line or "").split()[2:]:
-        if "=" in tok:
-            k, v = tok.split("=", 1)
-            try:
-                done[k] = float(v)
-            except ValueError:
-                done[k] = v
-    return done
-
-
-def hard_stop_text(name, value, setting, unit, auto_rule):
-    """'the hard stop maxstrain = 0.003 (grip strain; set with --var maxstrain)', or with
-    '(...; auto = RULE)' when the deck's setting is auto."""
-    try:
-        v = "%.4g" % float(value)
-    except (TypeError, ValueError):
-        v = str(value)
-    how = "auto = %s" % auto_rule if str(setting) == "auto" else "set with --var %s" % name
-    return "the hard stop %s = %s (%s; %s)" % (name, v, unit, how)
-
-
 def no_load_reason(res):
     """None if the specimen carried load, else why not (an all-failed specimen, a data file
     without kappa, ...): peak stress not above zero, or no finite modulus."""
@@ -604,230 +321,6 @@ def no_load_reason(res):
     if E is None or not math.isfinite(E) or E <= 0.0:
         return "no finite Young's modulus from the stress-strain curve (E = %s)" % E
     return None
-
-
-# ---------------------------------------------------------------- interrupts
-
-class Terminated(Exception):
-    """SIGTERM (or SIGHUP) arrived: handled like Ctrl-C."""
-
-
-_children = set()
-_children_lock = threading.Lock()
-interrupted_flag = threading.Event()
-interrupt_name = ["SIGINT"]
-
-
-def register_child(proc):
-    with _children_lock:
-        _children.add(proc)
-
-
-def unregister_child(proc):
-    with _children_lock:
-        _children.discard(proc)
-
-
-def stop_child(proc, grace=5.0):
-    """SIGTERM to the child's process group (LAMMPS, or mpirun and its ranks), SIGKILL after
-    grace seconds."""
-    import signal
-    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, grace)):
-        try:
-            os.killpg(proc.pid, sig)
-        except (ProcessLookupError, PermissionError, OSError):
-            pass
-        try:
-            proc.wait(timeout=wait)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
-def stop_all_children():
-    with _children_lock:
-        procs = list(_children)
-    for p in procs:
-        stop_child(p)
-
-
-MPI_JOB_PREFIXES = ("PMIX_", "ORTE_", "PRTE_", "OMPI_MCA_orte_", "OMPI_COMM_WORLD", "OMPI_APP_CTX",
-                    "OMPI_UNIVERSE_SIZE", "OMPI_FIRST_RANKS", "OMPI_NUM_APP_CTX", "OMPI_ARGV",
-                    "OMPI_FILE_LOCATION")
-MPI_JOB_NAMES = ("OMPI_MCA_ess", "OMPI_MCA_pmix", "OMPI_COMMAND", "OMPI_MCA_initial_wdir")
-
-
-def child_environment(environ=None):
-    """Environment for LAMMPS (or mpirun) as a job of its own: the caller's, without the variables of
-    the caller's own MPI job (user settings such as OMPI_ALLOW_RUN_AS_ROOT or OMPI_MCA_btl stay)."""
-    environ = os.environ if environ is None else environ
-    return {k: v for k, v in environ.items()
-            if not (k.startswith(MPI_JOB_PREFIXES) or k in MPI_JOB_NAMES)}
-
-
-def lammps_command(prefix, lmp, deck, dvars):
-    """The command line (list, and as one quoted string) that runs deck with '-var NAME VALUE'
-    for each item of dvars, logging to log.lammps; prefix is the mpirun part (or [])."""
-    cmd = prefix + [lmp, "-in", deck]
-    for k, v in dvars.items():
-        cmd += ["-var", k, v]
-    cmd += ["-log", "log.lammps"]
-    return cmd, " ".join(_quote(c) for c in cmd)
-
-
-def lammps_warning(line):
-    """The text of a LAMMPS (or deck) warning line of the screen output, or None."""
-    t = line.strip()
-    k = t.find("WARNING")
-    if k < 0 or t.startswith(("print ", "if ", "variable ")) or '"' in t[:k]:
-        return None         # an echoed input line that merely contains the word
-    return t
-
-
-def report_lammps_warnings(lines, warnings, stream, prefix="sphfrac run"):
-    """Add the distinct LAMMPS warnings (in order; a repeated one once, with its count) to the
-    list warnings and print each on stream."""
-    counts = {}
-    for w in lines:
-        counts[w] = counts.get(w, 0) + 1
-    for w, n in counts.items():
-        text = "LAMMPS: %s%s" % (w, " (%d times)" % n if n > 1 else "")
-        warnings.append(text)
-        stream.write("%s: WARNING: %s\n" % (prefix, text))
-    if counts:
-        stream.flush()
-
-
-def launch_lammps(cmd, out, prog, on_interrupt, warnings=None):
-    """Run the LAMMPS command line cmd (mpirun prefix included) in the case directory out, in a
-    process group of its own and with an environment without the caller's MPI job; the output
-    goes to out/lammps.screen and through prog (a Progress).  On SIGINT, SIGTERM or SIGHUP the
-    whole process group is stopped, on_interrupt(signal name) records the case and Interrupted
-    is raised.  Returns (exit code, the 'SPHFRAC DONE' line or None, wall seconds); the WARNING
-    lines of the output are appended to the list warnings (if given) as they come."""
-    env = child_environment()
-    env.setdefault("OMP_NUM_THREADS", "1")
-    screen_path = os.path.join(out, "lammps.screen")
-    done_line = None
-    t_lmp = time.time()
-    try:
-        # own process group: an interrupt stops LAMMPS and, under mpirun, all its ranks
-        proc = subprocess.Popen(cmd, cwd=out, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, env=env, universal_newlines=True,
-                                bufsize=1, errors="replace", start_new_session=True)
-    except OSError as e:
-        raise RunError("cannot start %s: %s" % (cmd[0], e.strerror or e)) from None
-    register_child(proc)
-    try:
-        with open(screen_path, "w") as scr:
-            for line in proc.stdout:
-                scr.write(line)
-                prog.feed(line)
-                if warnings is not None and "WARNING" in line:
-                    w = lammps_warning(line)
-                    if w:
-                        warnings.append(w)
-                if line.startswith("SPHFRAC DONE"):
-                    done_line = line.strip()
-        rc = proc.wait()
-    except (KeyboardInterrupt, Terminated) as e:
-        stop_child(proc)
-        prog.done()
-        on_interrupt(str(e) or "SIGINT")
-        raise Interrupted("interrupted (%s); LAMMPS stopped, case marked interrupted in %s"
-                          % (str(e) or "SIGINT", os.path.join(out, "summary.json"))) from None
-    finally:
-        unregister_child(proc)
-    prog.done()
-    if interrupted_flag.is_set():
-        on_interrupt(interrupt_name[0])
-        raise Interrupted("interrupted (%s); LAMMPS stopped, case marked interrupted" % interrupt_name[0])
-    return rc, done_line, time.time() - t_lmp
-
-
-def lammps_failure(rc, out, cmd_str):
-    """RunError for a LAMMPS run that failed or ended without its 'SPHFRAC DONE' line: the ERROR
-    line of its log or screen, else the end of the screen output (e.g. mpirun could not start)."""
-    screen = os.path.join(out, "lammps.screen")
-    err = last_error(os.path.join(out, "log.lammps"), screen)
-    if not err:
-        try:
-            with open(screen, errors="replace") as fh:
-                tail = fh.read().splitlines()[-8:]
-        except OSError:
-            tail = []
-        err = "no ERROR line; the end of %s:\n    %s" % (screen, "\n    ".join(tail))
-    return RunError("LAMMPS failed (exit code %d) in %s: %s\n  command: %s" % (rc, out, err, cmd_str))
-
-
-def mark_interrupted(out, cfg, why):
-    """summary.json with status 'interrupted' (sweep runs such a case again)."""
-    try:
-        write_json(os.path.join(out, "summary.json"),
-                   {"tool": "sphfrac run %s" % __version__, "status": "interrupted", "signal": why,
-                    "test": cfg.get("test", "tension"), "scheme": cfg.get("scheme"), "seed": cfg.get("seed"),
-                    "nx": cfg.get("nx"),
-                    "command": cfg.get("command"),
-                    "date": datetime.datetime.now().isoformat(timespec="seconds")})
-    except OSError:
-        pass
-
-
-def install_signal_handlers():
-    """SIGTERM and SIGHUP (what timeout, batch schedulers and closed terminals send) raise
-    Terminated in the main thread, so that runs stop their LAMMPS like on Ctrl-C. Returns the
-    previous handlers."""
-    import signal
-
-    def handler(signum, _frame):
-        interrupt_name[0] = signal.Signals(signum).name
-        interrupted_flag.set()
-        raise Terminated(interrupt_name[0])
-    return catch_stop_signals(handler)
-
-
-def exit_code_of(exc):
-    return {"SIGTERM": 143, "SIGHUP": 129}.get(interrupt_name[0], 130)
-
-
-#: options of the tool whose values are paths ("exe": a bare name is looked up on PATH)
-PATH_OPTIONS = {"--out": "path", "--data": "path", "--deck": "path", "--lmp": "exe", "--mpirun": "exe",
-                "-o": "path", "--output": "path"}
-
-
-def rel_path(path, base, keep_bare=False):
-    """path relative to the directory base, as result files record it: they carry no absolute
-    path of the machine that made them.  With keep_bare, a name without '/' (a program looked up
-    on PATH) is kept as it is."""
-    if not path or (keep_bare and os.sep not in path):
-        return path
-    return os.path.relpath(os.path.abspath(path), os.path.abspath(base))
-
-
-def portable_argv(argv, base):
-    """Command line (list) with the values of PATH_OPTIONS relative to the directory base."""
-    if not argv:
-        return argv
-    out, kind = [], None
-    for a in argv:
-        if kind:
-            out.append(rel_path(a, base, keep_bare=(kind == "exe")))
-            kind = None
-            continue
-        opt, eq, val = a.partition("=")
-        if eq and opt in PATH_OPTIONS:
-            out.append(opt + "=" + rel_path(val, base, keep_bare=(PATH_OPTIONS[opt] == "exe")))
-        else:
-            out.append(a)
-            kind = PATH_OPTIONS.get(a)
-    return out
-
-
-def scheme_descriptions(dim):
-    if dim == 3:
-        from . import dfn3d
-        return dfn3d.DESCRIPTIONS3D
-    return presets_mod.DESCRIPTIONS
 
 
 def plot_case_any(case_dir, res, summ):
@@ -851,39 +344,7 @@ def plot_case_any(case_dir, res, summ):
     return plotting.plot_case(case_dir, res, summ)
 
 
-def _quote(s):
-    if re.match(r"^[\w@%+=:,./-]+$", s):
-        return s
-    return "'" + s.replace("'", "'\"'\"'") + "'"
-
-
 # ---------------------------------------------------------------- command line
-
-def add_common_run_options(p):
-    p.add_argument("--dim", type=int, choices=(2, 3), default=2,
-                   help="2: the 0.6 m plate (default); 3: the 0.3 m cube with disc fissures "
-                        "(3D presets, see 'sphfrac fissures --dim 3 --list-presets')")
-    p.add_argument("--nx", type=int,
-                   help="particles across the 0.6 m plate (default 200 = paper resolution) or "
-                        "the 0.3 m cube (default 30)")
-    p.add_argument("--np", type=int, default=1, metavar="P",
-                   help="MPI ranks per run (default 1 = serial, no mpirun)")
-    p.add_argument("--lmp", default=DEFAULT_LMP,
-                   help="LAMMPS executable (default %s)" % DEFAULT_LMP)
-    p.add_argument("--mpirun", default="mpirun", help="MPI launcher for --np > 1 (default mpirun)")
-    p.add_argument("--deck", default=DECK, help="LAMMPS input (default examples/tension/in.tension)")
-    p.add_argument("--generator", help="LCG constant set for the fissure generator "
-                                       "(default: the generator's default)")
-    p.add_argument("--dumpevery", type=int, default=0, metavar="N",
-                   help="also dump every N steps (default 0: only dump.tension.final.gz, from "
-                        "which the patterns at all load stages are drawn)")
-    p.add_argument("--var", nargs=2, action="append", metavar=("NAME", "VALUE"), default=[],
-                   help="forward '-var NAME VALUE' to the deck (repeatable), e.g. --var sigt 2e6")
-    p.add_argument("--fissure-width", metavar="W|auto", default="auto",
-                   help="tension presets: particles within W [m] of a fissure start failed; 0 = "
-                        "the fissures are pair cuts only (default auto: dx/2 in the paper mode, "
-                        "0 in the toughness mode --var KIc VALUE, so that the flaws do not "
-                        "change with dx; see doc/toughness.rst)")
 
 
 def add_parser(subparsers):
@@ -912,53 +373,6 @@ def add_parser(subparsers):
                     "directory from its stress_strain.csv and dump.tension.final.gz.")
     q.add_argument("case_dir", metavar="CASE_DIR")
     q.set_defaults(handler=handle_plot, subparser=q)
-
-
-def add_test_argument(p):
-    p.add_argument("--test", choices=("tension",) + rocktests.TESTS, default="tension",
-                   help="tension (default: the paper's plate between grips), brazilian (disc), "
-                        "ucs (uniaxial compression), scb (semi-circular bend); see doc/tools_run.rst")
-
-
-def check_fissure_width_args(args):
-    """--fissure-width of run / sweep: a valid value, and only where a preset is drawn."""
-    fw = getattr(args, "fissure_width", "auto")
-    fissure_width_rule(fw, args.var)      # refuses a bad value before anything runs
-    if str(fw).strip().lower() != "auto":
-        if getattr(args, "data", None):
-            raise UsageError("--fissure-width applies to --scheme presets; the data file of --data "
-                             "already fixes its fissure particles (give --fissure-width to "
-                             "'sphfrac fissures' instead)")
-        if getattr(args, "test", "tension") != "tension":
-            raise UsageError("--fissure-width applies to --test tension presets, not to --test %s"
-                             % args.test)
-
-
-def validate_common(args):
-    args.nx = default_nx(args.nx, args.dim)
-    if args.np < 1:
-        raise UsageError("--np must be >= 1, got %d" % args.np)
-    if args.dumpevery < 0:
-        raise UsageError("--dumpevery must be >= 0, got %d" % args.dumpevery)
-    check_fissure_width_args(args)
-    for name, _ in args.var:
-        if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
-            raise UsageError("--var: bad variable name %r" % name)
-        if name == "data":
-            raise UsageError("--var data is set by sphfrac run (use --data FILE)")
-    check_var_names(args.var, getattr(args, "deck", None) or DECK)
-
-
-def check_var_names(pairs, deck=DECK):
-    """Every --var NAME must be one of the deck's own 'variable NAME index ...' settings
-    (parsed from the deck, so a new deck variable needs no list here)."""
-    known = deck_defaults(deck)
-    if not known:
-        return      # the deck is checked (and reported) when the run starts
-    unknown = [n for n, _ in pairs if n not in known]
-    if unknown:
-        raise UsageError("--var %s: not a setting of %s (a typo?); the deck's settings are: %s"
-                         % (", ".join(unknown), deck, " ".join(sorted(known))))
 
 
 def handle(args, parser):
@@ -1007,15 +421,6 @@ def handle(args, parser):
     for w in s.get("warnings") or []:
         sys.stdout.write("sphfrac run: WARNING: %s\n" % w)
     return 0
-
-
-def report_no_peak(out, exc):
-    """'sphfrac run' of a case without a peak: the message on stderr, exit code EXIT_NO_PEAK."""
-    sys.stderr.write("sphfrac run: %s: NO PEAK (status no_peak, exit code %d): the run ended before "
-                     "the load passed its peak, so no strength is reported (the warning above says "
-                     "why; %s)\n" % (os.path.basename(os.path.abspath(out)), EXIT_NO_PEAK,
-                                      os.path.join(out, "summary.json")))
-    return EXIT_NO_PEAK
 
 
 def handle_plot(args, parser):

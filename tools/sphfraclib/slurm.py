@@ -33,8 +33,11 @@ import sys
 import time
 
 from . import __version__
+from . import analysis as an
+from . import engine
+from . import lammps
 from . import run as runmod
-from .errors import SlurmError  # noqa: F401
+from .errors import Interrupted, RunError, SlurmError, UsageError  # noqa: F401
 
 SUBDIR = "slurm"
 #: squeue states of a task that will still run or is running
@@ -132,7 +135,7 @@ def submissions(root):
 
 def _read(path):
     try:
-        return runmod.read_json(path)
+        return lammps.read_json(path)
     except (OSError, ValueError):
         return None
 
@@ -360,11 +363,10 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
             sys.stderr.write("sphfrac sweep: nothing to submit; follow the queued cases with "
                              "'sphfrac sweep --status %s'\n" % root)
             return wait_and_collect(args, root, None) if args.follow else 0
-        from . import sweep as sweepmod
         sys.stderr.write("sphfrac sweep: every case is done; analyzing\n")
-        return _analyze(sweepmod, args, root)
+        return _analyze(args, root)
     os.makedirs(subdir)
-    runmod.write_json(os.path.join(subdir, "tasks.json"),
+    lammps.write_json(os.path.join(subdir, "tasks.json"),
                       {"tool": "sphfrac sweep %s" % __version__, "created": _now(),
                        "sweep": os.path.abspath(root), "ranks_per_case": ranks, "cases": cfgs})
     script = os.path.join(subdir, "sweep.sbatch")
@@ -388,19 +390,19 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
                          % (script, p.returncode, p.stdout, p.stderr))
         return 1
     job = m.group(1)
-    runmod.write_json(os.path.join(subdir, "job.json"),
+    lammps.write_json(os.path.join(subdir, "job.json"),
                       {"job_id": job, "submitted": _now(), "command": [exe] + cmd[1:],
                        "array": "0-%d" % (len(cfgs) - 1), "cases": labels})
     prev = _read(meta_path) or {}
     subs = list(((prev.get("scheduler") or {}).get("submissions")) or []) + \
-        [{"dir": runmod.rel_path(subdir, root), "job_id": job, "cases": len(cfgs),
+        [{"dir": lammps.rel_path(subdir, root), "job_id": job, "cases": len(cfgs),
           "submitted": _now()}]
     meta["scheduler"] = {"type": "slurm", "ranks_per_case": ranks, "partition": args.partition,
                          "time": args.time, "sbatch_args": args.sbatch_arg, "submissions": subs}
     meta["intact_all_seeds"] = bool(args.intact_all_seeds)
     meta["jobs"] = args.jobs          # the array throttle (None: as many as Slurm starts)
     meta.pop("elapsed_s", None)
-    runmod.write_json(meta_path, meta)
+    lammps.write_json(meta_path, meta)
     shown = ", ".join(labels[:6]) + (", ... %d more" % (len(labels) - 6) if len(labels) > 6 else "")
     sys.stderr.write("sphfrac sweep: submitted Slurm job %s: array 0-%d (%s), script %s\n"
                      % (job, len(cfgs) - 1, shown, script))
@@ -415,7 +417,6 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
 def wait_and_collect(args, root, job):
     """--follow: until no case of root is pending or running in Slurm; then the status and, if
     every case is ok, analyze.  squeue is asked every 2 s at first, every 30 s after 10 min."""
-    from . import sweep as sweepmod
     t0 = time.time()
     seen = {}
     while True:
@@ -431,7 +432,7 @@ def wait_and_collect(args, root, job):
                 busy += 1
             if job is not None and entries[n].get("job") == job and seen.get(n, "pending") != st:
                 sys.stderr.write("sphfrac sweep: [%s] %s: %s %s\n"
-                                 % (runmod.fmt_seconds(time.time() - t0), n, st, detail))
+                                 % (lammps.fmt_seconds(time.time() - t0), n, st, detail))
             seen[n] = st
         if busy == 0:
             break
@@ -439,13 +440,12 @@ def wait_and_collect(args, root, job):
     rc = print_status(root, stream=sys.stderr)
     if rc != EXIT_ALL_OK:
         return 1
-    return _analyze(sweepmod, args, root)
+    return _analyze(args, root)
 
 
-def _analyze(sweepmod, args, root):
-    from . import analysis as an
+def _analyze(args, root):
     try:
-        sweepmod.analyze(root, figures=not args.no_figures)
+        engine.analyze(root, figures=not args.no_figures)
     except an.AnalysisError as e:
         sys.stderr.write("sphfrac sweep: error: %s\n" % e)
         return 1
@@ -457,8 +457,7 @@ def _analyze(sweepmod, args, root):
 def run_task(subdir, index):
     """'sphfrac sweep --run-task SUBMISSION_DIR INDEX': case INDEX of SUBMISSION_DIR/tasks.json,
     run by run.run_case like a local sweep's case; writes SUBMISSION_DIR/task-INDEX.json."""
-    from . import analysis as an
-    runmod.install_signal_handlers()     # first: a SIGTERM from now on marks the case cancelled
+    lammps.install_signal_handlers()     # first: a SIGTERM from now on marks the case cancelled
     tasks = _read(os.path.join(subdir, "tasks.json"))
     if tasks is None:
         sys.stderr.write("sphfrac sweep --run-task: cannot read %s\n" % os.path.join(subdir, "tasks.json"))
@@ -476,7 +475,7 @@ def run_task(subdir, index):
     rec = {"case": label, "index": index, "state": "running", "job": job,
            "slurm_job_id": os.environ.get("SLURM_JOB_ID"), "node": os.environ.get("SLURMD_NODENAME"),
            "started": _now()}
-    runmod.write_json(rec_path, rec)
+    lammps.write_json(rec_path, rec)
     sys.stdout.write("sphfrac sweep task %s_%d: %s on %s MPI rank(s) in %s\n"
                      % (job, index, label, cfg.get("np"), cfg["out"]))
     sys.stdout.flush()
@@ -489,20 +488,20 @@ def run_task(subdir, index):
                    % (label, summ["wall_time_s"],
                       (summ["E_GPa"] if summ["E_GPa"] is not None else float("nan")),
                       summ["peak_stress_MPa"]))
-        except (runmod.RunError, runmod.UsageError, an.AnalysisError) as e:
-            if runmod.interrupted_flag.is_set() or isinstance(e, runmod.Interrupted):
-                raise runmod.Terminated(runmod.interrupt_name[0]) from None
+        except (RunError, UsageError, an.AnalysisError) as e:
+            if lammps.interrupted_flag.is_set() or isinstance(e, Interrupted):
+                raise lammps.Terminated(lammps.interrupt_name[0]) from None
             state, error, rc = "failed", str(e), 1
             msg = "%s: FAILED: %s" % (label, e)
-    except (runmod.Terminated, KeyboardInterrupt):
-        runmod.stop_all_children()
-        sig = runmod.interrupt_name[0]
-        state, error, rc = "cancelled", "stopped by %s" % sig, runmod.exit_code_of(None)
+    except (lammps.Terminated, KeyboardInterrupt):
+        lammps.stop_all_children()
+        sig = lammps.interrupt_name[0]
+        state, error, rc = "cancelled", "stopped by %s" % sig, lammps.exit_code_of(None)
         mark_cancelled(cfg, sig, job, index)
         msg = ("%s: CANCELLED (%s: scancel, the time limit or preemption); summary.json says "
                "status cancelled; a resubmission runs it again" % (label, sig))
     rec.update(state=state, error=error, finished=_now(), wall_time_s=time.time() - t0)
-    runmod.write_json(rec_path, rec)
+    lammps.write_json(rec_path, rec)
     sys.stdout.write("sphfrac sweep task %s_%d: %s\n" % (job, index, msg))
     sys.stdout.flush()
     return rc
@@ -512,12 +511,12 @@ def mark_cancelled(cfg, sig, job, index):
     """summary.json of a case that Slurm stopped: status 'cancelled' (a sweep runs it again)."""
     try:
         os.makedirs(cfg["out"], exist_ok=True)
-        runmod.write_json(os.path.join(cfg["out"], "summary.json"),
+        lammps.write_json(os.path.join(cfg["out"], "summary.json"),
                           {"tool": "sphfrac run %s" % __version__, "status": "cancelled",
                            "signal": sig, "test": "tension", "scheme": cfg.get("scheme"),
                            "seed": cfg.get("seed"), "nx": cfg.get("nx"), "np": cfg.get("np"),
                            "scheduler": {"type": "slurm", "job": "%s_%d" % (job, index)},
-                           "command": runmod.portable_argv(cfg.get("command"), cfg["out"]),
+                           "command": lammps.portable_argv(cfg.get("command"), cfg["out"]),
                            "date": _now()})
     except OSError:
         pass
