@@ -55,7 +55,7 @@ def _link_mathjax(app, exception):
 # (group title, file-name prefixes); pages that match no prefix go under "Other pages".
 GROUPS = [
     ("LAMMPS commands", ("pair_", "fix_", "compute_", "bond_", "atom_", "dump_", "region_")),
-    ("Python tool (tools/sphfrac)", ("tools_",)),
+    ("Python tool (tools/sphfrac)", ("tools_", "python_api")),
 ]
 
 

@@ -872,6 +872,11 @@ def handle(args, parser):
     return 0
 
 
+def write_png(path, cfg, result):
+    """The PNG preview of a generated specimen (2D plate or slab, or the block with discs)."""
+    (dfn3d.write_png if cfg.get("discs3d") else _write_png)(path, cfg, result)
+
+
 #: the old private name of specimen.datafile.text_writer
 _text_writer = text_writer
 
