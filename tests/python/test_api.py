@@ -1,0 +1,138 @@
+"""sphfraclib by stage: the Python API (sphfraclib.api) writes what the command line writes, the
+library has one error hierarchy and no import circles."""
+
+import argparse
+import ast
+import filecmp
+import json
+import os
+
+import pytest
+
+from conftest import REPO, TOOLS, run_tool
+from sphfraclib import api, errors, fissures
+from sphfraclib.specimen.parameters import FISSURE_DEFAULTS, fissure_parameters
+
+LMP = os.environ.get("SPHFRAC_LMP") or os.path.join(REPO, "build", "lmp")
+PKG = os.path.join(TOOLS, "sphfraclib")
+
+
+def test_fissure_parameters_are_the_parsers_defaults():
+    p = argparse.ArgumentParser(add_help=False)
+    fissures.add_parser(p.add_subparsers(dest="command"))
+    parsed = vars(p.parse_args(["fissures"]))
+    for k in ("command", "handler", "subparser"):
+        parsed.pop(k)
+    assert parsed == FISSURE_DEFAULTS
+    assert vars(fissure_parameters()) == FISSURE_DEFAULTS
+    with pytest.raises(errors.UsageError, match="unknown fissure generator parameter lenght"):
+        fissure_parameters(lenght=1.0)
+
+
+@pytest.mark.parametrize("argv,params", [
+    (["--preset", "A2", "--seed", "3", "--nx", "60"], {"preset": "A2", "seed": 3, "nx": 60}),
+    (["--dim", "3", "--nx", "16", "--number", "4"], {"dim": 3, "nx": 16, "number": 4}),
+])
+def test_make_specimen_writes_what_the_command_line_writes(tmp_path, argv, params):
+    r = run_tool("fissures", *argv, "-o", tmp_path / "cli.data")
+    assert r.returncode == 0, r.stderr
+    spec = api.make_specimen(str(tmp_path / "api.data"), **params)
+    for suffix in ("", ".fissures", ".csv"):
+        assert filecmp.cmp(tmp_path / ("cli.data" + suffix), tmp_path / ("api.data" + suffix),
+                           shallow=False), suffix
+    assert spec.natoms == (60 * 60 if params.get("dim", 2) == 2 else 16 ** 3)
+
+
+def test_rock_specimen_and_bad_options(tmp_path):
+    r = run_tool("specimen", "--test", "scb", "--nx", "32", "-o", tmp_path / "cli.data")
+    assert r.returncode == 0, r.stderr
+    spec = api.make_specimen(str(tmp_path / "api.data"), test="scb", nx=32)
+    assert filecmp.cmp(tmp_path / "cli.data", tmp_path / "api.data", shallow=False)
+    assert spec.nfissures == 1          # the notch
+    with pytest.raises(errors.UsageError, match="applies to --test brazilian"):
+        api.make_specimen(str(tmp_path / "x.data"), test="ucs", diameter=0.05)
+    with pytest.raises(errors.UsageError, match="unknown option of --test ucs: diametre"):
+        api.run_case(str(tmp_path / "x"), test="ucs", diametre=0.05)
+    with pytest.raises(errors.UsageError, match="give a scheme"):
+        api.run_case(str(tmp_path / "x"))
+    with pytest.raises(errors.UsageError, match="not a setting"):
+        api.run_case(str(tmp_path / "x"), scheme="intact", nx=16, vars=[("sigtt", "1e6")])
+
+
+@pytest.mark.skipif(not os.access(LMP, os.X_OK), reason="needs build/lmp")
+def test_run_case_plot_and_analyze(tmp_path):
+    spec = api.make_specimen(str(tmp_path / "A1.data"), preset="A1", seed=2, nx=24)
+    summ = api.run_case(str(tmp_path / "sw" / "A1_data"), data=spec.path, lmp=LMP,
+                        progress=False)
+    with open(tmp_path / "sw" / "A1_data" / "summary.json") as fh:
+        assert json.load(fh)["peak_stress_Pa"] == summ["peak_stress_Pa"]
+    rec, curve = api.read_case(str(tmp_path / "sw" / "A1_data"))
+    assert rec["status"] == "ok" and curve["stress"].max() == pytest.approx(summ["peak_stress_Pa"])
+    files = api.plot(str(tmp_path / "sw" / "A1_data"))
+    assert os.path.basename(files[0]) == "stress_strain.png"
+    rows, table = api.analyze(str(tmp_path / "sw"), figures=False)
+    assert [r["case"] for r in rows] == ["A1_data"]
+
+
+def test_one_error_hierarchy():
+    from sphfraclib import analysis, casesettings, check, rocktests, run, slurm, specimens, toughness
+    assert fissures.UsageError is run.UsageError is rocktests.UsageError is toughness.UsageError \
+        is errors.UsageError
+    for cls in (fissures.GenerationError, run.RunError, run.NoPeak, run.Interrupted,
+                analysis.AnalysisError, check.CheckError, casesettings.LockError, slurm.SlurmError,
+                specimens.SpecimenError):
+        assert issubclass(cls, errors.SphfracError), cls
+    assert issubclass(specimens.SpecimenError, ValueError)
+    assert errors.UsageError.exit_code == 2 and run.NoPeak.exit_code == 3
+
+
+def _imports(path, module):
+    """The sphfraclib modules that `module` (the file path) imports, at any depth of its code."""
+    parts = module.split(".")
+    is_pkg = path.endswith("__init__.py")
+    out = set()
+    for node in ast.walk(ast.parse(open(path).read())):
+        if isinstance(node, ast.ImportFrom) and node.level:
+            base = parts if is_pkg else parts[:-1]
+            base = base[:len(base) - (node.level - 1)]
+            target = ".".join(base + ([node.module] if node.module else []))
+            out.add(target)
+            out.update(target + "." + a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("sphfraclib"):
+            out.add(node.module)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names if a.name.startswith("sphfraclib."))
+    return out
+
+
+def test_no_import_circles():
+    modules = {}
+    for d, _, files in os.walk(PKG):
+        for f in files:
+            if f.endswith(".py"):
+                path = os.path.join(d, f)
+                name = os.path.relpath(path, TOOLS)[:-3].replace(os.sep, ".")
+                modules[name[:-len(".__init__")] if name.endswith(".__init__") else name] = path
+    graph = {}
+    for name, path in modules.items():
+        deps = set()
+        for t in _imports(path, name):
+            while t and t not in modules:
+                t = t.rpartition(".")[0]
+            if t and t != name:
+                deps.add(t)
+        graph[name] = deps
+    state, circles = {}, []
+
+    def visit(n, stack):
+        state[n] = 1
+        for m in sorted(graph[n]):
+            if state.get(m) == 1:
+                circles.append(stack[stack.index(m):] + [m])
+            elif m not in state:
+                visit(m, stack + [m])
+        state[n] = 2
+    for n in sorted(graph):
+        if n not in state:
+            visit(n, [n])
+    assert not circles, circles
