@@ -43,7 +43,7 @@ file(GLOB _lammps_libs "${LAMMPS_BUILD_DIR}/liblammps*.so*")
 install(FILES ${_lammps_libs} DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # Python tool: the package, a launcher that finds it, and _installed.py with the paths of the
-# installed lmp and deck relative to the package (read by sphfraclib/run.py)
+# installed lmp and deck relative to the package (read by sphfraclib/lammps.py)
 install(DIRECTORY tools/sphfraclib DESTINATION ${SPHFRAC_INSTALL_PYTHONDIR}
         PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE PATTERN "_installed.py" EXCLUDE)
 file(RELATIVE_PATH SPHFRAC_PKG_TO_PREFIX "/prefix/${SPHFRAC_INSTALL_PYTHONDIR}/sphfraclib" "/prefix")

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from . import analysis
 from . import casesettings
 from . import engine
-from . import fissures
+from .specimen import fissures2d as fissures
 from . import lammps
 from . import rocktests
 from . import run as tension

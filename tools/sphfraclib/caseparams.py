@@ -8,7 +8,7 @@ Pure functions and constants (no LAMMPS, no files written), so that every stage 
 import math
 import os
 
-from . import dfn3d
+from .specimen import discs3d as dfn3d
 from . import presets as presets_mod
 from .errors import UsageError
 

@@ -387,6 +387,32 @@ def launch_lammps(cmd, out, prog, on_interrupt, warnings=None):
     return rc, done_line, time.time() - t_lmp
 
 
+def run_deck(cmd, cmd_str, out, prog, on_interrupt, warnings, stream):
+    """Run the LAMMPS command line cmd in the case directory out (launch_lammps), add its
+    warnings to the list warnings (printed on stream) and return (the deck's 'SPHFRAC DONE'
+    values as parse_done gives them, LAMMPS wall seconds); a failed run or one without its DONE
+    line is a RunError (lammps_failure)."""
+    lmp_warnings = []
+    rc, done_line, wall = launch_lammps(cmd, out, prog, on_interrupt, warnings=lmp_warnings)
+    report_lammps_warnings(lmp_warnings, warnings, stream)
+    if rc != 0 or done_line is None:
+        raise lammps_failure(rc, out, cmd_str)
+    return parse_done(done_line), wall
+
+
+def lammps_record(cmd, lmp, deck, prefix, out, lmp_given, mpirun_given, var_overrides, variables,
+                  wall):
+    """summary.json's "lammps" entry of a run: the executable, deck and command line with paths
+    relative to the case directory out (a bare lmp or mpirun name as given), the variables."""
+    rec = {lmp: rel_path(lmp_given or lmp, out, keep_bare=True), deck: rel_path(deck, out)}
+    if prefix:
+        rec[prefix[0]] = rel_path(mpirun_given or "mpirun", out, keep_bare=True)
+    rec_cmd = [rec.get(c, c) for c in cmd]
+    return {"executable": rec[lmp], "deck": rec[deck], "command": rec_cmd,
+            "command_line": " ".join(quote(c) for c in rec_cmd), "cwd": ".",
+            "var_overrides": dict(var_overrides), "variables": variables, "wall_time_s": wall}
+
+
 def lammps_failure(rc, out, cmd_str):
     """RunError for a LAMMPS run that failed or ended without its 'SPHFRAC DONE' line: the ERROR
     line of its log or screen, else the end of the screen output (e.g. mpirun could not start)."""

@@ -200,6 +200,6 @@ TRENDS3D = {
 def write_sweep_figures3d(root, loaded):
     """fig_curves_{A,B,C}.png, fig_trend_{diameter,dip,number}.png, fig_patterns_{A,B,C}.png of a
     3D sweep directory (loaded: sweep.load_case tuples)."""
-    from . import dfn3d
+    from .specimen import discs3d as dfn3d
     plotting.sweep_figures(root, loaded, dfn3d.NAMES3D, dfn3d.PRESETS3D, dfn3d.DESCRIPTIONS3D, TRENDS3D,
                            patterns_grid3d_png, " (3D)")

@@ -24,10 +24,10 @@ import numpy as np
 
 from . import __version__
 from . import analysis as an
-from . import specimens as sp
+from .specimen import rocktest as sp
 from . import casesettings
 from . import engine
-from . import fissures
+from .specimen import fissures2d as fissures
 from .lcg import LCG
 from . import lammps
 from . import runoptions
@@ -572,13 +572,9 @@ def run_case(test, args, out, progress=True, command=None):
         warnings.append(small)
         stream.write("sphfrac run: WARNING: %s\n" % small)
         stream.flush()
-    lmp_warnings = []
-    rc, done_line, lmp_wall = lammps.launch_lammps(
-        cmd, out, prog, lambda why: lammps.mark_interrupted(out, cfg, why), warnings=lmp_warnings)
-    lammps.report_lammps_warnings(lmp_warnings, warnings, stream)
-    if rc != 0 or done_line is None:
-        raise lammps.lammps_failure(rc, out, cmd_str)
-    done = lammps.parse_done(done_line)
+    done, lmp_wall = lammps.run_deck(cmd, cmd_str, out, prog,
+                                     lambda why: lammps.mark_interrupted(out, cfg, why), warnings,
+                                     stream)
     res, ss, dump, extra = analyze_case(test, out, spec, allvars)
     no_peak = peak_status(test, ss, res, done, allvars)
     if no_peak:
@@ -592,13 +588,8 @@ def run_case(test, args, out, progress=True, command=None):
     summ.update(res)
     summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran), as 'sphfrac run' records them
-    rec = {lmp: lammps.rel_path(args.lmp or lmp, out, keep_bare=True), deck: lammps.rel_path(deck, out)}
-    if prefix:
-        rec[prefix[0]] = lammps.rel_path(args.mpirun or "mpirun", out, keep_bare=True)
-    rec_cmd = [rec.get(c, c) for c in cmd]
-    summ["lammps"] = {"executable": rec[lmp], "deck": rec[deck], "command": rec_cmd,
-                      "command_line": " ".join(lammps.quote(c) for c in rec_cmd), "cwd": ".",
-                      "var_overrides": dict(args.var), "variables": allvars, "wall_time_s": lmp_wall}
+    summ["lammps"] = lammps.lammps_record(cmd, lmp, deck, prefix, out, args.lmp, args.mpirun,
+                                          args.var, allvars, lmp_wall)
     summ["command"] = lammps.portable_argv(command, out)
     summ["machine"] = lammps.machine_info()
     summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")

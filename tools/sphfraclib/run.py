@@ -29,8 +29,8 @@ from . import __version__
 from . import analysis as an
 from . import presets as presets_mod
 from . import check as checkmod
-from . import dfn3d
-from . import fissures
+from .specimen import discs3d as dfn3d
+from .specimen import fissures2d as fissures
 from . import rocktests
 from .runoptions import (  # noqa: F401
     EXIT_NO_PEAK, add_common_run_options, add_test_argument, check_fissure_width_args,
@@ -48,7 +48,7 @@ from .lammps import (  # noqa: F401
     unregister_child, stop_child, stop_all_children, MPI_JOB_PREFIXES, MPI_JOB_NAMES,
     child_environment, lammps_command, lammps_warning, report_lammps_warnings, launch_lammps,
     lammps_failure, mark_interrupted, install_signal_handlers, exit_code_of, PATH_OPTIONS,
-    rel_path, portable_argv, quote, check_var_names,)
+    rel_path, portable_argv, quote, check_var_names, run_deck, lammps_record)
 
 
 # ---------------------------------------------------------------- helpers
@@ -225,14 +225,8 @@ def run_case(cfg, progress=True, stream=None):
     label = case_name(scheme, seed, nx) if not cfg.get("data") else os.path.basename(cfg["data"])
     prog = Progress(label, eps_peak, _num("stopfrac", 0.05), stream=stream, enabled=progress)
 
-    lmp_warnings = []
-    rc, done_line, lmp_wall = launch_lammps(cmd, out, prog, lambda why: mark_interrupted(out, cfg, why),
-                                            warnings=lmp_warnings)
-    report_lammps_warnings(lmp_warnings, warnings, stream)
-    if rc != 0 or done_line is None:
-        raise lammps_failure(rc, out, cmd_str)
-
-    done = parse_done(done_line)
+    done, lmp_wall = run_deck(cmd, cmd_str, out, prog, lambda why: mark_interrupted(out, cfg, why),
+                              warnings, stream)
     ss = an.read_stress_strain(os.path.join(out, "stress_strain.csv"))
     res = an.analyze_curve(ss)
     no_load = no_load_reason(res)
@@ -281,14 +275,8 @@ def run_case(cfg, progress=True, stream=None):
     summ["stages"] = res["stages"]
     summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran): no absolute paths in the record
-    rec = {lmp: rel_path(cfg.get("lmp") or lmp, out, keep_bare=True), deck: rel_path(deck, out)}
-    if prefix:
-        rec[prefix[0]] = rel_path(cfg.get("mpirun") or "mpirun", out, keep_bare=True)
-    rec_cmd = [rec.get(c, c) for c in cmd]
-    summ["lammps"] = {"executable": rec[lmp], "deck": rec[deck], "command": rec_cmd,
-                      "command_line": " ".join(quote(c) for c in rec_cmd),
-                      "cwd": ".", "var_overrides": dict(user_vars), "variables": allvars,
-                      "wall_time_s": lmp_wall}
+    summ["lammps"] = lammps_record(cmd, lmp, deck, prefix, out, cfg.get("lmp"), cfg.get("mpirun"),
+                                   user_vars, allvars, lmp_wall)
     summ["command"] = portable_argv(cfg.get("command"), out)
     summ["machine"] = machine_info()
     summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
