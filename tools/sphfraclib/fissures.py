@@ -1,6 +1,9 @@
-"""The 2D fissure generator ('sphfrac fissures'): the module is sphfraclib.specimen.fissures2d;
-this one keeps the old import path (``from sphfraclib import fissures``)."""
+"""The 2D fissure generator ('sphfrac fissures'): the module is sphfraclib.specimen.fissures2d and
+its command line sphfraclib.cli.fissures; this one keeps the old import path
+(``from sphfraclib import fissures``)."""
 
 from .specimen.fissures2d import *  # noqa: F401,F403
 from .specimen.fissures2d import (  # noqa: F401
-    _Signalled, _exit_on_signals, _text_writer, _write_png, _check, _finite, _human)
+    _text_writer, _write_png, _check, _finite, _human)
+from .cli.fissures import (  # noqa: F401
+    add_parser, add_disc_arguments, handle, _Signalled, _exit_on_signals)

@@ -564,44 +564,6 @@ OPTS2D_ONLY = {"length_mean": "--diameter-mean", "length_sigma": "--diameter-sig
                "center_sigma": None}
 
 
-def add_arguments(p):
-    """The --dim 3 disc options of 'sphfrac fissures' (a group of its parser)."""
-    g = p.add_argument_group(
-        "3D disc fissures (--dim 3; y is the load axis, dip is measured from +y)")
-    g.add_argument("--extrude", action="store_true",
-                   help="--dim 3 with the 2D segments extruded through --nz layers (a slab) "
-                        "instead of discs")
-    g.add_argument("--thickness", type=float,
-                   help="block thickness T along z [m] (default 0.3; the default block is a "
-                        "0.3 m cube); or give --nz")
-    g.add_argument("--diameter-dist", choices=("normal", "lognormal", "powerlaw"),
-                   help="disc diameter distribution (default normal, bounded like the 2D "
-                        "lengths)")
-    g.add_argument("--diameter-mean", type=float,
-                   help="diameter mean [m] (default 0.04; normal/lognormal)")
-    g.add_argument("--diameter-sigma", type=float,
-                   help="diameter standard deviation [m] (default 0.1*mean; normal/lognormal)")
-    g.add_argument("--diameter-min", type=float, help="smallest diameter, > 0 [m] (default 0.5*mean)")
-    g.add_argument("--diameter-max", type=float, help="largest diameter [m] (default 1.5*mean)")
-    g.add_argument("--powerlaw-exponent", type=float,
-                   help="exponent a of the truncated power law, density ~ D^-a on "
-                        "[D_min, D_max] (default 3)")
-    g.add_argument("--orientation", choices=("fisher", "uniform", "fixed"),
-                   help="pole distribution: Fisher about the mean pole (default), uniform on "
-                        "the sphere, or every disc with the mean pole")
-    g.add_argument("--pole-dip", type=float,
-                   help="mean pole: angle of the disc normal from the load axis y [deg] "
-                        "(default 45)")
-    g.add_argument("--pole-dipdir", type=float,
-                   help="mean pole: azimuth of the normal in the x-z plane, from +x towards +z "
-                        "[deg] (default 0)")
-    g.add_argument("--kappa-f", type=float,
-                   help="Fisher concentration kappa_F > 0 (default 131.3: 5 deg spread)")
-    g.add_argument("--p32", type=float,
-                   help="area intensity: disc area per m^3 of the generation domain [1/m] "
-                        "(instead of --number/--density)")
-
-
 def _check(cond, message):
     if not cond:
         raise UsageError(message)

@@ -1,6 +1,7 @@
 """Top-level ``sphfrac`` command: argparse with one module per subcommand.
 
-Every subcommand lives in its own module of this package and provides
+Each module named in SUBCOMMANDS (relative to sphfraclib: ``cli.fissures`` is this package's
+fissures.py, the others are the stage modules that still hold their command line) provides
 
 * ``add_parser(subparsers)`` -- create its sub-parser and call
   ``parser.set_defaults(handler=function)``, where ``function(args, parser)``
@@ -14,10 +15,10 @@ import argparse
 import importlib
 import sys
 
-from . import __version__
+from .. import __version__
 
-#: modules (inside this package) that register a subcommand, in --help order
-SUBCOMMANDS = ["fissures", "rocktests", "run", "sweep", "toughness", "check"]
+#: modules (relative to sphfraclib) that register a subcommand, in --help order
+SUBCOMMANDS = ["cli.fissures", "rocktests", "run", "sweep", "toughness", "check"]
 
 
 def build_parser():
@@ -30,7 +31,7 @@ def build_parser():
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND",
                                        title="subcommands")
     for name in SUBCOMMANDS:
-        module = importlib.import_module("." + name, __package__)
+        module = importlib.import_module("." + name, __package__.rpartition(".")[0])
         module.add_parser(subparsers)
     return parser
 
