@@ -26,6 +26,7 @@ import types
 from dataclasses import dataclass, field
 
 from . import analysis
+from . import presets
 from . import casesettings
 from . import engine
 from .specimen import fissures2d as fissures
@@ -112,7 +113,7 @@ def _tension_config(out, scheme, data, seed, nx, dim, np, lmp, mpirun, deck, gen
                     dumpevery, vars, fissure_width, command):
     if (scheme is None) == (data is None):
         raise UsageError("give a scheme (%s) or data (a data file), not both"
-                         % ", ".join(tension.presets_mod.NAMES))
+                         % ", ".join(presets.NAMES))
     vars = [(str(k), str(v)) for k, v in (vars or [])]
     nx = default_nx(nx, dim)
     if scheme is not None:

@@ -29,6 +29,7 @@ from . import rocktests
 from . import run as runmod
 from . import runoptions
 from . import slurm
+from .cli import rocktests as rock_cli
 from .engine import (  # noqa: F401
     FAMILIES, TRENDS, CSV_FIELDS, case_status, find_cases, report_no_peak_cases, load_case, cell,
     analyze, write_markdown, write_figures, split_done, check_settings, lock_out)
@@ -79,7 +80,7 @@ def add_parser(subparsers):
     p.add_argument("--nseeds", type=int, help="seeds 1..N (default 5)")
     runoptions.add_test_argument(p)
     runoptions.add_common_run_options(p)
-    rocktests.add_test_options(p)
+    rock_cli.add_test_options(p)
     slurm.add_options(p)
     p.add_argument("--jobs", type=int, help="cases side by side (default: cores // np)")
     p.add_argument("--out", metavar="DIR", help="sweep directory (required)")
