@@ -136,3 +136,13 @@ def test_no_import_circles():
         if n not in state:
             visit(n, [n])
     assert not circles, circles
+
+
+@pytest.mark.skipif(not os.access(LMP, os.X_OK), reason="needs build/lmp")
+def test_sweep_resumes(tmp_path, capsys):
+    out = str(tmp_path / "sw")
+    rows, table = api.sweep(out, schemes=["intact"], seeds=[1, 2], nx=16, lmp=LMP, figures=False)
+    assert [r["case"] for r in rows] == ["intact_s1_nx16"] and table[0]["n"] == 1
+    assert "[1/1] intact_s1_nx16: ok" in capsys.readouterr().err
+    rows2, _ = api.sweep(out, schemes=["intact"], seeds=[1, 2], nx=16, lmp=LMP, figures=False)
+    assert rows2 == rows and "[1/1]" not in capsys.readouterr().err     # done: nothing runs

@@ -34,7 +34,7 @@ from . import lammps
 from . import rocktests
 from . import run as tension
 from .caseparams import TESTS, check_nx, check_scheme, default_nx, fissure_width_rule
-from .errors import AnalysisError, Interrupted, RunError, UsageError
+from .errors import Interrupted, UsageError
 from .specimen.datafile import text_writer, write_atomically
 
 __all__ = ["Specimen", "make_specimen", "run_case", "sweep", "analyze", "plot", "read_case",
@@ -156,12 +156,14 @@ def run_case(out, test="tension", scheme=None, data=None, seed=1, nx=None, dim=2
     return rocktests.run_case(test, args, out, progress=progress, command=command)
 
 
-def sweep(out, schemes=("intact",), seeds=(1,), test="tension", nx=None, figures=True,
+def sweep(out, schemes=("intact",), seeds=(1,), test="tension", nx=None, jobs=1, figures=True,
           rerun_changed=False, progress=False, stream=None, **options):
-    """Run every scheme x seed (intact: the first seed only) into out/<case>/ one after the other,
-    skipping the cases done already with the same settings (engine.split_done, as 'sphfrac
-    sweep'), then analyse the directory.  options: those of run_case.  A case that fails or has
-    no peak is reported on stream and left out of the tables.  Returns analyze(out, test)."""
+    """Run every scheme x seed (intact: the first seed only; brazilian and scb: one specimen)
+    into out/<case>/, `jobs` cases at a time, skipping the cases done already with the same
+    settings, on the engine of 'sphfrac sweep' (engine.split_done, engine.run_cases), then
+    analyse the directory.  options: those of run_case.  A case that fails or has no peak is
+    reported on stream ('[k/n] CASE: FAILED: ...') and left out of the tables.  Returns
+    analyze(out, test)."""
     stream = stream or sys.stderr
     os.makedirs(out, exist_ok=True)
     cases = []
@@ -190,17 +192,22 @@ def sweep(out, schemes=("intact",), seeds=(1,), test="tension", nx=None, figures
             d = os.path.join(out, rocktests.case_name(test, args))
             cases.append((d, casesettings.rock_settings(test, args, d), args))
     todo, _done = engine.split_done(cases, out, rerun_changed)
-    for item in todo:
-        try:
-            if test == "tension":
-                tension.run_case(item, progress=progress)
-            else:
-                d = os.path.join(out, rocktests.case_name(test, item))
-                rocktests.run_case(test, item, d, progress=progress, command=options.get("command"))
-        except Interrupted:
-            raise
-        except (RunError, UsageError, AnalysisError) as e:
-            stream.write("sphfrac sweep: %s\n" % e)
+
+    def case_dir(item):
+        return item["out"] if test == "tension" else os.path.join(out, rocktests.case_name(test, item))
+
+    def run_one(item):
+        if test == "tension":
+            summ = tension.run_case(item, progress=progress)
+        else:
+            summ = rocktests.run_case(test, item, case_dir(item), progress=progress,
+                                      command=options.get("command"))
+        return "%s: %s" % (os.path.basename(case_dir(item)), summ["status"])
+
+    _failed, interrupted = engine.run_cases(todo, run_one, lambda item: os.path.basename(case_dir(item)),
+                                            jobs, stream)
+    if interrupted:
+        raise Interrupted("sweep %s interrupted; the running cases are marked interrupted" % out)
     return analyze(out, test, figures=figures, stream=stream)
 
 

@@ -6,18 +6,21 @@ the lock of a sweep directory, the table cells, and the tension sweep's tables a
 Used by sweep (tension), rocktests (brazilian, ucs, scb) and slurm; it imports none of them.
 """
 
+import concurrent.futures
 import csv
 import datetime
 import math
 import os
 import sys
+import threading
+import time
 
 from . import analysis as an
 from . import casesettings
 from . import lammps
 from . import presets as presets_mod
 from .caseparams import scheme_descriptions
-from .errors import SettingsConflict
+from .errors import AnalysisError, Interrupted, RunError, SettingsConflict, UsageError
 
 FAMILIES = ("A", "B", "C")
 
@@ -291,3 +294,53 @@ def lock_out(args):
     except casesettings.LockError as e:
         sys.stderr.write("sphfrac sweep: error: %s\n" % e)
         return 1
+
+
+def run_cases(todo, run_one, label, jobs, stream=None):
+    """Run run_one(item) for every item of todo, `jobs` at a time (threads; each case runs its
+    LAMMPS as a child process of its own), with one line per finished case on stream (default
+    stderr): '[k/n] MESSAGE  (elapsed T, ETA T)'.  run_one returns the message of a finished case;
+    a case that raises RunError, UsageError or AnalysisError is FAILED, Interrupted INTERRUPTED
+    (label(item) names it).  Returns (failed [(item, error text)], interrupted): on Ctrl-C or a
+    stop signal (lammps.Terminated) every running LAMMPS is stopped, the queued cases are dropped
+    and interrupted is True."""
+    stream = stream or sys.stderr
+    t0 = time.time()
+    lock = threading.Lock()
+    failed = []
+    ndone = [0]
+
+    def one(item):
+        try:
+            msg = run_one(item)
+        except Interrupted as e:
+            msg = "%s: INTERRUPTED: %s" % (label(item), e)
+        except (RunError, UsageError, AnalysisError) as e:
+            msg = "%s: FAILED: %s" % (label(item), e)
+            with lock:
+                failed.append((item, str(e)))
+        with lock:
+            ndone[0] += 1
+            el = time.time() - t0
+            left = len(todo) - ndone[0]
+            eta = lammps.fmt_seconds(el / ndone[0] * left) if left else "0s"
+            stream.write("[%d/%d] %s  (elapsed %s, ETA %s)\n"
+                         % (ndone[0], len(todo), msg, lammps.fmt_seconds(el), eta))
+            stream.flush()
+
+    ex = concurrent.futures.ThreadPoolExecutor(max_workers=jobs)
+    futures = []
+    try:
+        futures = [ex.submit(one, item) for item in todo]
+        for f in futures:
+            f.result()
+    except (KeyboardInterrupt, lammps.Terminated):
+        # stop every running LAMMPS (its process group), mark those cases interrupted
+        lammps.interrupted_flag.set()
+        for f in futures:
+            f.cancel()
+        lammps.stop_all_children()
+        ex.shutdown(wait=True)
+        return failed, True
+    ex.shutdown(wait=True)
+    return failed, False

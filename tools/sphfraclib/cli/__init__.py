@@ -18,7 +18,7 @@ import sys
 from .. import __version__
 
 #: modules (relative to sphfraclib) that register a subcommand, in --help order
-SUBCOMMANDS = ["cli.fissures", "cli.rocktests", "cli.run", "sweep", "cli.toughness", "cli.check"]
+SUBCOMMANDS = ["cli.fissures", "cli.rocktests", "cli.run", "cli.sweep", "cli.toughness", "cli.check"]
 
 
 def build_parser():
