@@ -1,11 +1,12 @@
-"""Specimen stage of sphfraclib: what both fissure generators (fissures.py: 2D segments and
-extruded slabs, dfn3d.py: 3D discs) and the rock-test specimens (specimens.py) share.
+"""Specimen stage of sphfraclib: pure functions and data, no command line.
 
+* :mod:`.fissures2d` -- random or listed 2D fissure segments on a square lattice (and slabs of
+  extruded segments); :mod:`.discs3d` -- 3D disc fissures in a cubic block;
+  :mod:`.rocktest` -- the rock-test specimens (disc, prism, notched semi-disc);
 * :mod:`.parameters` -- the generator's parameters without a command line
   (:func:`~.parameters.fissure_parameters`) and the random-number settings;
 * :mod:`.datafile` -- the fixed number format, the atomic writer of the output files and the
-  check of the share of fissure particles;
-* :mod:`.placement` -- the attempt budget (and progress line) of the random placement.
+  check of the share of fissure particles; :mod:`.placement` -- the attempt budget.
 
-This package imports none of the generators, so they may all import it.
+This __init__ imports nothing, so that every module may import its siblings.
 """
