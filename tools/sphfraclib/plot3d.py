@@ -65,7 +65,7 @@ def slice_dump(dump, frac, dx=None):
 
 def _slices_png(path, dump, t, title):
     dx = lattice_spacing3d(dump)
-    fig = plotting._figure(7.2, 7.6)
+    fig = plotting.figure(7.2, 7.6)
     for k, frac in enumerate(DEPTHS):
         r, col = divmod(k, 2)
         ax = fig.add_axes([0.03 + 0.49 * col, 0.52 - 0.43 * r, 0.45, 0.36])
@@ -74,8 +74,8 @@ def _slices_png(path, dump, t, title):
         ax.set_title("slice z = %.3g m (%d%% of T): %d cracked" % (zl, round(100 * frac),
                                                                    cnt.get(an.CRACK, 0)), fontsize=8)
     fig.suptitle(title + "\nx-y slices (load along y, upwards) at four depths", fontsize=9)
-    plotting._legend(fig)
-    plotting._save(fig, path)
+    plotting.legend(fig)
+    plotting.save(fig, path)
 
 
 def _row_png(path, dump, stages, suptitle):
@@ -83,15 +83,15 @@ def _row_png(path, dump, stages, suptitle):
     n = len(names)
     dx = lattice_spacing3d(dump)
     sub, zl = slice_dump(dump, 0.5, dx)
-    fig = plotting._figure(2.6 * n, 3.3)
+    fig = plotting.figure(2.6 * n, 3.3)
     for k, name in enumerate(names):
         ax = fig.add_axes([k / n + 0.01, 0.14, 1.0 / n - 0.02, 0.70])
         st = stages[name]
         plotting.draw_pattern(ax, sub, st["time"], "%s\n%.3f MPa, strain %.3g"
                               % (an.STAGE_LABELS[name], st["stress"] * 1e-6, st["strain"]), dx=dx)
     fig.suptitle("%s: mid-depth slice z = %.3g m" % (suptitle, zl), fontsize=9)
-    plotting._legend(fig)
-    plotting._save(fig, path)
+    plotting.legend(fig)
+    plotting.save(fig, path)
 
 
 def draw_3d(ax, dump, t, elev, azim, title=None):
@@ -128,7 +128,7 @@ def draw_3d(ax, dump, t, elev, azim, title=None):
 
 def _cracks3d_png(path, dump, t, title):
     from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
-    fig = plotting._figure(9.0, 4.8)
+    fig = plotting.figure(9.0, 4.8)
     for k, (elev, azim) in enumerate(((18, -60), (18, 30))):
         ax = fig.add_subplot(1, 2, k + 1, projection="3d")
         draw_3d(ax, dump, t, elev, azim, "view from azimuth %d deg, elevation %d deg" % (azim, elev))
@@ -143,7 +143,7 @@ def _cracks3d_png(path, dump, t, title):
         kw["handler_map"] = {tuple: HandlerTuple(ndivide=None, pad=0.6)}
     fig.legend(handles, [plotting.CLASS_NAMES[k] for k in (an.FISSURE, an.CRACK)], loc="lower center",
                ncol=2, fontsize=8, frameon=False, **kw)
-    plotting._save(fig, path)
+    plotting.save(fig, path)
 
 
 def _check_3d_dump(dump, path):
@@ -168,7 +168,7 @@ def patterns_grid3d_png(path, family, entries):
     from mpl_toolkits.mplot3d import Axes3D  # noqa: F401
     nrow = max(len(entries), 1)
     cw, rh = 2.4, 2.6
-    fig = plotting._figure(3 * cw + 0.6, rh * nrow + 0.8)
+    fig = plotting.figure(3 * cw + 0.6, rh * nrow + 0.8)
     W, H = fig.get_figwidth(), fig.get_figheight()
     for r, (label, dump, stages) in enumerate(entries):
         dx = lattice_spacing3d(dump)
@@ -184,8 +184,8 @@ def patterns_grid3d_png(path, family, entries):
         ax = fig.add_axes([(0.6 + 2 * cw) / W, bottom, cw / W, (rh - 0.3) / H], projection="3d")
         draw_3d(ax, dump, stages["end"]["time"], 18, -60, "3D, end of run")
     fig.suptitle("Scheme %s (3D): crack patterns (first seed of each scheme)" % family, fontsize=10)
-    plotting._legend(fig)
-    plotting._save(fig, path, dpi=150)
+    plotting.legend(fig)
+    plotting.save(fig, path, dpi=150)
 
 
 #: 3D trend name -> (varied preset key, axis label, values the other keys must have, family)

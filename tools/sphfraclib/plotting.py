@@ -68,7 +68,8 @@ def draw_fissure_lines(ax, lines, lw, **kw):
     return len(lines)
 
 
-def _figure(w, h):
+def figure(w, h):
+    """A figure of w x h inches on the Agg canvas (no pyplot state; safe in threads)."""
     from matplotlib.figure import Figure
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     fig = Figure(figsize=(w, h))
@@ -76,7 +77,8 @@ def _figure(w, h):
     return fig
 
 
-def _save(fig, path, dpi=130):
+def save(fig, path, dpi=130):
+    """Write fig as a PNG to path (through a temporary file, so a reader never sees half of it)."""
     tmp = path + ".tmp.png"
     fig.savefig(tmp, dpi=dpi)
     os.replace(tmp, path)
@@ -123,7 +125,7 @@ def draw_pattern(ax, dump, t, title=None, dx=None):
     return counts
 
 
-def _legend(fig):
+def legend(fig):
     """matrix / pre-existing fissure / new crack; where fissure lines were drawn the fissure entry
     shows a square (fissure particles) and a line (the fissure file's cuts) side by side."""
     from matplotlib.patches import Patch
@@ -139,32 +141,32 @@ def _legend(fig):
 
 
 def pattern_png(path, dump, t, title):
-    fig = _figure(4.6, 5.0)
+    fig = figure(4.6, 5.0)
     ax = fig.add_axes([0.04, 0.1, 0.92, 0.82])
     draw_pattern(ax, dump, t, title)
-    _legend(fig)
-    _save(fig, path)
+    legend(fig)
+    save(fig, path)
 
 
 def patterns_row_png(path, dump, stages, suptitle):
     names = [s for s in an.STAGES if s in stages]
     n = len(names)
-    fig = _figure(2.6 * n, 3.2)
+    fig = figure(2.6 * n, 3.2)
     for k, name in enumerate(names):
         ax = fig.add_axes([k / n + 0.01, 0.14, 1.0 / n - 0.02, 0.72])
         st = stages[name]
         draw_pattern(ax, dump, st["time"], "%s\n%.3f MPa, strain %.3g"
                      % (an.STAGE_LABELS[name], st["stress"] * 1e-6, st["strain"]))
     fig.suptitle(suptitle, fontsize=9)
-    _legend(fig)
-    _save(fig, path)
+    legend(fig)
+    save(fig, path)
 
 
 # ---------------------------------------------------------------- stress-strain of one case
 
 def stress_strain_png(path, ss, res, title):
     strain, stress = ss["strain"], ss["stress"] * 1e-6
-    fig = _figure(6.0, 4.2)
+    fig = figure(6.0, 4.2)
     ax = fig.add_axes([0.13, 0.13, 0.82, 0.77])
     ax.plot(strain, stress, "-", color="k", lw=1.2, label="SPH")
     fr = res["E_fit_range"]
@@ -192,7 +194,7 @@ def stress_strain_png(path, ss, res, title):
     ax.legend(fontsize=7, loc="upper left")
     ax.set_title(title, fontsize=9)
     ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 3))
-    _save(fig, path)
+    save(fig, path)
 
 
 def case_title(summ):
@@ -252,7 +254,7 @@ def _color_cycle(n):
 def curves_png(path, family, curves, labels):
     """curves: {scheme: [(seed, strain, stress_Pa), ...]} (first = first seed);
     family schemes in order, plus 'intact' drawn grey as reference."""
-    fig = _figure(6.4, 4.5)
+    fig = figure(6.4, 4.5)
     ax = fig.add_axes([0.12, 0.12, 0.84, 0.78])
     names = [s for s in curves if s != "intact"]
     cols = dict(zip(names, _color_cycle(len(names))))
@@ -272,12 +274,12 @@ def curves_png(path, family, curves, labels):
     ax.legend(fontsize=7, loc="upper left")
     ax.set_title("Scheme %s: stress-strain curves (thick: first seed, thin: other seeds)"
                  % family, fontsize=9)
-    _save(fig, path)
+    save(fig, path)
 
 
 def trend_png(path, xlabel, points, intact=None, title=""):
     """points: list of (x, label, (E_mean, E_std), (peak_mean, peak_std)); intact likewise or None."""
-    fig = _figure(9.0, 3.8)
+    fig = figure(9.0, 3.8)
     for k, (key, ylab) in enumerate(((2, "E [GPa]"), (3, "peak strength [MPa]"))):
         ax = fig.add_axes([0.08 + 0.5 * k, 0.15, 0.39, 0.72])
         xs = [p[0] for p in points]
@@ -294,7 +296,7 @@ def trend_png(path, xlabel, points, intact=None, title=""):
         ax.set_ylabel(ylab)
         ax.grid(alpha=0.3)
     fig.suptitle(title + "  (error bars: sample std over seeds)", fontsize=9)
-    _save(fig, path)
+    save(fig, path)
 
 
 def patterns_grid_png(path, family, entries):
@@ -302,7 +304,7 @@ def patterns_grid_png(path, family, entries):
     nrow = max(len(entries), 1)
     ncol = len(an.STAGES)
     cw, rh = 2.2, 2.45
-    fig = _figure(cw * ncol + 0.6, rh * nrow + 0.8)
+    fig = figure(cw * ncol + 0.6, rh * nrow + 0.8)
     W, H = fig.get_figwidth(), fig.get_figheight()
     for r, (label, dump, stages) in enumerate(entries):
         for c, name in enumerate(an.STAGES):
@@ -320,8 +322,8 @@ def patterns_grid_png(path, family, entries):
             if c == 0:
                 ax.set_ylabel(label, fontsize=8)
     fig.suptitle("Scheme %s: crack patterns (first seed of each scheme)" % family, fontsize=10)
-    _legend(fig)
-    _save(fig, path, dpi=150)
+    legend(fig)
+    save(fig, path, dpi=150)
 
 
 def sweep_figures(root, loaded, names, params, descriptions, trends, grid_png, label=""):
