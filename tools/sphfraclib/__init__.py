@@ -1,4 +1,9 @@
-"""Python helpers of the LAMMPS package USER-SPHFRAC (specimen/fissure generation, ...)."""
+"""Python library of the LAMMPS package USER-SPHFRAC, by stage: specimen/ (fissure generators,
+rock-test specimens, the data-file writer), lammps (launching LAMMPS), the cases run and
+rocktests on the sweep engine (engine), analysis and plotting, and the command line cli/.  The
+Python API is sphfraclib.api (doc/python_api.rst); errors are those of sphfraclib.errors.
+
+This __init__ imports no module of the package (so that none of them imports it back)."""
 
 __version__ = "0.1.0"
 
