@@ -132,7 +132,7 @@ def read_json(path):
 
 
 class Progress:
-    """Parses thermo lines (Step Time v_strain v_stress v_peak v_nt v_ns CPULeft) and shows
+    """Parses thermo lines (Step Time v_strain v_stress v_peak|v_gpeak v_nt v_ns CPULeft) and shows
     one updating status line on stderr: strain vs the expected peak strain sigma_t/E before
     the failure, stress drop towards the stop criterion after it."""
 
@@ -170,7 +170,7 @@ class Progress:
         except ValueError:
             return
         strain, stress = vals.get("v_strain", 0.0), vals.get("v_stress", 0.0)
-        peak = vals.get("v_peak", stress)
+        peak = vals.get("v_peak", vals.get("v_gpeak", stress))
         nfail = vals.get("v_nt", 0.0) + vals.get("v_ns", 0.0)
         f = self.fraction(strain, stress, peak, nfail)
         el = time.time() - self.t0
