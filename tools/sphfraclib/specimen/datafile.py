@@ -29,6 +29,19 @@ def fmt_exact(value):
 FISSURE_FRACTION_WARN = 0.5
 
 
+def comment_lines(tokens, width=100):
+    """'#' comment lines of the data-file header holding the tokens, a line at most `width`
+    characters unless one token alone is longer."""
+    lines, cur = [], "#"
+    for tok in tokens:
+        if len(cur) + 1 + len(tok) > width and cur != "#":
+            lines.append(cur)
+            cur = "#"
+        cur += " " + tok
+    lines.append(cur)
+    return lines
+
+
 def intact_problem(natoms, nfissure, width):
     """(error, warning) about the share of fissure particles (pre-failed, kappa 0) of a specimen:
     an error when no intact particle is left (the specimen would carry no load; LAMMPS refuses

@@ -37,7 +37,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import GenerationError, UsageError
-from .datafile import fmt, intact_problem, write_texts
+from .datafile import comment_lines, fmt, intact_problem, write_texts
 from .parameters import fissure_parameters, random_settings
 from .placement import PlacementBudget
 
@@ -800,14 +800,7 @@ def build(cfg, rng, given=None, generation_error=GenerationError):
     if err:
         raise generation_error(err)
     result["warnings"] = [warn] if warn else []
-    tokens = header_tokens(cfg)
-    head, cur = [], "#"
-    for tok in tokens:
-        if len(cur) + 1 + len(tok) > 100 and cur != "#":
-            head.append(cur)
-            cur = "#"
-        cur += " " + tok
-    head.append(cur)
+    head = comment_lines(header_tokens(cfg))
     head.append("# natoms=%d nfissure_particles=%d nfissures=%d dropped=%d p32_specimen=%s "
                 "p32_generation=%s" % (natoms, result["nfissure_particles"], len(kept), ndropped,
                                        fmt(p32_spec), fmt(p32_gen)))

@@ -25,8 +25,8 @@ from ..errors import UsageError, GenerationError  # noqa: F401
 from ..lcg import LCG, LCG_SETS, DEFAULT_SET, check_parameters  # noqa: F401
 from . import discs3d as dfn3d
 from .datafile import (  # noqa: F401  (the names callers of this module use)
-    FISSURE_FRACTION_WARN, fmt, fmt_exact, intact_problem, text_writer, write_atomically,
-    write_texts)
+    FISSURE_FRACTION_WARN, comment_lines, fmt, fmt_exact, intact_problem, text_writer,
+    write_atomically, write_texts)
 from .parameters import FISSURE_DEFAULTS, fissure_parameters, random_settings  # noqa: F401
 from .placement import PlacementBudget  # noqa: F401
 
@@ -580,15 +580,9 @@ def header_tokens(cfg):
         return _list_header_tokens(cfg)
     t = ["preset=%s" % cfg["preset"], "generator=%s" % cfg["generator"], "a=%d" % cfg["a"],
          "c=%d" % cfg["c"], "M=%d" % cfg["M"], "seed=%d" % cfg["seed"],
-         "normal=%s" % ("paper-eq11(NOT-normal)" if cfg["paper_eq11"] else "box-muller"),
-         "dim=%d" % cfg["dim"], "nx=%d" % cfg["nx"], "ny=%d" % cfg["ny"]]
-    if cfg["nz"] is not None:
-        t.append("nz=%d" % cfg["nz"])
-    t += ["dx=%s" % fmt(cfg["dx"]), "width=%s" % fmt(cfg["box_x"]),
-          "height=%s" % fmt(cfg["box_y"]), "rho=%s" % fmt(cfg["rho"]),
-          "mass=%s" % fmt(cfg["mass"]), "fissure_width=%s" % fmt(cfg["fissure_width"]),
-          "number=%d" % cfg["number"],
-          "density=%s" % ("none" if cfg["density"] is None else fmt(cfg["density"])),
+         "normal=%s" % ("paper-eq11(NOT-normal)" if cfg["paper_eq11"] else "box-muller")]
+    t += _lattice_tokens(cfg)
+    t += ["density=%s" % ("none" if cfg["density"] is None else fmt(cfg["density"])),
           "gen_margin=%s" % fmt(cfg["gen_margin"]),
           "gen_area=%s" % fmt(cfg["gen_area"]), "center_dist=%s" % cfg["center_dist"]]
     if cfg["center_dist"] == "normal":
@@ -609,8 +603,13 @@ def header_tokens(cfg):
 def _list_header_tokens(cfg):
     """Header of a specimen whose fissures come from --fissure-list: the lattice only."""
     t = ["preset=list", "fissure_list=%s" % "".join(ch if ch.isprintable() and not ch.isspace()
-                                                    else "?" for ch in cfg["fissure_list"]),
-         "dim=%d" % cfg["dim"], "nx=%d" % cfg["nx"], "ny=%d" % cfg["ny"]]
+                                                    else "?" for ch in cfg["fissure_list"])]
+    return t + _lattice_tokens(cfg)
+
+
+def _lattice_tokens(cfg):
+    """The tokens of the lattice, the material and the fissure count (both headers)."""
+    t = ["dim=%d" % cfg["dim"], "nx=%d" % cfg["nx"], "ny=%d" % cfg["ny"]]
     if cfg["nz"] is not None:
         t.append("nz=%d" % cfg["nz"])
     t += ["dx=%s" % fmt(cfg["dx"]), "width=%s" % fmt(cfg["box_x"]),
@@ -621,14 +620,7 @@ def _list_header_tokens(cfg):
 
 
 def header_lines(cfg, result):
-    tokens = header_tokens(cfg)
-    lines, cur = [], "#"
-    for tok in tokens:
-        if len(cur) + 1 + len(tok) > 100 and cur != "#":
-            lines.append(cur)
-            cur = "#"
-        cur += " " + tok
-    lines.append(cur)
+    lines = comment_lines(header_tokens(cfg))
     lines.append("# natoms=%d nfissure_particles=%d nfissures=%d dropped=%d"
                  % (result["natoms"], result["nfissure_particles"], result["nfissures"],
                     result["dropped"]))
