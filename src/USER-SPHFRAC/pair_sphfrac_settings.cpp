@@ -37,6 +37,24 @@ using namespace SPHFRAC_NS;
 // default half extent of a failed particle's crack plane, in particle spacings: covers the gaps of
 // 45-degree staircase cracks of a square lattice (0.707) and of {111} planes of a cubic one (0.816)
 static constexpr double CRACKCUT_DEFAULT_EXTENT = 0.85;
+// the words of the pair_style keywords with integer values, indexed by the value stored (settings()
+// reads them, restart_settings() shows them)
+static const char *const KERNEL_WORDS[] = {"cubic", "wendland"};    // KERNEL_CUBIC, KERNEL_WENDLAND
+static const char *const PLANE_WORDS[] = {"stress", "strain"};
+static const char *const CORRECT_WORDS[] = {"no", "yes", "full"};
+static const char *const DTCHECK_WORDS[] = {"no", "warn", "error"};
+static const char *const YESNO_WORDS[] = {"no", "yes"};
+template <int N> static constexpr int word_count(const char *const (&)[N])
+{
+  return N;
+}
+// index of val in words, -1 if it is none of them
+template <int N> static int word_index(const char *const (&words)[N], const char *val)
+{
+  for (int k = 0; k < N; k++)
+    if (strcmp(words[k], val) == 0) return k;
+  return -1;
+}
 // restart format of the pair style settings (version 1 = first release, without marker)
 static constexpr int RESTART_MAGIC = 0x46485053;    // "SPHF"
 static constexpr int RESTART_VERSION = 2;
@@ -122,15 +140,15 @@ void PairSPHFrac::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(kw, "kernel") == 0) {
       need(1, kw);
-      if (strcmp(arg[iarg + 1], "cubic") == 0) kernel = KERNEL_CUBIC;
-      else if (strcmp(arg[iarg + 1], "wendland") == 0) kernel = KERNEL_WENDLAND;
-      else error->all(FLERR, "Illegal pair_style sphfrac kernel '{}': expected cubic or wendland", arg[iarg + 1]);
+      const int k = word_index(KERNEL_WORDS, arg[iarg + 1]);
+      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac kernel '{}': expected cubic or wendland", arg[iarg + 1]);
+      kernel = k;
       iarg += 2;
     } else if (strcmp(kw, "plane") == 0) {
       need(1, kw);
-      if (strcmp(arg[iarg + 1], "stress") == 0) plane_strain = 0;
-      else if (strcmp(arg[iarg + 1], "strain") == 0) plane_strain = 1;
-      else error->all(FLERR, "Illegal pair_style sphfrac plane '{}': expected stress or strain", arg[iarg + 1]);
+      const int k = word_index(PLANE_WORDS, arg[iarg + 1]);
+      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac plane '{}': expected stress or strain", arg[iarg + 1]);
+      plane_strain = k;
       iarg += 2;
     } else if (strcmp(kw, "visc") == 0) {
       need(2, kw);
@@ -151,12 +169,11 @@ void PairSPHFrac::settings(int narg, char **arg)
     } else if (strcmp(kw, "correct") == 0) {
       // no | yes (velocity gradient) | full (velocity gradient and momentum equation)
       need(1, kw);
-      if (strcmp(arg[iarg + 1], "full") == 0) correct = 2;
-      else if (strcmp(arg[iarg + 1], "yes") == 0) correct = 1;
-      else if (strcmp(arg[iarg + 1], "no") == 0) correct = 0;
-      else
+      const int k = word_index(CORRECT_WORDS, arg[iarg + 1]);
+      if (k < 0)
         error->all(FLERR, "Illegal pair_style sphfrac correct value '{}': expected yes, no or full",
                    arg[iarg + 1]);
+      correct = k;
       iarg += 2;
     } else if (strcmp(kw, "failure") == 0) {
       // no | yes (= the default criterion mohr/coulomb) | a criterion of the registry
@@ -210,10 +227,9 @@ void PairSPHFrac::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(kw, "dtcheck") == 0) {
       need(1, kw);
-      if (strcmp(arg[iarg + 1], "error") == 0) dtcheck = 2;
-      else if (strcmp(arg[iarg + 1], "warn") == 0) dtcheck = 1;
-      else if (strcmp(arg[iarg + 1], "no") == 0) dtcheck = 0;
-      else error->all(FLERR, "Illegal pair_style sphfrac dtcheck '{}': expected error, warn or no", arg[iarg + 1]);
+      const int k = word_index(DTCHECK_WORDS, arg[iarg + 1]);
+      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac dtcheck '{}': expected error, warn or no", arg[iarg + 1]);
+      dtcheck = k;
       iarg += 2;
     } else if (strcmp(kw, "energycheck") == 0) {
       need(1, kw);
@@ -441,10 +457,10 @@ std::vector<PairSPHFrac::NamedSetting> PairSPHFrac::restart_settings() const
     const std::string name = RESTART_REAL_NAMES[k];
     add(name, exact(dvals[k]), (name == "contact" || name == "crackcut") ? num_or_no(dvals[k]) : num(dvals[k]));
   }
-  const char *kernels[] = {"cubic", "wendland"}, *planes[] = {"stress", "strain"}, *corr[] = {"no", "yes", "full"};
-  const char *dtc[] = {"no", "warn", "error"}, *yn[] = {"no", "yes"};
-  const char *const *words[RESTART_NINT] = {kernels, planes, corr, yn, dtc};
-  const int nwords[RESTART_NINT] = {2, 2, 3, 2, 3};
+  // in restart_values() order: kernel, plane_strain, correct, failure_on, dtcheck
+  const char *const *words[RESTART_NINT] = {KERNEL_WORDS, PLANE_WORDS, CORRECT_WORDS, YESNO_WORDS, DTCHECK_WORDS};
+  const int nwords[RESTART_NINT] = {word_count(KERNEL_WORDS), word_count(PLANE_WORDS), word_count(CORRECT_WORDS),
+                                    word_count(YESNO_WORDS), word_count(DTCHECK_WORDS)};
   for (int k = 0; k < RESTART_NINT; k++) {
     const int v = ivals[k];
     add(RESTART_INT_NAMES[k], std::to_string(v), (v >= 0 && v < nwords[k]) ? words[k][v] : std::to_string(v));
