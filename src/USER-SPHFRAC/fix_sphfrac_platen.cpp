@@ -53,7 +53,7 @@ static constexpr double START_OVERLAP_ROUNDOFF = 1e-12;
 /* ---------------------------------------------------------------------- */
 
 FixSPHFracPlaten::FixSPHFracPlaten(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), shape(PLANE), kn(0.0), zeta(0.0), offset(0.0), radius(0.0), speed(0.0), width(0.0),
+    Fix(lmp, narg, arg), shape(Shape::PLANE), kn(0.0), zeta(0.0), offset(0.0), radius(0.0), speed(0.0), width(0.0),
     work(0.0), work_last(0.0), work_step(-1), overlap_checked(0)
 {
   if (narg < 5) error->all(FLERR, "Illegal fix sphfrac/platen command: {}", SYNTAX);
@@ -66,7 +66,7 @@ FixSPHFracPlaten::FixSPHFracPlaten(LAMMPS *lmp, int narg, char **arg) :
   int iarg;
   for (int k = 0; k < 3; k++) pos[k] = normal[k] = vel[k] = 0.0;
   if (strcmp(arg[4], "plane") == 0) {
-    shape = PLANE;
+    shape = Shape::PLANE;
     if (narg < 11) error->all(FLERR, "Illegal fix sphfrac/platen plane: needs px py pz nx ny nz; {}", SYNTAX);
     for (int k = 0; k < 3; k++) {
       pos[k] = utils::numeric(FLERR, arg[5 + k], false, lmp);
@@ -79,7 +79,7 @@ FixSPHFracPlaten::FixSPHFracPlaten(LAMMPS *lmp, int narg, char **arg) :
     for (int k = 0; k < 3; k++) normal[k] /= len;
     iarg = 11;
   } else if (strcmp(arg[4], "cylinder") == 0) {
-    shape = CYLINDER;
+    shape = Shape::CYLINDER;
     if (narg < 9) error->all(FLERR, "Illegal fix sphfrac/platen cylinder: needs cx cy cz R; {}", SYNTAX);
     for (int k = 0; k < 3; k++) pos[k] = utils::numeric(FLERR, arg[5 + k], false, lmp);
     radius = utils::numeric(FLERR, arg[8], false, lmp);
@@ -214,7 +214,7 @@ void FixSPHFracPlaten::check_initial_overlap()
                                         "{:.6g})) by {:.6g} (allowed at the start: {:.3g})",
                                         count_all, group->names[igroup], offset, xd[3], xd[0], xd[1], xd[2], depth,
                                         tol);
-  if (shape == PLANE) {
+  if (shape == Shape::PLANE) {
     // the face where the deepest atom would just touch it: moved back along the normal by the depth
     double s[3];
     for (int k = 0; k < 3; k++) s[k] = pos[k] - depth * normal[k];
@@ -239,7 +239,7 @@ void FixSPHFracPlaten::check_initial_overlap()
 
 int FixSPHFracPlaten::contact(const double *x, double *n, double &overlap) const
 {
-  if (shape == PLANE) {
+  if (shape == Shape::PLANE) {
     const double gap = (x[0] - pos[0]) * normal[0] + (x[1] - pos[1]) * normal[1] + (x[2] - pos[2]) * normal[2];
     overlap = offset - gap;
     for (int k = 0; k < 3; k++) n[k] = normal[k];
@@ -307,7 +307,7 @@ void FixSPHFracPlaten::post_force(int /*vflag*/)
   // contact width: extent of the atoms in contact along the in-plane tangent of the face
   // (for a roller: perpendicular to the total force)
   double t[3] = {0.0, 0.0, 0.0};
-  const double *dir = (shape == PLANE) ? normal : ftot;
+  const double *dir = (shape == Shape::PLANE) ? normal : ftot;
   const double dlen = sqrt(dir[0] * dir[0] + dir[1] * dir[1]);
   if (dlen > 0.0) {
     t[0] = -dir[1] / dlen;
@@ -374,7 +374,7 @@ double FixSPHFracPlaten::compute_vector(int n)
     case 2:
       return ftot[n];
     case 3:
-      if (shape == PLANE) return ftot[0] * normal[0] + ftot[1] * normal[1] + ftot[2] * normal[2];
+      if (shape == Shape::PLANE) return ftot[0] * normal[0] + ftot[1] * normal[1] + ftot[2] * normal[2];
       return sqrt(ftot[0] * ftot[0] + ftot[1] * ftot[1] + ftot[2] * ftot[2]);
     case 4:
       return motion.disp;

@@ -40,8 +40,8 @@ class FixSPHFracPlaten : public Fix {
   double work_done() const { return (work_step == update->ntimestep) ? work - 0.5 * work_last : work; }
 
  protected:
-  enum { PLANE, CYLINDER };
-  int shape;
+  enum class Shape { PLANE, CYLINDER };
+  Shape shape;
   double kn;              // penalty stiffness (force/distance per atom)
   double zeta;            // fraction of critical damping of the contact
   double offset;          // contact distance from an atom centre

@@ -60,9 +60,9 @@ using namespace SPHFRAC_NS;
 /* ---------------------------------------------------------------------- */
 
 PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
-    Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane_strain(0), alpha(1.0),
-    beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
-    dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
+    Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane(PLANE_STRESS), alpha(1.0),
+    beta(0.0), eps_as(0.3), npow(4.0), correct(Correction::VELOCITY), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
+    dtcheck(DtCheck::ERROR), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
@@ -176,9 +176,9 @@ void PairSPHFrac::init_style()
   const int want_near = (near_want == "on");
   if (want_near != near_enabled) near_epoch = -1;
   near_enabled = want_near;
-  planar = (dim == 3) ? SOLID_3D : (plane_strain ? PLANE_STRAIN : PLANE_STRESS);
+  planar = (dim == 3) ? SOLID_3D : plane;
   sync_clock(update->ntimestep);
-  if (plane_strain && dim == 3)
+  if (plane == PLANE_STRAIN && dim == 3)
     error->all(FLERR, "pair sphfrac: plane strain applies to dimension 2 only");
   if (!comm->ghost_velocity)
     error->all(FLERR, "pair sphfrac requires ghost velocities: use 'comm_modify vel yes'");
@@ -261,10 +261,10 @@ void PairSPHFrac::init_style()
   if (comm->me == 0)
     utils::logmesg(lmp, "pair sphfrac: h = {:.6g}, support 2h = {:.6g}, max P-wave speed = {:.6g}, "
                    "stable dt (cfl {}) = {:.6g}, dt = {:.6g}\n", h, 2.0 * h, cpmax, cfl, dt_stable, update->dt);
-  if (update->dt > dt_stable && dtcheck) {
+  if (update->dt > dt_stable && dtcheck != DtCheck::NONE) {
     const std::string msg = fmt::format("pair sphfrac: timestep {:.6g} exceeds the stable estimate {:.6g} "
                                         "= cfl*h/c_p (cfl {}); reduce the timestep", update->dt, dt_stable, cfl);
-    if (dtcheck == 2) error->all(FLERR, msg + " or use 'dtcheck warn'");
+    if (dtcheck == DtCheck::ERROR) error->all(FLERR, msg + " or use 'dtcheck warn'");
     else if (comm->me == 0) error->warning(FLERR, msg);
   }
 }
@@ -375,7 +375,7 @@ void PairSPHFrac::init_new_atoms()
 void PairSPHFrac::grow_work()
 {
   if (atom->nmax <= nmax) {
-    if (correct == 2 && !Bg && nmax > 0) {
+    if (correct == Correction::FULL && !Bg && nmax > 0) {
       memory->create(Bg, nmax, 9, "pair:Bg");
       for (int i = 0; i < nmax; i++)
         for (int k = 0; k < 9; k++) Bg[i][k] = (k % 4 == 0) ? 1.0 : 0.0;
@@ -473,7 +473,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
 
   // correct full: B = M^-1 of the state the forces use (positions, densities, failures and cuts of
   // this step); at setup the same from the stored state, so a restarted run continues exactly
-  if (correct == 2) {
+  if (correct == Correction::FULL) {
     if (dim == 2) correction_pass<2>();
     else correction_pass<3>();
   }

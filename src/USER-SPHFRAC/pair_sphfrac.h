@@ -23,6 +23,8 @@ PairStyle(sphfrac,PairSPHFrac);
 namespace SPHFRAC_NS {
 struct FailureParams;
 struct FailureModel;
+enum KernelType : int;    // sphfrac_kernels.h
+enum Planar : int;        // sphfrac_physics.h
 }    // namespace SPHFRAC_NS
 
 namespace LAMMPS_NS {
@@ -56,22 +58,35 @@ class PairSPHFrac : public Pair {
   // names of the per-atom fields kept in the internal fix property/atom
   static constexpr const char *STATE_FIX_ID = "SPHFRAC_STATE";
 
+  // the values of the pair_style keywords correct and dtcheck; restart files store them as these
+  // integers, and the word tables of pair_sphfrac_settings.cpp are indexed by them
+  enum class Correction : int {
+    NONE = 0,        // correct no
+    VELOCITY = 1,    // correct yes: the velocity gradient
+    FULL = 2         // correct full: the velocity gradient and the momentum equation
+  };
+  enum class DtCheck : int {
+    NONE = 0,    // dtcheck no
+    WARN = 1,    // a time step above the stable estimate is a warning
+    ERROR = 2    // ... an error
+  };
+
  protected:
   // global settings
   double h;             // smoothing length (support radius is 2h)
-  int kernel;           // SPHFRAC_NS::KernelType
-  int planar;           // SPHFRAC_NS::Planar (set from dimension + plane keyword)
-  int plane_strain;     // 2D: 1 = plane strain, 0 = plane stress
+  SPHFRAC_NS::KernelType kernel;
+  SPHFRAC_NS::Planar planar;    // the stress state of the loops (from the dimension and plane)
+  SPHFRAC_NS::Planar plane;     // the plane keyword: PLANE_STRESS or PLANE_STRAIN (2D only)
   double alpha, beta;   // Monaghan artificial viscosity
   double eps_as;        // artificial stress strength epsilon
   double npow;          // artificial stress exponent n
-  int correct;          // kernel-gradient correction: 0 no, 1 velocity gradient (yes), 2 also momentum (full)
+  Correction correct;   // kernel-gradient correction
   int failure_on;       // failure checks enabled
   const SPHFRAC_NS::FailureModel *fmodel;    // failure criterion (sphfrac_failure_models.h registry)
   double crackcut;      // half extent of the crack plane of a failed particle in spacings (0 = off)
   double contact;       // compression-only contact stiffness factor (0 = off)
   double cfl;           // Courant number for the stable time step
-  int dtcheck;          // 0 none, 1 warn, 2 error
+  DtCheck dtcheck;      // what a time step above the stable estimate is
   int energycheck;      // stop when the kinetic energy exceeds what the grips put in
   // simulated time of this pair style (kept across restarts, independent of LAMMPS' 'time',
   // which restarts from 0 or from the run start in some LAMMPS versions):
@@ -271,13 +286,13 @@ class PairSPHFrac : public Pair {
   template <int DIM, int NEWTON, int AS, int FULL, int ISA> int force_pass(int iifrom, int iito, double *f, void *thr);
   // Instruction sets of the pair loops: the template argument of the loops in
   // pair_sphfrac_loops.h (which test it where an ISA has a body of its own)
-  enum { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
+  enum IsaId : int { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
   // One set of pair loops: the range functions of pair_sphfrac_loops.h instantiated for one
   // instruction set, in a unit of its own (sphfrac_isa_unit.h) or, for the build's default
   // target, in pair_sphfrac.cpp.  The passes call the chosen set through these pointers; the
   // sets are listed once, in loop_sets() (pair_sphfrac.cpp), in order of preference.
   struct LoopSet {
-    int id;                 // ISA_*
+    IsaId id;
     const char *name;       // value of the environment variable SPHFRAC_ISA
     const char *log;        // what the log says when the set is chosen
     const char *needs;      // what the processor must have (error messages)
@@ -309,7 +324,7 @@ class PairSPHFrac : public Pair {
   static LoopSet make_loop_set(const char *name, const char *log, const char *needs, bool compiled,
                                bool (*cpu_has)())
   {
-    return LoopSet{ISA,
+    return LoopSet{static_cast<IsaId>(ISA),
                    name,
                    log,
                    needs,

@@ -715,7 +715,7 @@ template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double
 {
   const bool newton = force->newton_pair;
   const bool as = eps_as > 0.0;
-  const bool full = (correct == 2);
+  const bool full = (correct == Correction::FULL);
 #define SPHFRAC_FORCE(D, N, S)                                                                    \
   (full ? force_pass<D, N, S, 1, ISA>(iifrom, iito, f, thr) : force_pass<D, N, S, 0, ISA>(iifrom, iito, f, thr))
   if (dim == 2) {
@@ -748,7 +748,7 @@ template <int ISA> int PairSPHFrac::update_range_isa(int from, int to, double &l
 template <int ISA>
 void PairSPHFrac::force_pack_range_isa(int from, int to, double **v, double *esum, int esum_to)
 {
-  const bool full = (correct == 2);
+  const bool full = (correct == Correction::FULL);
   if (dim == 2)
     full ? force_pack<2, 1, ISA>(from, to, v, esum, esum_to) : force_pack<2, 0, ISA>(from, to, v, esum, esum_to);
   else
@@ -817,7 +817,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
     double L[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     for (int a = 0; a < DIM; a++)
       for (int b = 0; b < DIM; b++) L[a][b] = ai[AR::L + DIM * a + b];
-    if (correct) {
+    if (correct != Correction::NONE) {
       double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, Minv[3][3];
       sym_to_full<DIM>(ai + AR::M, M);
       if (correction_usable(DIM, M, CORRECTION_MIN_EIGEN) && invert(DIM, M, Minv)) {

@@ -38,22 +38,42 @@ using namespace SPHFRAC_NS;
 // 45-degree staircase cracks of a square lattice (0.707) and of {111} planes of a cubic one (0.816)
 static constexpr double CRACKCUT_DEFAULT_EXTENT = 0.85;
 // the words of the pair_style keywords with integer values, indexed by the value stored (settings()
-// reads them, restart_settings() shows them)
-static const char *const KERNEL_WORDS[] = {"cubic", "wendland"};    // KERNEL_CUBIC, KERNEL_WENDLAND
-static const char *const PLANE_WORDS[] = {"stress", "strain"};
-static const char *const CORRECT_WORDS[] = {"no", "yes", "full"};
-static const char *const DTCHECK_WORDS[] = {"no", "warn", "error"};
+// reads them, restart_settings() shows them, read_restart_settings() checks the stored range)
+static const char *const KERNEL_WORDS[] = {"cubic", "wendland"};       // KernelType
+static const char *const PLANE_WORDS[] = {"stress", "strain"};         // Planar, 2D
+static const char *const CORRECT_WORDS[] = {"no", "yes", "full"};      // PairSPHFrac::Correction
+static const char *const DTCHECK_WORDS[] = {"no", "warn", "error"};    // PairSPHFrac::DtCheck
 static const char *const YESNO_WORDS[] = {"no", "yes"};
 template <int N> static constexpr int word_count(const char *const (&)[N])
 {
   return N;
 }
+// one word per value of each enum
+static_assert(word_count(KERNEL_WORDS) == KERNEL_WENDLAND + 1, "a word for each KernelType");
+static_assert(word_count(PLANE_WORDS) == PLANE_STRAIN + 1, "a word for each 2D Planar");
+static_assert(word_count(CORRECT_WORDS) == static_cast<int>(PairSPHFrac::Correction::FULL) + 1,
+              "a word for each Correction");
+static_assert(word_count(DTCHECK_WORDS) == static_cast<int>(PairSPHFrac::DtCheck::ERROR) + 1,
+              "a word for each DtCheck");
 // index of val in words, -1 if it is none of them
 template <int N> static int word_index(const char *const (&words)[N], const char *val)
 {
   for (int k = 0; k < N; k++)
     if (strcmp(words[k], val) == 0) return k;
   return -1;
+}
+// the value of the word val in out; false (out unchanged) if val is none of the words
+template <typename E, int N> static bool word_value(const char *const (&words)[N], const char *val, E &out)
+{
+  const int k = word_index(words, val);
+  if (k >= 0) out = static_cast<E>(k);
+  return k >= 0;
+}
+// a stored value v in out; false (out unchanged) if it has no word
+template <typename E, int N> static bool stored_value(const char *const (&)[N], int v, E &out)
+{
+  if (v >= 0 && v < N) out = static_cast<E>(v);
+  return v >= 0 && v < N;
 }
 // restart format of the pair style settings (version 1 = first release, without marker)
 static constexpr int RESTART_MAGIC = 0x46485053;    // "SPHF"
@@ -94,18 +114,18 @@ void PairSPHFrac::settings(int narg, char **arg)
 
   h = 0.0;
   kernel = KERNEL_CUBIC;
-  plane_strain = 0;
+  plane = PLANE_STRESS;
   alpha = 1.0;
   beta = 0.0;
   eps_as = 0.3;
   npow = 4.0;
-  correct = 1;
+  correct = Correction::VELOCITY;
   failure_on = 1;
   fmodel = find_failure_model("mohr/coulomb");
   crackcut = 0.0;
   contact = 0.0;
   cfl = 0.3;
-  dtcheck = 2;
+  dtcheck = DtCheck::ERROR;
   energycheck = 1;
   failgroup = "all";
   seg.clear();
@@ -140,15 +160,13 @@ void PairSPHFrac::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(kw, "kernel") == 0) {
       need(1, kw);
-      const int k = word_index(KERNEL_WORDS, arg[iarg + 1]);
-      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac kernel '{}': expected cubic or wendland", arg[iarg + 1]);
-      kernel = k;
+      if (!word_value(KERNEL_WORDS, arg[iarg + 1], kernel))
+        error->all(FLERR, "Illegal pair_style sphfrac kernel '{}': expected cubic or wendland", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "plane") == 0) {
       need(1, kw);
-      const int k = word_index(PLANE_WORDS, arg[iarg + 1]);
-      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac plane '{}': expected stress or strain", arg[iarg + 1]);
-      plane_strain = k;
+      if (!word_value(PLANE_WORDS, arg[iarg + 1], plane))
+        error->all(FLERR, "Illegal pair_style sphfrac plane '{}': expected stress or strain", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "visc") == 0) {
       need(2, kw);
@@ -169,11 +187,9 @@ void PairSPHFrac::settings(int narg, char **arg)
     } else if (strcmp(kw, "correct") == 0) {
       // no | yes (velocity gradient) | full (velocity gradient and momentum equation)
       need(1, kw);
-      const int k = word_index(CORRECT_WORDS, arg[iarg + 1]);
-      if (k < 0)
+      if (!word_value(CORRECT_WORDS, arg[iarg + 1], correct))
         error->all(FLERR, "Illegal pair_style sphfrac correct value '{}': expected yes, no or full",
                    arg[iarg + 1]);
-      correct = k;
       iarg += 2;
     } else if (strcmp(kw, "failure") == 0) {
       // no | yes (= the default criterion mohr/coulomb) | a criterion of the registry
@@ -227,9 +243,8 @@ void PairSPHFrac::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(kw, "dtcheck") == 0) {
       need(1, kw);
-      const int k = word_index(DTCHECK_WORDS, arg[iarg + 1]);
-      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac dtcheck '{}': expected error, warn or no", arg[iarg + 1]);
-      dtcheck = k;
+      if (!word_value(DTCHECK_WORDS, arg[iarg + 1], dtcheck))
+        error->all(FLERR, "Illegal pair_style sphfrac dtcheck '{}': expected error, warn or no", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "energycheck") == 0) {
       need(1, kw);
@@ -245,7 +260,7 @@ void PairSPHFrac::settings(int narg, char **arg)
     }
   }
   if (!have_h) error->all(FLERR, "Illegal pair_style sphfrac command: the smoothing length 'h <value>' is required");
-  if (plane_strain && domain->dimension == 3)
+  if (plane == PLANE_STRAIN && domain->dimension == 3)
     error->all(FLERR, "Illegal pair_style sphfrac plane strain: plane stress/strain apply to dimension 2 only");
   create_state_fix();
 }
@@ -415,7 +430,7 @@ void PairSPHFrac::restart_values(double *dvals, int *ivals) const
 {
   const double d[RESTART_NREAL] = {h, alpha, beta, eps_as, npow, contact, cfl, clock_t0, (double) clock_step0,
                                    crackcut};
-  const int iv[RESTART_NINT] = {kernel, plane_strain, correct, failure_on, dtcheck};
+  const int iv[RESTART_NINT] = {kernel, plane, static_cast<int>(correct), failure_on, static_cast<int>(dtcheck)};
   for (int k = 0; k < RESTART_NREAL; k++) dvals[k] = d[k];
   for (int k = 0; k < RESTART_NINT; k++) ivals[k] = iv[k];
 }
@@ -457,7 +472,7 @@ std::vector<PairSPHFrac::NamedSetting> PairSPHFrac::restart_settings() const
     const std::string name = RESTART_REAL_NAMES[k];
     add(name, exact(dvals[k]), (name == "contact" || name == "crackcut") ? num_or_no(dvals[k]) : num(dvals[k]));
   }
-  // in restart_values() order: kernel, plane_strain, correct, failure_on, dtcheck
+  // in restart_values() order: kernel, plane, correct, failure_on, dtcheck
   const char *const *words[RESTART_NINT] = {KERNEL_WORDS, PLANE_WORDS, CORRECT_WORDS, YESNO_WORDS, DTCHECK_WORDS};
   const int nwords[RESTART_NINT] = {word_count(KERNEL_WORDS), word_count(PLANE_WORDS), word_count(CORRECT_WORDS),
                                     word_count(YESNO_WORDS), word_count(DTCHECK_WORDS)};
@@ -639,9 +654,11 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   clock_last = update->ntimestep;
   clock_restored = 1;
   crackcut = dvals[9];
-  kernel = ivals[0];
-  plane_strain = ivals[1];
-  correct = ivals[2];
-  failure_on = ivals[3];
-  dtcheck = ivals[4];
+  const bool known = stored_value(KERNEL_WORDS, ivals[0], kernel) && stored_value(PLANE_WORDS, ivals[1], plane) &&
+      stored_value(CORRECT_WORDS, ivals[2], correct) && stored_value(YESNO_WORDS, ivals[3], failure_on) &&
+      stored_value(DTCHECK_WORDS, ivals[4], dtcheck);
+  if (!known)
+    error->all(FLERR, "pair sphfrac: the restart file is damaged: its integer settings kernel {}, plane {}, "
+               "correct {}, failure {}, dtcheck {} are not all in range", ivals[0], ivals[1], ivals[2], ivals[3],
+               ivals[4]);
 }

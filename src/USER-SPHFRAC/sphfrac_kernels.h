@@ -14,7 +14,8 @@
 
 namespace SPHFRAC_NS {
 
-enum KernelType { KERNEL_CUBIC = 0, KERNEL_WENDLAND = 1 };
+// the values of the pair_style keyword kernel (stored in restart files as these integers)
+enum KernelType : int { KERNEL_CUBIC = 0, KERNEL_WENDLAND = 1 };
 
 static constexpr double SPHFRAC_PI = 3.14159265358979323846;
 

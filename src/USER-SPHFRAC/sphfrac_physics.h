@@ -15,10 +15,13 @@
 
 namespace SPHFRAC_NS {
 
-// failure / state flags stored per atom (i_mode); 0 = not yet initialised
-enum Mode { MODE_UNSET = 0, MODE_INTACT = 1, MODE_FISSURE = 2, MODE_TENSILE = 3, MODE_SHEAR = 4 };
+// failure / state flags stored per atom (i_mode, an integer property: data and restart files keep
+// these values); 0 = not yet initialised
+enum Mode : int { MODE_UNSET = 0, MODE_INTACT = 1, MODE_FISSURE = 2, MODE_TENSILE = 3, MODE_SHEAR = 4 };
 
-enum Planar { PLANE_STRESS = 0, PLANE_STRAIN = 1, SOLID_3D = 2 };
+// the stress state: 2D plane stress or strain (the values of the pair_style keyword plane, stored
+// in restart files as these integers), or 3D
+enum Planar : int { PLANE_STRESS = 0, PLANE_STRAIN = 1, SOLID_3D = 2 };
 
 struct Elastic {
   double lambda;    // first Lame constant used in the stress rate (lambda* in plane stress)

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <iterator>
 #include <map>
 #include <unistd.h>
 #include <fstream>
@@ -237,6 +239,45 @@ TEST(Restart, SplitRunMatchesUnsplitRun)
   EXPECT_LT(max_abs_diff(ref.rho, got.rho), 1e-12);
   EXPECT_LT(max_abs_diff(ref.vy, got.vy), 1e-12 * max_abs(ref.vy));
   EXPECT_NEAR(disp, disp_ref, 1e-15);
+}
+
+// the integer settings (kernel, plane, correct, failure, dtcheck) are stored as the values of the
+// first release of format 2, so that files written before the settings became enums read; a value
+// out of range is a damaged file, refused by name
+TEST(Restart, IntegerSettingsKeepTheirStoredValues)
+{
+  const std::string file = tmp_path("int_settings.restart"), bad = tmp_path("int_settings_bad.restart");
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate_commands(8, 8, 0.01, "kernel wendland plane strain correct full dtcheck warn") +
+                        "fix nve all nve\nrun 2\nwrite_restart " + file + "\n");
+  close_lammps(lmp);
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  // the pair style's block: marker "SPHF", version 2, counts 10 and 5, 10 doubles, 5 ints
+  const size_t at = bytes.find("SPHF");
+  ASSERT_NE(at, std::string::npos) << "no pair sphfrac settings in the restart file";
+  int head[4], ivals[5];
+  std::memcpy(head, bytes.data() + at, sizeof(head));
+  const size_t iat = at + sizeof(head) + 10 * sizeof(double);
+  ASSERT_LE(iat + sizeof(ivals), bytes.size());
+  std::memcpy(ivals, bytes.data() + iat, sizeof(ivals));
+  EXPECT_EQ(head[1], 2);
+  EXPECT_EQ(head[2], 10);
+  EXPECT_EQ(head[3], 5);
+  const std::vector<int> got(ivals, ivals + 5), want = {1, 1, 2, 1, 1};    // wendland strain full yes warn
+  EXPECT_EQ(got, want);
+  // the same file with kernel 7
+  const int seven = 7;
+  std::memcpy(&bytes[iat], &seven, sizeof(int));
+  std::ofstream(bad, std::ios::binary) << bytes;
+  lmp = open_lammps();
+  const std::string msg = error_of(lmp, "read_restart " + bad + "\n");
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  std::remove(bad.c_str());
+  EXPECT_NE(msg.find("the restart file is damaged: its integer settings kernel 7, plane 1, correct 2, failure 1, "
+                     "dtcheck 1 are not all in range"), std::string::npos) << msg;
 }
 
 // ---- failure hoek/brown: a criterion with coefficients of its own (m s sigma_ci) -------------
