@@ -275,6 +275,35 @@ def test_sweep_and_analyze_with_test(tmp_path):
     assert r.returncode == 1 and "no case directories with --test scb" in r.stderr
 
 
+def test_rock_sweep_resumes_and_refuses_changed_settings(tmp_path):
+    """A rock-test sweep runs on the engine of the tension sweep: the same command again skips the
+    case done, a changed setting is refused by name (exit 2) unless --rerun-changed, and
+    --status reads the case list of sweep.json."""
+    need_lmp()
+    out = tmp_path / "bz"
+    base = ["sweep", "--test", "brazilian", "--nx", "12", "--out", str(out)]
+    r = run_tool(*base)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "1 cases (--test brazilian, nx 12), 0 done already, 1 to run" in r.stderr
+    summary = out / "brazilian_nx12" / "summary.json"
+    first = json.loads(summary.read_text())
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["test"] == "brazilian" and meta["cases"] == ["brazilian_nx12"]
+    r = run_tool(*base)
+    assert r.returncode == 0 and "1 done already, 0 to run" in r.stderr, r.stderr
+    assert json.loads(summary.read_text())["date"] == first["date"]
+    r = run_tool(*(base + ["--var", "sigt", "2e6"]))
+    assert r.returncode == 2 and "sigt" in r.stderr and "--rerun-changed" in r.stderr, r.stderr
+    assert json.loads(summary.read_text())["date"] == first["date"]
+    r = run_tool(*(base + ["--var", "sigt", "2e6", "--rerun-changed"]))
+    assert r.returncode == 0 and "0 done already, 1 to run" in r.stderr, r.stderr
+    again = json.loads(summary.read_text())
+    assert again["settings"]["variables"]["sigt"] != first["settings"]["variables"]["sigt"]
+    assert again["tensile_strength_input_Pa"] == 2e6
+    r = run_tool("sweep", "--status", str(out))
+    assert r.returncode == 0 and "1 cases: 1 ok" in r.stdout, r.stdout + r.stderr
+
+
 @pytest.mark.parametrize("args,text", [
     (["--test", "ucs", "--scheme", "Z9"], "unknown scheme 'Z9'"),
     (["--test", "scb", "--flaw", "0.01", "45"], "--flaw applies to --test ucs only"),

@@ -268,12 +268,24 @@ def test_dry_run_prints_the_script(tmp_path):
     assert not os.path.exists(os.path.join(out, "slurm")) and not os.path.exists(os.path.join(out, "sweep.json"))
 
 
+def test_dry_run_of_a_rock_test_sweep(tmp_path):
+    """A rock-test sweep goes to Slurm as a tension sweep does: its cases in the script, the
+    task configs run by --run-task name the test."""
+    out = str(tmp_path / "dry")
+    p = tool("sweep", "--test", "ucs", "--schemes", "intact,A1", "--seeds", "1,2", "--nx", "16",
+             "--lmp", "/bin/true", "--scheduler", "slurm", "--dry-run", "--out", out)
+    assert p.returncode == 0, p.stderr
+    assert "#SBATCH --array=0-2" in p.stdout and "-m sphfraclib sweep --run-task" in p.stdout
+    for name in ("ucs_intact_nx16", "ucs_A1_s1_nx16", "ucs_A1_s2_nx16"):
+        assert name in p.stdout, name
+    assert "3 cases (--test ucs, nx 16), 0 done already, 0 still queued, 3 to submit" in p.stderr
+
+
 @pytest.mark.parametrize("argv,msg", [
     (["--partition", "p"], "--partition goes with --scheduler slurm"),
     (["--dry-run"], "--dry-run goes with --scheduler slurm"),
     (["--scheduler", "slurm", "--np", "2", "--ranks-per-case", "4"], "--np 2 and --ranks-per-case 4 differ"),
     (["--scheduler", "slurm", "--ranks-per-case", "0"], "--ranks-per-case must be >= 1"),
-    (["--scheduler", "slurm", "--test", "brazilian"], "--scheduler slurm runs tension sweeps"),
 ])
 def test_scheduler_option_errors(tmp_path, argv, msg):
     p = tool("sweep", "--schemes", "A1", "--seeds", "1", "--out", str(tmp_path / "x"), *argv)

@@ -1,9 +1,11 @@
 """The run/sweep engine that every load case shares: the case directories of a sweep and their
 status, which cases are done (same settings) and which run, the settings check before a table,
-the lock of a sweep directory, the table cells, and the tension sweep's tables and figures
-(summary.csv, summary.md).
+the lock of a sweep directory, the pool that runs the cases, the whole sweep (run_sweep: resume,
+sweep.json, a scheduler or the local pool, the tables), the table cells, and the tension sweep's
+tables and figures (summary.csv, summary.md).
 
-Used by sweep (tension), rocktests (brazilian, ucs, scb) and slurm; it imports none of them.
+Used by the cases (cases.py: tension, brazilian, ucs, scb), slurm and the sweep command; it
+imports none of them: what runs a case and what tabulates a directory are given as functions.
 """
 
 import concurrent.futures
@@ -344,3 +346,63 @@ def run_cases(todo, run_one, label, jobs, stream=None):
         return failed, True
     ex.shutdown(wait=True)
     return failed, False
+
+
+def run_sweep(out, cases, run_one, label, tabulate, jobs, meta, rerun_changed=False, submit=None,
+              describe="", np=1, stream=None):
+    """One sweep into the directory out (its lock held by the caller).
+
+    cases: [(case directory, its settings record, its config)]; a case done already with the same
+    settings is skipped (split_done: a changed one is refused unless rerun_changed).  meta is
+    sweep.json's dict (command, the case list, ...); the time of earlier calls is kept in it.
+    submit(todo configs, skipped directories, meta, sweep.json path): a scheduler takes the cases
+    left and returns the exit code; without it they run here, `jobs` at a time, each by
+    run_one(config) (returns its line; RunError: failed), and tabulate() writes the tables
+    (AnalysisError: exit 1).  describe: what the sweep is, for its first line; np: MPI ranks
+    per case.  Returns the exit code: 0 all ok, 1 failed cases or no table, 2 a settings
+    conflict, the signal's code when interrupted."""
+    stream = stream or sys.stderr
+    try:
+        todo, skipped = split_done(cases, out, rerun_changed)
+    except SettingsConflict as e:
+        stream.write("sphfrac sweep: error: %s\n" % e)
+        return 2
+    meta_path = os.path.join(out, "sweep.json")
+    prev = {}
+    if os.path.isfile(meta_path):
+        try:
+            prev = lammps.read_json(meta_path)
+        except (OSError, ValueError):
+            prev = {}
+    meta = dict(meta)
+    meta.setdefault("started", datetime.datetime.now().isoformat(timespec="seconds"))
+    meta["previous_elapsed_s"] = (prev.get("elapsed_s") or 0.0) + (prev.get("previous_elapsed_s") or 0.0)
+    if submit is not None:
+        return submit(todo, skipped, meta, meta_path)
+    lammps.write_json(meta_path, meta)
+    stream.write("sphfrac sweep: %d cases%s, %d done already, %d to run, %d at a time x %d MPI rank(s)\n"
+                 % (len(todo) + len(skipped), describe and " (%s)" % describe, len(skipped), len(todo),
+                    jobs, np))
+    t0 = time.time()
+    lammps.install_signal_handlers()
+    failed, interrupted = run_cases(todo, run_one, label, jobs, stream)
+    if interrupted:
+        stream.write("sphfrac sweep: interrupted (%s); running cases stopped and marked interrupted; "
+                     "run the same command again to resume\n" % lammps.interrupt_name[0])
+        return lammps.exit_code_of(None)
+    meta["elapsed_s"] = time.time() - t0
+    meta["finished"] = datetime.datetime.now().isoformat(timespec="seconds")
+    meta["failed"] = [cfg["out"] for cfg, _ in failed]
+    lammps.write_json(meta_path, meta)
+    try:
+        tabulate()
+    except AnalysisError as e:
+        stream.write("sphfrac sweep: error: %s\n" % e)
+        return 1
+    if failed:
+        stream.write("sphfrac sweep: %d case(s) failed:\n" % len(failed))
+        for cfg, e in failed:
+            stream.write("  %s: %s\n" % (cfg["out"], e.splitlines()[0]))
+        return 1
+    stream.write("sphfrac sweep: done in %s\n" % lammps.fmt_seconds(meta["elapsed_s"]))
+    return 0

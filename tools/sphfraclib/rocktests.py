@@ -19,6 +19,7 @@ import math
 import os
 import sys
 import time
+import types
 
 import numpy as np
 
@@ -674,10 +675,7 @@ def headline(s):
                                                            s["peak_load_N_per_m"], s["Y_prime"])
 
 
-# ---------------------------------------------------------------- command line
-
-
-# ---------------------------------------------------------------- sweep / analyze
+# ---------------------------------------------------------------- analyze
 
 SUMMARY_KEYS = {"brazilian": ("tensile_strength_Pa", "tensile_strength_error"),
                 "ucs": ("ucs_Pa", "E_Pa", "ucs_error"),
@@ -721,32 +719,61 @@ def analyze_dir(root, test, stream=None):
     return rows
 
 
-def sweep(args, schemes, seeds):
-    """'sphfrac sweep --test T': every scheme x seed (ucs) or every seed (one specimen otherwise)
-    in DIR/<case>/, skipping cases with a summary.json; then analyze_dir."""
-    import copy
-    check_args(args.test, args)
-    failed = []
-    items = [(s, seed) for s in schemes for seed in (seeds if s != "intact" else seeds[:1])]
-    if args.test != "ucs":
-        items = [("intact", seeds[0])]
+# ---------------------------------------------------------------- the cases of a sweep
+
+#: the options of a rock-test case that its config keeps (a sweep's case, a Slurm array task):
+#: what run_case, build_specimen and casesettings.rock_settings read, besides scheme, seed, var
+CASE_OPTIONS = ("nx", "generator", "fissure_list", "flaw", "diameter", "flat_angle", "width", "height",
+                "radius", "notch", "span", "roller", "rho", "lmp", "np", "mpirun", "dumpevery")
+
+
+def sweep_items(test, schemes, seeds):
+    """(scheme, seed) of each case of a sweep of `test`: ucs every scheme x seed (intact: the first
+    seed, its specimen does not depend on it); brazilian and scb one specimen."""
+    if test != "ucs":
+        return [("intact", seeds[0])]
+    return [(s, seed) for s in schemes for seed in (seeds if s != "intact" else seeds[:1])]
+
+
+def case_config(test, args, scheme, seed, out, command=None):
+    """The config of one case (JSON-able: a Slurm task reads it back): the options of args
+    (argparse or api.rock_options) with this scheme and seed, run in directory out."""
+    cfg = {k: getattr(args, k, None) for k in CASE_OPTIONS}
+    if cfg["flaw"] is not None:
+        cfg["flaw"] = list(cfg["flaw"])
+    cfg.update(test=test, scheme=scheme, seed=seed, out=out, command=command,
+               vars=[list(v) for v in (getattr(args, "var", None) or [])])
+    return cfg
+
+
+def case_options(cfg):
+    """The options namespace that run_case reads, from a case config."""
+    ns = types.SimpleNamespace(**{k: cfg.get(k) for k in CASE_OPTIONS})
+    ns.scheme, ns.seed = cfg.get("scheme"), cfg.get("seed")
+    ns.var = [tuple(v) for v in (cfg.get("vars") or [])]
+    if ns.flaw is not None:
+        ns.flaw = list(ns.flaw)
+    return ns
+
+
+def sweep_cases(test, args, schemes, seeds, out, command=None):
+    """[(case directory, settings record, config)] of a sweep of `test` into out (the list that
+    engine.run_sweep takes)."""
     cases = []
-    for s, seed in items:
-        a = copy.copy(args)
-        a.scheme, a.seed = s, seed
-        d = os.path.join(args.out, case_name(args.test, a))
-        cases.append((d, casesettings.rock_settings(args.test, a, d), (a, d)))
-    # done: status ok and the same settings; failed or interrupted cases run again
-    todo, _done = engine.split_done(cases, args.out, getattr(args, "rerun_changed", False))
-    for a, d in todo:
-        try:
-            summ = run_case(args.test, a, d, progress=False, command=["sphfrac"] + sys.argv[1:])
-            sys.stderr.write("%s: %s\n" % (os.path.basename(d), headline(summ)))
-        except Interrupted as e:
-            sys.stderr.write("sphfrac sweep: %s: %s\n" % (os.path.basename(d), e))
-            return lammps.exit_code_of(e)
-        except (RunError, UsageError, an.AnalysisError) as e:
-            sys.stderr.write("%s: FAILED: %s\n" % (os.path.basename(d), e))
-            failed.append(d)
-    analyze_dir(args.out, args.test, stream=sys.stderr)
-    return 1 if failed else 0
+    for s, seed in sweep_items(test, schemes, seeds):
+        cfg = case_config(test, args, s, seed, None, command)
+        opts = case_options(cfg)
+        d = os.path.join(out, case_name(test, opts))
+        cfg["out"] = d
+        cases.append((d, casesettings.rock_settings(test, opts, d), cfg))
+    return cases
+
+
+def run_config(cfg, progress=False):
+    """Run the case of a config (case_config); returns summary.json's dict (run_case)."""
+    return run_case(cfg["test"], case_options(cfg), cfg["out"], progress=progress, command=cfg.get("command"))
+
+
+def case_message(summ):
+    """The line of a finished case in a sweep."""
+    return "%.1f s, %s" % (summ["wall_time_s"], headline(summ))

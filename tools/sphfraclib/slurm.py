@@ -3,14 +3,14 @@
 A submission writes DIR/slurm/NNN/ (NNN = 001, 002, ... one per submission)::
 
     sweep.sbatch     the job-array script (``--dry-run`` prints it instead of submitting)
-    tasks.json       array index -> the case's settings (the dict a local sweep hands to
-                     run.run_case), with absolute paths
+    tasks.json       array index -> the case's config (the dict a local sweep runs with
+                     cases.run_config), with absolute paths
     job.json         the job id that sbatch returned, when, and the sbatch command
     task-<i>.out     Slurm's output of array task i
     task-<i>.json    what task i did: running, ok, failed (with the error) or cancelled
 
-Array task i runs ``sphfrac sweep --run-task DIR/slurm/NNN i``, which calls run.run_case, the
-code of ``sphfrac run`` and of a local sweep's cases, on ``--ranks-per-case`` MPI ranks
+Array task i runs ``sphfrac sweep --run-task DIR/slurm/NNN i``, which calls cases.run_config, the
+code of ``sphfrac run`` (any --test) and of a local sweep's cases, on ``--ranks-per-case`` MPI ranks
 (``mpirun -np N`` inside the task's allocation of N Slurm tasks).  The case directories,
 summary.json included, are those of a local sweep, so ``sphfrac analyze DIR`` collects them the
 same way.  A task that Slurm stops (scancel, its time limit, preemption: SIGTERM) stops LAMMPS
@@ -20,9 +20,10 @@ only the cases that are neither done (status ok) nor still pending or running in
 ``sphfrac sweep --status DIR`` lists every case of a sweep directory (local or Slurm) with its
 state, from the case's summary.json, the task records and ``squeue`` (Slurm keeps no job
 history without slurmdbd, so finished tasks are known from the files they wrote).
+
+The options of the command line are read by cli/slurm.py into :class:`Options`.
 """
 
-import argparse
 import datetime
 import os
 import re
@@ -31,10 +32,11 @@ import shutil
 import subprocess
 import sys
 import time
+from dataclasses import dataclass, field
 
 from . import __version__
 from . import analysis as an
-from . import engine
+from . import cases as casesmod
 from . import lammps
 from . import run as runmod
 from .errors import Interrupted, RunError, SlurmError, UsageError  # noqa: F401
@@ -47,70 +49,18 @@ QUEUED = ("PENDING", "CONFIGURING", "RUNNING", "COMPLETING", "SUSPENDED", "REQUE
 EXIT_ALL_OK, EXIT_NOT_OK, EXIT_QUEUED = 0, 1, 3
 
 
-# ---------------------------------------------------------------- command line
-
-def add_options(p):
-    """The scheduler options of 'sphfrac sweep'."""
-    g = p.add_argument_group("scheduler (see doc/tools_cluster.rst)")
-    g.add_argument("--scheduler", choices=("local", "slurm"), default="local",
-                   help="local: run the cases on this machine (default); slurm: submit one "
-                        "job array (one array task per case) with sbatch and return")
-    g.add_argument("--partition", metavar="P", help="Slurm partition (sbatch --partition)")
-    g.add_argument("--time", metavar="T", help="time limit per case (sbatch --time, e.g. 2:00:00)")
-    g.add_argument("--ranks-per-case", type=int, metavar="N",
-                   help="MPI ranks of each case's LAMMPS (sbatch --ntasks N; the same as --np)")
-    g.add_argument("--sbatch-arg", action="append", default=[], metavar="ARG",
-                   help="extra sbatch option written into the script (repeatable; give options "
-                        "with '=', e.g. --sbatch-arg=--account=rock --sbatch-arg=--mem=4G)")
-    g.add_argument("--dry-run", action="store_true",
-                   help="with --scheduler slurm: print the job script, write and submit nothing")
-    g.add_argument("--follow", action="store_true",
-                   help="with --scheduler slurm: wait until the array's tasks left the queue, "
-                        "then report like --status and analyze like a local sweep")
-    g.add_argument("--status", metavar="DIR",
-                   help="list the cases of the sweep directory DIR (done, failed, cancelled, "
-                        "pending or running in Slurm, missing) and exit: 0 all done, "
-                        "3 some still queued, 1 otherwise")
-    g.add_argument("--run-task", nargs=2, metavar=("SUBMISSION_DIR", "INDEX"),
-                   help=argparse.SUPPRESS)     # what an array task runs
-
-
-def early(args, parser):
-    """Called first by 'sphfrac sweep': --status and --run-task run here (their exit code is
-    returned); the Slurm options are checked; None means: go on with the sweep."""
-    if args.run_task:
-        sub, index = args.run_task
-        try:
-            index = int(index)
-        except ValueError:
-            parser.error("--run-task: INDEX must be an integer, got %r" % index)
-        return run_task(sub, index)
-    if args.status:
-        if not os.path.isdir(args.status):
-            parser.error("--status: %s is not a directory" % args.status)
-        return print_status(args.status)
-    slurm = args.scheduler == "slurm"
-    for opt, val in (("--partition", args.partition), ("--time", args.time),
-                     ("--ranks-per-case", args.ranks_per_case), ("--sbatch-arg", args.sbatch_arg),
-                     ("--dry-run", args.dry_run), ("--follow", args.follow)):
-        if val and not slurm:
-            parser.error("%s goes with --scheduler slurm" % opt)
-    if not slurm:
-        return None
-    if args.test != "tension":
-        parser.error("--scheduler slurm runs tension sweeps (--test tension); run the rock tests "
-                     "(--test %s) with the local scheduler" % args.test)
-    if args.ranks_per_case is not None:
-        if args.ranks_per_case < 1:
-            parser.error("--ranks-per-case must be >= 1, got %d" % args.ranks_per_case)
-        if args.np not in (1, args.ranks_per_case):
-            parser.error("--np %d and --ranks-per-case %d differ (they are the same setting: "
-                         "give one)" % (args.np, args.ranks_per_case))
-        args.np = args.ranks_per_case
-    for a in args.sbatch_arg:
-        if "\n" in a:
-            parser.error("--sbatch-arg: no newlines, got %r" % a)
-    return None
+@dataclass
+class Options:
+    """What a submission is given: sbatch's partition and time limit, extra sbatch options, MPI
+    ranks per case, the array throttle (at most this many tasks at a time; None: no limit),
+    dry_run (print the script, submit nothing), follow (wait for the tasks, then collect)."""
+    partition: str = None
+    time: str = None
+    sbatch_args: list = field(default_factory=list)
+    ranks: int = 1
+    throttle: int = None
+    dry_run: bool = False
+    follow: bool = False
 
 
 # ---------------------------------------------------------------- helpers
@@ -163,8 +113,7 @@ def queue_states():
     return out
 
 
-def _case_label(cfg):
-    return os.path.basename(os.path.normpath(cfg["out"]))
+_case_label = casesmod.case_label
 
 
 # ---------------------------------------------------------------- the case list
@@ -175,7 +124,11 @@ def case_entries(root):
     (status or None), 'sub' (latest submission number), 'index', 'job', 'task'."""
     names = {}
     meta = _read(os.path.join(root, "sweep.json")) or {}
-    if meta.get("schemes") and meta.get("seeds") and meta.get("nx"):
+    if meta.get("cases"):
+        for n in meta["cases"]:
+            names.setdefault(n, {})
+    elif meta.get("schemes") and meta.get("seeds") and meta.get("nx"):
+        # a sweep.json without its case list: the tension sweep's names
         for s in meta["schemes"]:
             every = meta.get("intact_all_seeds") or s != "intact"
             for seed in (meta["seeds"] if every else meta["seeds"][:1]):
@@ -278,7 +231,7 @@ def task_config(cfg):
     """A local sweep's case settings with absolute paths (the task may start elsewhere)."""
     c = dict(cfg)
     c["out"] = os.path.abspath(c["out"])
-    for k in ("deck", "data"):
+    for k in ("deck", "data", "fissure_list"):
         if c.get(k):
             c[k] = os.path.abspath(c[k])
     for k in ("lmp", "mpirun"):
@@ -288,7 +241,7 @@ def task_config(cfg):
     return c
 
 
-def job_script(args, root, subdir, labels, ranks, throttle):
+def job_script(opts, root, subdir, labels):
     """Text of the job-array script: one array task per case."""
     pkg_parent = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     py = sys.executable or "python3"
@@ -297,23 +250,23 @@ def job_script(args, root, subdir, labels, ranks, throttle):
          "# USER-SPHFRAC sweep %s as one Slurm job array, written by 'sphfrac sweep --scheduler "
          "slurm' (sphfrac %s, %s)." % (os.path.abspath(root), __version__, _now()),
          "# Array task i runs case i of %s with 'sphfrac sweep --run-task'," % os.path.join(subdir, "tasks.json"),
-         "# the code of a local sweep's case (sphfrac run), LAMMPS on %d MPI rank(s):" % ranks]
+         "# the code of a local sweep's case (sphfrac run), LAMMPS on %d MPI rank(s):" % opts.ranks]
     for i, lab in enumerate(labels):
         L.append("#   %4d  %s" % (i, lab))
     arr = "0-%d" % (len(labels) - 1)
-    if throttle:
-        arr += "%%%d" % throttle
+    if opts.throttle:
+        arr += "%%%d" % opts.throttle
     L += ["#SBATCH --job-name=%s" % name,
           "#SBATCH --array=%s" % arr,
           "#SBATCH --nodes=1",
-          "#SBATCH --ntasks=%d" % ranks,
+          "#SBATCH --ntasks=%d" % opts.ranks,
           "#SBATCH --output=%s" % os.path.join(subdir, "task-%a.out"),
           "#SBATCH --chdir=%s" % os.getcwd()]
-    if args.partition:
-        L.append("#SBATCH --partition=%s" % args.partition)
-    if args.time:
-        L.append("#SBATCH --time=%s" % args.time)
-    for a in args.sbatch_arg:
+    if opts.partition:
+        L.append("#SBATCH --partition=%s" % opts.partition)
+    if opts.time:
+        L.append("#SBATCH --time=%s" % opts.time)
+    for a in opts.sbatch_args:
         L.append("#SBATCH %s" % a)
     L += ["",
           "# OpenMP threads per rank: one per CPU of a Slurm task (sbatch --cpus-per-task)",
@@ -327,11 +280,12 @@ def job_script(args, root, subdir, labels, ranks, throttle):
 
 # ---------------------------------------------------------------- submit
 
-def submit(args, todo, skipped, meta, meta_path, make_cfg):
-    """The Slurm branch of 'sphfrac sweep': todo = [(scheme, seed, case dir)] not done; meta is
-    sweep.json's dict; make_cfg(scheme, seed, case dir) -> the case's settings."""
-    root = args.out
-    entries = case_entries(root) if not args.dry_run else {}
+def submit(opts, root, todo, skipped, meta, meta_path, tabulate, describe=""):
+    """The Slurm branch of 'sphfrac sweep' (engine.run_sweep's submit): todo = the configs of
+    the cases not done (cases.run_config runs one), skipped = the case directories done; meta is
+    sweep.json's dict; tabulate() writes the tables once every case is done (AnalysisError: the
+    exit code is 1); describe: what the sweep is, for its first line.  Returns the exit code."""
+    entries = case_entries(root) if not opts.dry_run else {}
     queued = {}
     if any(i.get("job") is not None for i in entries.values()):
         queue = queue_states()
@@ -343,35 +297,35 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
             st, detail = case_state(info, queue)
             if st in ("pending", "running"):
                 queued[n] = detail
-    run_now = [t for t in todo if os.path.basename(t[2]) not in queued]
-    cfgs = [task_config(make_cfg(s, seed, d)) for s, seed, d in run_now]
+    cfgs = [task_config(c) for c in todo if _case_label(c) not in queued]
     labels = [_case_label(c) for c in cfgs]
-    ranks = args.np
+    ranks = opts.ranks
     num = (submissions(root)[-1][0] + 1) if submissions(root) else 1
     subdir = os.path.abspath(os.path.join(root, SUBDIR, "%03d" % num))
-    sys.stderr.write("sphfrac sweep: %d cases (nx %d), %d done already, %d still queued, %d to "
+    sys.stderr.write("sphfrac sweep: %d cases%s, %d done already, %d still queued, %d to "
                      "submit as one Slurm job array x %d MPI rank(s)\n"
-                     % (len(todo) + len(skipped), args.nx, len(skipped), len(queued), len(cfgs), ranks))
-    if args.dry_run:
+                     % (len(todo) + len(skipped), describe and " (%s)" % describe, len(skipped),
+                        len(queued), len(cfgs), ranks))
+    if opts.dry_run:
         if not cfgs:
             sys.stderr.write("sphfrac sweep: --dry-run: nothing to submit\n")
             return 0
-        sys.stdout.write(job_script(args, root, subdir, labels, ranks, args.jobs))
+        sys.stdout.write(job_script(opts, root, subdir, labels))
         return 0
     if not cfgs:
         if queued:
             sys.stderr.write("sphfrac sweep: nothing to submit; follow the queued cases with "
                              "'sphfrac sweep --status %s'\n" % root)
-            return wait_and_collect(args, root, None) if args.follow else 0
+            return wait_and_collect(root, None, tabulate) if opts.follow else 0
         sys.stderr.write("sphfrac sweep: every case is done; analyzing\n")
-        return _analyze(args, root)
+        return _tabulate(tabulate)
     os.makedirs(subdir)
     lammps.write_json(os.path.join(subdir, "tasks.json"),
                       {"tool": "sphfrac sweep %s" % __version__, "created": _now(),
                        "sweep": os.path.abspath(root), "ranks_per_case": ranks, "cases": cfgs})
     script = os.path.join(subdir, "sweep.sbatch")
     with open(script, "w") as fh:
-        fh.write(job_script(args, root, subdir, labels, ranks, args.jobs))
+        fh.write(job_script(opts, root, subdir, labels))
     cmd = ["sbatch", "--parsable", script]
     exe = shutil.which(cmd[0])
     if exe is None:
@@ -397,26 +351,25 @@ def submit(args, todo, skipped, meta, meta_path, make_cfg):
     subs = list(((prev.get("scheduler") or {}).get("submissions")) or []) + \
         [{"dir": lammps.rel_path(subdir, root), "job_id": job, "cases": len(cfgs),
           "submitted": _now()}]
-    meta["scheduler"] = {"type": "slurm", "ranks_per_case": ranks, "partition": args.partition,
-                         "time": args.time, "sbatch_args": args.sbatch_arg, "submissions": subs}
-    meta["intact_all_seeds"] = bool(args.intact_all_seeds)
-    meta["jobs"] = args.jobs          # the array throttle (None: as many as Slurm starts)
+    meta["scheduler"] = {"type": "slurm", "ranks_per_case": ranks, "partition": opts.partition,
+                         "time": opts.time, "sbatch_args": opts.sbatch_args, "submissions": subs}
+    meta["jobs"] = opts.throttle          # the array throttle (None: as many as Slurm starts)
     meta.pop("elapsed_s", None)
     lammps.write_json(meta_path, meta)
     shown = ", ".join(labels[:6]) + (", ... %d more" % (len(labels) - 6) if len(labels) > 6 else "")
     sys.stderr.write("sphfrac sweep: submitted Slurm job %s: array 0-%d (%s), script %s\n"
                      % (job, len(cfgs) - 1, shown, script))
-    if not args.follow:
+    if not opts.follow:
         sys.stderr.write("sphfrac sweep: follow with 'sphfrac sweep --status %s', collect with "
                          "'sphfrac analyze %s'; run this command again to resubmit the cases "
                          "that did not end ok\n" % (root, root))
         return 0
-    return wait_and_collect(args, root, job)
+    return wait_and_collect(root, job, tabulate)
 
 
-def wait_and_collect(args, root, job):
+def wait_and_collect(root, job, tabulate):
     """--follow: until no case of root is pending or running in Slurm; then the status and, if
-    every case is ok, analyze.  squeue is asked every 2 s at first, every 30 s after 10 min."""
+    every case is ok, tabulate().  squeue is asked every 2 s at first, every 30 s after 10 min."""
     t0 = time.time()
     seen = {}
     while True:
@@ -440,12 +393,12 @@ def wait_and_collect(args, root, job):
     rc = print_status(root, stream=sys.stderr)
     if rc != EXIT_ALL_OK:
         return 1
-    return _analyze(args, root)
+    return _tabulate(tabulate)
 
 
-def _analyze(args, root):
+def _tabulate(tabulate):
     try:
-        engine.analyze(root, figures=not args.no_figures)
+        tabulate()
     except an.AnalysisError as e:
         sys.stderr.write("sphfrac sweep: error: %s\n" % e)
         return 1
@@ -456,7 +409,7 @@ def _analyze(args, root):
 
 def run_task(subdir, index):
     """'sphfrac sweep --run-task SUBMISSION_DIR INDEX': case INDEX of SUBMISSION_DIR/tasks.json,
-    run by run.run_case like a local sweep's case; writes SUBMISSION_DIR/task-INDEX.json."""
+    run by cases.run_config like a local sweep's case; writes SUBMISSION_DIR/task-INDEX.json."""
     lammps.install_signal_handlers()     # first: a SIGTERM from now on marks the case cancelled
     tasks = _read(os.path.join(subdir, "tasks.json"))
     if tasks is None:
@@ -483,11 +436,8 @@ def run_task(subdir, index):
     state, error, rc = "ok", None, 0
     try:
         try:
-            summ = runmod.run_case(cfg, progress=False)
-            msg = ("%s: %.1f s, E %.3f GPa, peak %.4f MPa"
-                   % (label, summ["wall_time_s"],
-                      (summ["E_GPa"] if summ["E_GPa"] is not None else float("nan")),
-                      summ["peak_stress_MPa"]))
+            summ = casesmod.run_config(cfg, progress=False)
+            msg = casesmod.case_message(cfg, summ)
         except (RunError, UsageError, an.AnalysisError) as e:
             if lammps.interrupted_flag.is_set() or isinstance(e, Interrupted):
                 raise lammps.Terminated(lammps.interrupt_name[0]) from None
@@ -513,7 +463,7 @@ def mark_cancelled(cfg, sig, job, index):
         os.makedirs(cfg["out"], exist_ok=True)
         lammps.write_json(os.path.join(cfg["out"], "summary.json"),
                           {"tool": "sphfrac run %s" % __version__, "status": "cancelled",
-                           "signal": sig, "test": "tension", "scheme": cfg.get("scheme"),
+                           "signal": sig, "test": casesmod.test_of(cfg), "scheme": cfg.get("scheme"),
                            "seed": cfg.get("seed"), "nx": cfg.get("nx"), "np": cfg.get("np"),
                            "scheduler": {"type": "slurm", "job": "%s_%d" % (job, index)},
                            "command": lammps.portable_argv(cfg.get("command"), cfg["out"]),

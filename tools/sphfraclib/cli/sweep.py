@@ -1,9 +1,11 @@
 """``sphfrac sweep`` (schemes x seeds) and ``sphfrac analyze`` (re-build its tables and figures).
 
-Each case runs in DIR/<scheme>_s<seed>_nx<nx>/ through :func:`run.run_case`
-(the code of ``sphfrac run``); a case whose summary.json exists is skipped, so
-an interrupted sweep is resumed by running the same command again.  Up to
---jobs cases run side by side.  ``analyze`` (also called at the end of a sweep)
+Each case runs in DIR/<case>/ with the code of ``sphfrac run`` (tension:
+DIR/<scheme>_s<seed>_nx<nx>/; --test brazilian|ucs|scb: the rock test's case
+name) on the engine's sweep (engine.run_sweep): a case done with the same
+settings is skipped, so an interrupted sweep is resumed by running the same
+command again.  Up to --jobs cases run side by side, or --scheduler slurm
+submits them as one job array.  ``analyze`` (also called at the end of a sweep)
 writes DIR/summary.csv, DIR/summary.md and the figures::
 
     fig_curves_{A,B,C}.png     stress-strain curves per family, intact as reference
@@ -13,14 +15,14 @@ writes DIR/summary.csv, DIR/summary.md and the figures::
     fig_patterns_{A,B,C}.png   damage patterns of the first seed of each scheme at the load stages
 """
 
-import datetime
 import os
 import sys
-import time
 
 from .. import analysis as an
 from .. import caseparams
+from .. import cases as casesmod
 from .. import casesettings
+from .. import engine
 from .. import lammps
 from .. import presets as presets_mod
 from .. import rocktests
@@ -28,6 +30,7 @@ from .. import run as runmod
 from .. import runoptions
 from .. import slurm
 from . import rocktests as rock_cli
+from . import slurm as slurm_cli
 from ..engine import (  # noqa: F401
     FAMILIES, TRENDS, CSV_FIELDS, case_status, find_cases, report_no_peak_cases, load_case, cell,
     analyze, write_markdown, write_figures, split_done, check_settings, lock_out, run_cases)
@@ -79,7 +82,7 @@ def add_parser(subparsers):
     runoptions.add_test_argument(p)
     runoptions.add_common_run_options(p)
     rock_cli.add_test_options(p)
-    slurm.add_options(p)
+    slurm_cli.add_options(p)
     p.add_argument("--jobs", type=int, help="cases side by side (default: cores // np)")
     p.add_argument("--out", metavar="DIR", help="sweep directory (required)")
     p.add_argument("--intact-all-seeds", action="store_true",
@@ -127,7 +130,7 @@ def handle_analyze(args, parser):
 
 
 def case_config(args, s, seed, d, command):
-    """The settings of one case (scheme s, seed, directory d) for run.run_case: a local
+    """The config of one tension case (scheme s, seed, directory d) for run.run_case: a local
     sweep's thread and a Slurm array task (slurm.py) run the same dict."""
     return {"out": d, "scheme": s, "seed": seed, "nx": args.nx, "np": args.np,
             "lmp": args.lmp, "mpirun": args.mpirun, "deck": args.deck,
@@ -135,29 +138,33 @@ def case_config(args, s, seed, d, command):
             "command": command, "dim": args.dim, "fissure_width": args.fissure_width}
 
 
+def tension_cases(args, schemes, seeds, command):
+    """[(case directory, settings record, config)] of a tension sweep."""
+    cases = []
+    for s in schemes:
+        # the intact plate does not depend on the seed: one run (the first seed) is enough
+        for seed in (seeds[:1] if s == "intact" and not args.intact_all_seeds else seeds):
+            d = os.path.join(args.out, runmod.case_name(s, seed, args.nx))
+            cases.append((d, tension_case_settings(args, s, seed, d), case_config(args, s, seed, d, command)))
+    return cases
+
+
 def handle(args, parser):
-    done = slurm.early(args, parser)     # --status, --run-task; the --scheduler options
+    done = slurm_cli.early(args, parser)     # --status, --run-task; the --scheduler options
     if done is not None:
         return done
+    tension = args.test == "tension"
     try:
         if not args.out:
             raise UsageError("--out DIR is required")
         schemes = [caseparams.check_scheme(s) for s in parse_list(args.schemes, "--schemes")]
         seeds = parse_seeds(args)
-        if args.test != "tension":
+        if tension:
+            runoptions.validate_common(args)
+            caseparams.check_nx(args.nx, args.dim)
+        else:
             runoptions.check_fissure_width_args(args)     # rock tests do not take it
-            os.makedirs(args.out, exist_ok=True)
-            lammps.install_signal_handlers()
-            dir_lock = lock_out(args)
-            if not hasattr(dir_lock, "fileno"):
-                return dir_lock
-            try:
-                return rocktests.sweep(args, schemes, seeds)
-            except SettingsConflict as e:
-                sys.stderr.write("sphfrac sweep: error: %s\n" % e)
-                return 2
-        runoptions.validate_common(args)
-        caseparams.check_nx(args.nx, args.dim)
+            rocktests.check_args(args.test, args)
         jobs = args.jobs if args.jobs is not None else max(1, (os.cpu_count() or 1) // args.np)
         if jobs < 1:
             raise UsageError("--jobs must be >= 1, got %d" % jobs)
@@ -178,71 +185,44 @@ def handle(args, parser):
     if not hasattr(dir_lock, "fileno"):
         return dir_lock
     command = ["sphfrac"] + sys.argv[1:]
-    cases = []
-    for s in schemes:
-        # the intact plate does not depend on the seed: one run (the first seed) is enough
-        for seed in (seeds[:1] if s == "intact" and not args.intact_all_seeds else seeds):
-            d = os.path.join(args.out, runmod.case_name(s, seed, args.nx))
-            cases.append((d, tension_case_settings(args, s, seed, d), (s, seed, d)))
     try:
-        todo, skipped = split_done(cases, args.out, args.rerun_changed)
-    except SettingsConflict as e:
+        if tension:
+            cases = tension_cases(args, schemes, seeds, command)
+        else:
+            cases = rocktests.sweep_cases(args.test, args, schemes, seeds, args.out, command)
+    except UsageError as e:
+        parser.error(str(e))
+    except RunError as e:
         sys.stderr.write("sphfrac sweep: error: %s\n" % e)
-        return 2
-    meta_path = os.path.join(args.out, "sweep.json")
-    prev = {}
-    if os.path.isfile(meta_path):
-        try:
-            prev = lammps.read_json(meta_path)
-        except (OSError, ValueError):
-            prev = {}
-    meta = {"command": lammps.portable_argv(command, args.out), "schemes": schemes, "seeds": seeds,
-            "nx": args.nx, "dim": args.dim, "np": args.np, "jobs": jobs, "vars": args.var,
-            "fissure_width": caseparams.fissure_width_rule(args.fissure_width, args.var)[1],
-            "lmp": lammps.rel_path(args.lmp, args.out, keep_bare=True), "machine": lammps.machine_info(),
-            "started": datetime.datetime.now().isoformat(timespec="seconds"),
-            "previous_elapsed_s": (prev.get("elapsed_s") or 0.0) + (prev.get("previous_elapsed_s") or 0.0)}
+        return 1
+    nx = args.nx if tension else (args.nx or caseparams.DEFAULTS[args.test]["nx"])
+    meta = {"command": lammps.portable_argv(command, args.out), "test": args.test, "schemes": schemes,
+            "seeds": seeds, "nx": nx, "dim": args.dim, "np": args.np, "jobs": jobs, "vars": args.var,
+            "intact_all_seeds": bool(args.intact_all_seeds),
+            "cases": [os.path.basename(d) for d, _s, _c in cases],
+            "lmp": lammps.rel_path(args.lmp, args.out, keep_bare=True), "machine": lammps.machine_info()}
+    if tension:
+        meta["fissure_width"] = caseparams.fissure_width_rule(args.fissure_width, args.var)[1]
+        describe = "%d schemes x %d seeds, nx %d" % (len(schemes), len(seeds), args.nx)
+    else:
+        describe = "--test %s, nx %d" % (args.test, nx)
+
+    def tabulate():
+        # tension: the tables and figures; a rock test: its table, the rows on stderr
+        return casesmod.tabulate(args.out, args.test, figures=not args.no_figures,
+                                 stream=None if tension else sys.stderr)
+
+    def run_one(cfg):
+        return casesmod.case_message(cfg, casesmod.run_config(cfg, progress=False))
+
+    submit = None
     if args.scheduler == "slurm":
-        return slurm.submit(args, todo, skipped, meta, meta_path,
-                            lambda s, seed, d: case_config(args, s, seed, d, command))
-    lammps.write_json(meta_path, meta)
-    sys.stderr.write("sphfrac sweep: %d cases (%d schemes x %d seeds, nx %d), %d done already, "
-                     "%d to run, %d at a time x %d MPI rank(s)\n"
-                     % (len(todo) + len(skipped), len(schemes), len(seeds), args.nx,
-                        len(skipped), len(todo), jobs, args.np))
-    t0 = time.time()
-
-    def one(item):
-        s, seed, d = item
-        summ = runmod.run_case(case_config(args, s, seed, d, command), progress=False)
-        return ("%s: %.1f s, E %.3f GPa, peak %.4f MPa"
-                % (os.path.basename(d), summ["wall_time_s"],
-                   (summ["E_GPa"] if summ["E_GPa"] is not None else float("nan")),
-                   summ["peak_stress_MPa"]))
-
-    lammps.install_signal_handlers()
-    failed, interrupted = run_cases(todo, one, lambda item: os.path.basename(item[2]), jobs)
-    if interrupted:
-        sys.stderr.write("sphfrac sweep: interrupted (%s); running cases stopped and marked interrupted; "
-                         "run the same command again to resume\n" % lammps.interrupt_name[0])
-        return lammps.exit_code_of(None)
-    failed = [(item[2], e) for item, e in failed]
-    meta["elapsed_s"] = time.time() - t0
-    meta["finished"] = datetime.datetime.now().isoformat(timespec="seconds")
-    meta["failed"] = [d for d, _ in failed]
-    lammps.write_json(meta_path, meta)
-    try:
-        analyze(args.out, figures=not args.no_figures)
-    except an.AnalysisError as e:
-        sys.stderr.write("sphfrac sweep: error: %s\n" % e)
-        return 1
-    if failed:
-        sys.stderr.write("sphfrac sweep: %d case(s) failed:\n" % len(failed))
-        for d, e in failed:
-            sys.stderr.write("  %s: %s\n" % (d, e.splitlines()[0]))
-        return 1
-    sys.stderr.write("sphfrac sweep: done in %s\n" % lammps.fmt_seconds(meta["elapsed_s"]))
-    return 0
+        def submit(todo, skipped, meta, meta_path):
+            return slurm.submit(slurm_cli.options(args), args.out, todo, skipped, meta, meta_path,
+                                tabulate, describe)
+    return engine.run_sweep(args.out, cases, run_one, casesmod.case_label, tabulate, jobs, meta,
+                            rerun_changed=args.rerun_changed, submit=submit, describe=describe,
+                            np=args.np)
 
 
 # ---------------------------------------------------------------- settings of the cases, lock of DIR
