@@ -2,7 +2,6 @@
 library has one error hierarchy and no import circles."""
 
 import argparse
-import ast
 import filecmp
 import json
 import os
@@ -10,6 +9,7 @@ import os
 import pytest
 
 from conftest import REPO, TOOLS, run_tool
+from dev import import_graph
 from sphfraclib import api, errors, fissures
 from sphfraclib.specimen.parameters import FISSURE_DEFAULTS, fissure_parameters
 
@@ -86,56 +86,21 @@ def test_one_error_hierarchy():
     assert errors.UsageError.exit_code == 2 and run.NoPeak.exit_code == 3
 
 
-def _imports(path, module):
-    """The sphfraclib modules that `module` (the file path) imports, at any depth of its code."""
-    parts = module.split(".")
-    is_pkg = path.endswith("__init__.py")
-    out = set()
-    for node in ast.walk(ast.parse(open(path).read())):
-        if isinstance(node, ast.ImportFrom) and node.level:
-            base = parts if is_pkg else parts[:-1]
-            base = base[:len(base) - (node.level - 1)]
-            target = ".".join(base + ([node.module] if node.module else []))
-            out.add(target)
-            out.update(target + "." + a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("sphfraclib"):
-            out.add(node.module)
-        elif isinstance(node, ast.Import):
-            out.update(a.name for a in node.names if a.name.startswith("sphfraclib."))
-    return out
-
-
 def test_no_import_circles():
-    modules = {}
-    for d, _, files in os.walk(PKG):
-        for f in files:
-            if f.endswith(".py"):
-                path = os.path.join(d, f)
-                name = os.path.relpath(path, TOOLS)[:-3].replace(os.sep, ".")
-                modules[name[:-len(".__init__")] if name.endswith(".__init__") else name] = path
-    graph = {}
-    for name, path in modules.items():
-        deps = set()
-        for t in _imports(path, name):
-            while t and t not in modules:
-                t = t.rpartition(".")[0]
-            if t and t != name:
-                deps.add(t)
-        graph[name] = deps
-    state, circles = {}, []
+    assert import_graph.circles(import_graph.module_graph(PKG)) == []
 
-    def visit(n, stack):
-        state[n] = 1
-        for m in sorted(graph[n]):
-            if state.get(m) == 1:
-                circles.append(stack[stack.index(m):] + [m])
-            elif m not in state:
-                visit(m, stack + [m])
-        state[n] = 2
-    for n in sorted(graph):
-        if n not in state:
-            visit(n, [n])
-    assert not circles, circles
+
+def test_import_circles_are_found(tmp_path):
+    """The circle finder sees a circle through a function-level import and a chain of three."""
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    for name, text in {"__init__.py": "", "a.py": "from . import b\n",
+                       "b.py": "def f():\n    from .sub import c\n", "sub/__init__.py": "",
+                       "sub/c.py": "from ..a import g\n", "d.py": "import pkg.a\n"}.items():
+        (pkg / name).write_text(text)
+    graph = import_graph.module_graph(str(pkg))
+    assert graph["pkg.d"] == {"pkg.a"}
+    assert import_graph.circles(graph) == [["pkg.a", "pkg.b", "pkg.sub.c"]]
 
 
 @pytest.mark.skipif(not os.access(LMP, os.X_OK), reason="needs build/lmp")
