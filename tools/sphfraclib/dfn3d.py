@@ -1,5 +1,6 @@
-"""The 3D disc fissures ('sphfrac fissures --dim 3'): the module is sphfraclib.specimen.discs3d;
-this one keeps the old import path (``from sphfraclib import dfn3d``)."""
+"""The 3D disc fissures ('sphfrac fissures --dim 3') under the name ``sphfraclib.dfn3d``, which
+scripts and tests import: the code is sphfraclib.specimen.discs3d (and its options
+sphfraclib.cli.fissures)."""
 
 from .specimen.discs3d import *  # noqa: F401,F403
 from .specimen.discs3d import (  # noqa: F401

@@ -17,9 +17,9 @@ subclass for one stage::
      +-- LockError           a directory is locked by another process (exit 1)
      +-- SlurmError          sbatch / squeue could not do what was asked (exit 1)
 
-The modules that raised these classes before keep them under their old names
-(``fissures.UsageError``, ``run.RunError``, ``analysis.AnalysisError``, ...): they are the same
-classes, not copies.
+The stage modules export these classes under their own names as well (``fissures.UsageError``,
+``run.RunError``, ``analysis.AnalysisError``, ...): the same classes, not copies, so that
+``except fissures.UsageError`` catches every UsageError.
 """
 
 

@@ -1,6 +1,6 @@
-"""The 2D fissure generator ('sphfrac fissures'): the module is sphfraclib.specimen.fissures2d and
-its command line sphfraclib.cli.fissures; this one keeps the old import path
-(``from sphfraclib import fissures``)."""
+"""The 2D fissure generator ('sphfrac fissures') under the name ``sphfraclib.fissures``, which
+scripts and tests import: the code is sphfraclib.specimen.fissures2d and its command line
+sphfraclib.cli.fissures."""
 
 from .specimen.fissures2d import *  # noqa: F401,F403
 from .specimen.fissures2d import (  # noqa: F401

@@ -1,6 +1,6 @@
 """'sphfrac sweep' and 'sphfrac analyze': the command line is sphfraclib.cli.sweep, the engine it
 runs (case directories, done or to run, the local pool, the tables) sphfraclib.engine; this
-module keeps the old import path (``from sphfraclib import sweep``)."""
+module offers both under the name ``sphfraclib.sweep``, which scripts and tests import."""
 
 from .cli.sweep import *  # noqa: F401,F403
 from .engine import *  # noqa: F401,F403

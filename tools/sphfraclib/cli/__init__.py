@@ -1,7 +1,8 @@
 """Top-level ``sphfrac`` command: argparse with one module per subcommand.
 
 Each module named in SUBCOMMANDS (relative to sphfraclib: ``cli.fissures`` is this package's
-fissures.py, the others are the stage modules that still hold their command line) provides
+fissures.py; every one is a module of this package, which holds the command line and nothing
+else) provides
 
 * ``add_parser(subparsers)`` -- create its sub-parser and call
   ``parser.set_defaults(handler=function)``, where ``function(args, parser)``

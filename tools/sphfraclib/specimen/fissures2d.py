@@ -726,7 +726,7 @@ def write_png(path, cfg, result):
     (dfn3d.write_png if cfg.get("discs3d") else _write_png)(path, cfg, result)
 
 
-#: the old private name of specimen.datafile.text_writer
+#: specimen.datafile.text_writer under the name that sphfraclib.fissures exports
 _text_writer = text_writer
 
 
