@@ -111,3 +111,15 @@ def test_sweep_resumes(tmp_path, capsys):
     assert "[1/1] intact_s1_nx16: ok" in capsys.readouterr().err
     rows2, _ = api.sweep(out, schemes=["intact"], seeds=[1, 2], nx=16, lmp=LMP, figures=False)
     assert rows2 == rows and "[1/1]" not in capsys.readouterr().err     # done: nothing runs
+
+
+@pytest.mark.skipif(not os.access(LMP, os.X_OK), reason="needs build/lmp")
+def test_rock_sweep_resumes_and_refuses_changed_settings(tmp_path, capsys):
+    out = str(tmp_path / "bz")
+    rows = api.sweep(out, test="brazilian", nx=12, lmp=LMP)
+    assert [r["case"] for r in rows] == ["brazilian_nx12"]
+    assert "[1/1] brazilian_nx12: ok" in capsys.readouterr().err
+    assert api.sweep(out, test="brazilian", nx=12, lmp=LMP) == rows
+    assert "[1/1]" not in capsys.readouterr().err     # done: nothing runs
+    with pytest.raises(errors.SettingsConflict, match="sigt"):
+        api.sweep(out, test="brazilian", nx=12, lmp=LMP, vars=[("sigt", "2e6")])

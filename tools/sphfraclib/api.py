@@ -26,6 +26,7 @@ import types
 from dataclasses import dataclass, field
 
 from . import analysis
+from . import cases as casesmod
 from . import presets
 from . import casesettings
 from . import engine
@@ -180,32 +181,21 @@ def sweep(out, schemes=("intact",), seeds=(1,), test="tension", nx=None, jobs=1,
                                       options.get("command"))
                 cases.append((d, casesettings.tension_settings(cfg, d), cfg))
     else:
-        items = [(s, seed) for s in schemes for seed in (seeds if s != "intact" else list(seeds)[:1])]
-        if test != "ucs":
-            items = [("intact", list(seeds)[0])]
-        for s, seed in items:
-            rock = {k: v for k, v in options.items() if k in ROCK_DEFAULTS}
-            args = rock_options(test, scheme=s, seed=seed, nx=nx, np=options.get("np", 1),
-                                lmp=options.get("lmp"), mpirun=options.get("mpirun", "mpirun"),
-                                var=[(str(k), str(v)) for k, v in (options.get("vars") or [])],
-                                dumpevery=options.get("dumpevery", 0), **rock)
-            d = os.path.join(out, rocktests.case_name(test, args))
-            cases.append((d, casesettings.rock_settings(test, args, d), args))
+        rock = {k: v for k, v in options.items() if k in ROCK_DEFAULTS}
+        for s in schemes:
+            if s and test == "ucs":
+                check_scheme(s)
+        args = rock_options(test, nx=nx, np=options.get("np", 1), lmp=options.get("lmp"),
+                            mpirun=options.get("mpirun", "mpirun"),
+                            var=[(str(k), str(v)) for k, v in (options.get("vars") or [])],
+                            dumpevery=options.get("dumpevery", 0), **rock)
+        cases = rocktests.sweep_cases(test, args, list(schemes), list(seeds), out, options.get("command"))
     todo, _done = engine.split_done(cases, out, rerun_changed)
 
-    def case_dir(item):
-        return item["out"] if test == "tension" else os.path.join(out, rocktests.case_name(test, item))
+    def run_one(cfg):
+        return "%s: %s" % (casesmod.case_label(cfg), casesmod.run_config(cfg, progress=progress)["status"])
 
-    def run_one(item):
-        if test == "tension":
-            summ = tension.run_case(item, progress=progress)
-        else:
-            summ = rocktests.run_case(test, item, case_dir(item), progress=progress,
-                                      command=options.get("command"))
-        return "%s: %s" % (os.path.basename(case_dir(item)), summ["status"])
-
-    _failed, interrupted = engine.run_cases(todo, run_one, lambda item: os.path.basename(case_dir(item)),
-                                            jobs, stream)
+    _failed, interrupted = engine.run_cases(todo, run_one, casesmod.case_label, jobs, stream)
     if interrupted:
         raise Interrupted("sweep %s interrupted; the running cases are marked interrupted" % out)
     return analyze(out, test, figures=figures, stream=stream)
