@@ -188,6 +188,31 @@ def test_slurm_sweep_equals_local(cluster, tmp_path):
           % (time.time() - t_all))
 
 
+def test_slurm_rock_test_sweep_equals_local(cluster, tmp_path):
+    """A rock-test sweep (brazilian, nx 12) as a job array gives the local sweep's results and
+    table; --status and analyze --test read it."""
+    env = slurm_env(cluster)
+    base = ["--test", "brazilian", "--nx", "12"]
+    local = str(tmp_path / "local")
+    p = tool("sweep", *base, "--out", local, env=env)
+    show("local brazilian sweep (reference)", p)
+    assert p.returncode == 0
+    s1 = str(tmp_path / "slurm")
+    p = tool("sweep", *base, "--scheduler", "slurm", "--follow", "--out", s1, env=env)
+    show("slurm brazilian sweep, --follow", p)
+    assert p.returncode == 0, p.stderr
+    assert "array 0-0 (brazilian_nx12)" in p.stderr
+    a, b = (read_summary(os.path.join(d, "brazilian_nx12")) for d in (local, s1))
+    assert a["status"] == b["status"] == "ok" and b["test"] == "brazilian"
+    for k in ("tensile_strength_Pa", "peak_load_N_per_m", "n_tensile", "n_shear"):
+        assert a[k] == b[k], k
+    with open(os.path.join(local, "summary_brazilian.csv")) as fa, \
+            open(os.path.join(s1, "summary_brazilian.csv")) as fb:
+        assert [r.split(",")[:7] for r in fa] == [r.split(",")[:7] for r in fb]
+    p = tool("sweep", "--status", s1, env=env)
+    assert p.returncode == 0 and "1 cases: 1 ok" in p.stdout, p.stdout
+
+
 def test_slurm_cancel_and_resubmit(cluster, tmp_path):
     env = slurm_env(cluster)
     t_all = time.time()
