@@ -6,6 +6,7 @@ import sys
 
 from ..errors import UsageError
 from ..toughness import COMPONENTS, WEIGHTS, predictions
+from . import predict_flaw
 
 
 def add_parser(subparsers):
@@ -33,6 +34,7 @@ def add_parser(subparsers):
     p.add_argument("--radius-factor", type=float, metavar="C",
                    help="R = C l instead of the calibrated factor")
     p.add_argument("--csv", action="store_true", help="CSV instead of a text table")
+    predict_flaw.add_arguments(p)
     p.set_defaults(handler=handle, subparser=p)
     return p
 
@@ -68,6 +70,8 @@ def handle(args, parser):
                                  % (L, W))
     except UsageError as e:
         parser.error(str(e))
+    if args.closed_flaw:
+        return predict_flaw.handle(args, parser, lengths)
     rows = [predictions(args.KIc, args.sigt, 0.5 * L, W, args.weight, args.component,
                         args.radius_factor) for L in lengths]
     out = sys.stdout
