@@ -55,6 +55,11 @@ sphfrac_deck_test_program(test_toughness unit/test_toughness.cpp)
 add_test(NAME toughness.serial COMMAND test_toughness)
 add_test(NAME toughness.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_toughness> --gtest_filter=Mpi*)
 
+# heterogeneous strength (keyword hetero): the random field, deck tests, serial and 2 MPI ranks
+sphfrac_deck_test_program(test_hetero unit/test_hetero.cpp)
+add_test(NAME hetero.serial COMMAND test_hetero)
+add_test(NAME hetero.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_hetero> --gtest_filter=Mpi*)
+
 # reliability: restarts, bad input, blow-ups
 sphfrac_deck_test_program(test_reliability unit/test_reliability.cpp)
 add_test(NAME reliability COMMAND test_reliability)

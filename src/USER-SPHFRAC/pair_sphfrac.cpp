@@ -31,6 +31,7 @@
 #include "fix_sphfrac_pull.h"
 #include "sphfrac_compat.h"
 #include "sphfrac_failure_models.h"
+#include "sphfrac_hetero.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
 #include "sphfrac_records.h"
@@ -62,7 +63,8 @@ using namespace SPHFRAC_NS;
 PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane_strain(0), alpha(1.0),
     beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
-    dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
+    dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), hetero_m(0.0), hetero_corr(0.0), hetero_seed(0.0), hfield(nullptr),
+    idx_fstr(-1), hetero_fmin(1.0), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
@@ -92,6 +94,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
 
 PairSPHFrac::~PairSPHFrac()
 {
+  delete hfield;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -193,6 +196,7 @@ void PairSPHFrac::init_style()
   // internal per-atom state; restored automatically from a restart file
   create_state_fix();
   find_state_fields();
+  create_hetero_fix();
   check_atoms();
   // the package's loading devices, whose work enters the blow-up check
   pulls.clear();
@@ -312,6 +316,57 @@ void PairSPHFrac::create_state_fix()
   state->wd_section = 0;
 }
 
+/* ----------------------------------------------------------------------
+   heterogeneous strength: the per-atom factor (fix property/atom of its
+   own, so the homogeneous material's state and restart files stay as they
+   are), restored from a restart file like the state
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::create_hetero_fix()
+{
+  idx_fstr = -1;
+  if (!(hetero_m > 0.0)) return;
+  Fix *fix = SPHFRAC_NS::find_fix(modify, HETERO_FIX_ID);
+  if (!fix) fix = modify->add_fix(fmt::format("{} all property/atom d_fstrength ghost yes", HETERO_FIX_ID));
+  fix->wd_section = 0;
+  int flag, cols;
+  idx_fstr = atom->find_custom("fstrength", flag, cols);
+  if (idx_fstr < 0 || flag != 1) error->all(FLERR, "pair sphfrac: per-atom field d_fstrength is missing");
+  delete hfield;
+  hfield = new HeteroField((long long) hetero_seed, hetero_corr, domain->dimension);
+}
+
+const double *PairSPHFrac::strength_factors() const
+{
+  return (hetero_m > 0.0 && idx_fstr >= 0) ? atom->dvector[idx_fstr] : nullptr;
+}
+
+// the smallest factor of all atoms, and the realised statistics in the log
+void PairSPHFrac::hetero_setup()
+{
+  const double *f = atom->dvector[idx_fstr];
+  const int *mode = atom->ivector[idx_mode];
+  double loc[3] = {0.0, 0.0, 0.0}, all[3];
+  double fmin = HUGE_VAL, fmin_all = HUGE_VAL;
+  for (int i = 0; i < atom->nlocal; i++) {
+    fmin = MIN(fmin, f[i]);
+    if (mode[i] != MODE_INTACT) continue;
+    loc[0] += 1.0;
+    loc[1] += f[i];
+    loc[2] += f[i] * f[i];
+  }
+  MPI_Allreduce(&fmin, &fmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  hetero_fmin = (fmin_all < HUGE_VAL) ? fmin_all : 1.0;
+  if (comm->me == 0 && all[0] > 0.0) {
+    const double mean = all[1] / all[0], var = MAX(all[2] / all[0] - mean * mean, 0.0);
+    utils::logmesg(lmp, "pair sphfrac: hetero weibull m = {:.6g}, correlation length {:.6g}, seed {}: strength "
+                   "factor of the {:.0f} intact particles mean {:.6g} std {:.6g} min {:.6g} (Weibull law: mean "
+                   "{:.6g} std {:.6g})\n", hetero_m, hetero_corr, (long long) hetero_seed, all[0], mean,
+                   sqrt(var), hetero_fmin, weibull_mean(hetero_m), weibull_std(hetero_m));
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairSPHFrac::find_state_fields()
@@ -353,6 +408,8 @@ void PairSPHFrac::init_new_atoms()
   double *rho = atom->dvector[idx_rho];
   int *kappa = (idx_kappa >= 0) ? atom->ivector[idx_kappa] : nullptr;
   const int *type = atom->type;
+  // the strength factor of a new particle: the field at its position
+  double *fstr = (hetero_m > 0.0) ? atom->dvector[idx_fstr] : nullptr;
   // per atom (its own state only)
   for_pieces(atom->nlocal, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
@@ -363,6 +420,7 @@ void PairSPHFrac::init_new_atoms()
       atom->dvector[idx_tfail][i] = -1.0;
       for (int k = 0; k < 3; k++) atom->dvector[idx_cn[k]][i] = 0.0;
       for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = atom->v[i][k];
+      if (fstr) fstr[i] = weibull_from_gaussian(hfield->gaussian(atom->x[i]), hetero_m);
       const int pre = prefailed[t] || (kappa && kappa[i] == 0);
       mode[i] = pre ? MODE_FISSURE : MODE_INTACT;
       if (kappa) kappa[i] = pre ? 0 : 1;
@@ -418,6 +476,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
     if (nnew_all == 0) spacing_checked = 1;
   }
   init_new_atoms();
+  if (hetero_m > 0.0 && update->setupflag) hetero_setup();
 
   // per-pair arrays aligned with the neighbor list: offsets, fissure cuts, cached kernel values
   if (neighbor->ago == 0 || (int) pairoff.size() != list->inum + 1) {

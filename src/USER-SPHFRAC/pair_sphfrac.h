@@ -23,6 +23,7 @@ PairStyle(sphfrac,PairSPHFrac);
 namespace SPHFRAC_NS {
 struct FailureParams;
 struct FailureModel;
+struct HeteroField;
 }    // namespace SPHFRAC_NS
 
 namespace LAMMPS_NS {
@@ -55,6 +56,8 @@ class PairSPHFrac : public Pair {
 
   // names of the per-atom fields kept in the internal fix property/atom
   static constexpr const char *STATE_FIX_ID = "SPHFRAC_STATE";
+  // the per-atom strength factor of the heterogeneous material (keyword hetero), d_fstrength
+  static constexpr const char *HETERO_FIX_ID = "SPHFRAC_HETERO";
 
  protected:
   // global settings
@@ -81,6 +84,17 @@ class PairSPHFrac : public Pair {
   double clock_dt;
   std::string failgroup;
   int failbit;
+  // heterogeneous strength (sphfrac_hetero.h): Weibull index m (0 = homogeneous), correlation
+  // length of the field, its seed; the field, the per-atom factor's index and the smallest factor
+  // of all atoms (the non-local pre-selection of candidates compares with sigma_t * fmin)
+  double hetero_m, hetero_corr, hetero_seed;
+  SPHFRAC_NS::HeteroField *hfield;
+  int idx_fstr;
+  double hetero_fmin;
+  void create_hetero_fix();
+  void hetero_setup();
+  // the factors of the local + ghost atoms, nullptr for the homogeneous material
+  const double *strength_factors() const;
   std::vector<double> seg;    // fissures: segstride numbers each, 4 (x1 y1 x2 y2) or 7 (3D disc)
   int segstride;              // 4 = 2D segments, 7 = discs (cx cy cz nx ny nz R)
 

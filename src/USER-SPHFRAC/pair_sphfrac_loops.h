@@ -807,7 +807,9 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
   const bool store = (DIM == 3) && rstore_wanted() && rstore;
   // the criterion's kernels, inlined: a switch on its kind (the same for every particle)
   const int fkind = fmodel->kind;
-  const bool intact_bound = DIM == 3 && failure_on && fmodel->has_intact_bound;
+  // heterogeneous strength: per-particle factors (the shortcut's bounds are the type's)
+  const double *fstr = strength_factors();
+  const bool intact_bound = DIM == 3 && failure_on && fmodel->has_intact_bound && !fstr;
 
   for (int i = from; i < to; i++) {
     if (store) rstore_ok[i] = 0;
@@ -879,6 +881,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
           principal_extremes(s, planar, in.s1, in.s3);
         }
         in.s1avg = in.s1;
+        if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
         newmode = failure_check(fkind, in, fp);
       }
     }

@@ -104,6 +104,7 @@ void PairSPHFrac::bin_atoms(double cut)
   const double *rho = atom->dvector[idx_rho];
   const int *type = atom->type;
   const int *amask = atom->mask;
+  const double *fstr = strength_factors();
   for_pieces(nall, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
       if (slot[i] < 0) continue;
@@ -115,6 +116,8 @@ void PairSPHFrac::bin_atoms(double cut)
       // the same function on the same stress for local and ghost atoms: identical on every rank
       double s3;
       principal_extremes(p.s, planar, p.s1, s3);
+      // heterogeneous strength: the localisation compares s1 relative to the particle's strength
+      if (fstr) p.s1 *= 1.0 / fstr[i];
       p.tag = atom->tag[i];
       p.elig = (amask[i] & failbit) ? 1 : 0;
       p.idx = i;
@@ -148,12 +151,16 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
   // writes only its own atom, or marks into its piece's own array, merged in piece order, so the
   // result is the same for any split (no sums are reordered)
   const int npieces = work_pieces();
+  // heterogeneous strength: the factors, and the smallest strength of any particle (only within
+  // R of a particle above it can an average reach a particle's strength)
+  const double *fstr = strength_factors();
+  const double sigt_hot = fstr ? sigt_min * hetero_fmin : sigt_min;
 
   std::vector<int> hot_piece(npieces, 0);
   for_pieces(nlocal, [&](int from, int to, int piece) {
     int hot = 0;
     for (int i = from; i < to && !hot; i++)
-      if (mode[i] == MODE_INTACT && s1loc[i] >= sigt_min) hot = 1;
+      if (mode[i] == MODE_INTACT && s1loc[i] >= sigt_hot) hot = 1;
     hot_piece[piece] = hot;
   });
   int hot = 0;
@@ -199,7 +206,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
           for (int q = 0; q < 6; q++) sk[q] = sp[q][k];
           principal_extremes(sk, planar, s1, s3);
         }
-        if (s1 < sigt_min) continue;
+        if (s1 < sigt_hot) continue;
         int c[3];
         cell(k, c);
         for (int cz = MAX(0, c[2] - span[2]); cz <= MIN(nbin[2] - 1, c[2] + span[2]); cz++)
@@ -278,6 +285,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
         principal_extremes(a, planar, in.s1avg, s3);
+        if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
         if (failure_check(fmodel->kind, in, fp) == MODE_TENSILE) {
           // the tension criterion is met in the disc of i: i chooses the particle that fails
           if (best) chose.push_back(best->idx);
@@ -304,12 +312,15 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
   for_pieces(nlocal, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
       const bool cand = anyhot && candidate[i];
-      if (cand && chosen[i] > 0.0 && nonlocal_chosen_fails(s1loc[i], fpar[type[i]])) newmode[i] = MODE_TENSILE;
+      if (cand && chosen[i] > 0.0 &&
+          nonlocal_chosen_fails(fstr ? s1loc[i] * (1.0 / fstr[i]) : s1loc[i], fpar[type[i]]))
+        newmode[i] = MODE_TENSILE;
       if (!cand && mode[i] == MODE_INTACT && (amask[i] & failbit)) {
         FailureInput in;
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
         in.s1avg = s1loc[i];
+        if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
         newmode[i] = failure_check(fmodel->kind, in, fpar[type[i]]);
       }
       if (newmode[i] == MODE_INTACT) continue;

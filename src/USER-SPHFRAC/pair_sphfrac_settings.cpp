@@ -108,6 +108,7 @@ void PairSPHFrac::settings(int narg, char **arg)
   dtcheck = 2;
   energycheck = 1;
   failgroup = "all";
+  hetero_m = hetero_corr = hetero_seed = 0.0;
   seg.clear();
   // the clock starts at LAMMPS' time of now; a pair style from a restart file keeps its own
   // (LAMMPS 29Sep2021 starts its time at 0 again after read_restart)
@@ -235,19 +236,47 @@ void PairSPHFrac::settings(int narg, char **arg)
       need(1, kw);
       energycheck = yesno(kw, arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(kw, "hetero") == 0) {
+      // hetero no | hetero weibull M corr L seed S
+      need(1, kw);
+      if (strcmp(arg[iarg + 1], "no") == 0) {
+        hetero_m = hetero_corr = hetero_seed = 0.0;
+        iarg += 2;
+        continue;
+      }
+      if (strcmp(arg[iarg + 1], "weibull") != 0)
+        error->all(FLERR, "Illegal pair_style sphfrac hetero '{}': expected no or 'weibull M corr L seed S'",
+                   arg[iarg + 1]);
+      need(6, kw);
+      if (strcmp(arg[iarg + 3], "corr") != 0 || strcmp(arg[iarg + 5], "seed") != 0)
+        error->all(FLERR, "Illegal pair_style sphfrac hetero weibull: expected 'hetero weibull M corr L seed S', "
+                   "got '{} {} {} {} {}'", arg[iarg + 2], arg[iarg + 3], arg[iarg + 4], arg[iarg + 5], arg[iarg + 6]);
+      hetero_m = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (!(hetero_m > 0.0 && hetero_m <= 1000.0))
+        error->all(FLERR, "Illegal pair_style sphfrac hetero weibull m {}: the homogeneity index must lie in "
+                   "(0, 1000]", hetero_m);
+      hetero_corr = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+      if (!(hetero_corr > 0.0))
+        error->all(FLERR, "Illegal pair_style sphfrac hetero corr {}: the correlation length must be > 0 "
+                   "(length units)", hetero_corr);
+      const int seed = utils::inumeric(FLERR, arg[iarg + 6], false, lmp);
+      if (seed < 1) error->all(FLERR, "Illegal pair_style sphfrac hetero seed {}: expected an integer >= 1", seed);
+      hetero_seed = seed;
+      iarg += 7;
     } else if (strcmp(kw, "fissures") == 0) {
       need(1, kw);
       read_fissure_file(arg[iarg + 1]);
       iarg += 2;
     } else {
       error->all(FLERR, "Illegal pair_style sphfrac keyword '{}': allowed h, kernel, plane, visc, astress, "
-                 "correct, failure, crackcut, failgroup, contact, cfl, dtcheck, energycheck, fissures", kw);
+                 "correct, failure, crackcut, failgroup, contact, hetero, cfl, dtcheck, energycheck, fissures", kw);
     }
   }
   if (!have_h) error->all(FLERR, "Illegal pair_style sphfrac command: the smoothing length 'h <value>' is required");
   if (plane_strain && domain->dimension == 3)
     error->all(FLERR, "Illegal pair_style sphfrac plane strain: plane stress/strain apply to dimension 2 only");
   create_state_fix();
+  create_hetero_fix();
 }
 
 /* ----------------------------------------------------------------------
@@ -392,10 +421,12 @@ void PairSPHFrac::read_restart(FILE *fp)
 namespace {
 // the real and integer settings of restart format 2 in file order (restart_values()), by name;
 // nullptr: the clock base, which is state, not a setting
-constexpr int RESTART_NREAL = 10, RESTART_NINT = 5;
+// (files with the first RESTART_NREAL_NOHETERO reals were written before the keyword hetero and
+// are read with the homogeneous material)
+constexpr int RESTART_NREAL = 13, RESTART_NREAL_NOHETERO = 10, RESTART_NINT = 5;
 const char *const RESTART_REAL_NAMES[RESTART_NREAL] = {"h", "visc alpha", "visc beta", "astress epsilon",
                                                         "astress n", "contact", "cfl", nullptr, nullptr,
-                                                        "crackcut"};
+                                                        "crackcut", "hetero m", "hetero corr", "hetero seed"};
 const char *const RESTART_INT_NAMES[RESTART_NINT] = {"kernel", "plane", "correct", "failure", "dtcheck"};
 // settings a resumed run may change: numerical controls of the time step check
 bool changeable_on_resume(const std::string &name)
@@ -413,8 +444,9 @@ void write_string(FILE *fp, const std::string &str)
 
 void PairSPHFrac::restart_values(double *dvals, int *ivals) const
 {
-  const double d[RESTART_NREAL] = {h, alpha, beta, eps_as, npow, contact, cfl, clock_t0, (double) clock_step0,
-                                   crackcut};
+  const double d[RESTART_NREAL] = {h,        alpha,    beta,        eps_as,      npow,
+                                   contact,  cfl,      clock_t0,    (double) clock_step0,
+                                   crackcut, hetero_m, hetero_corr, hetero_seed};
   const int iv[RESTART_NINT] = {kernel, plane_strain, correct, failure_on, dtcheck};
   for (int k = 0; k < RESTART_NREAL; k++) dvals[k] = d[k];
   for (int k = 0; k < RESTART_NINT; k++) ivals[k] = iv[k];
@@ -455,7 +487,8 @@ std::vector<PairSPHFrac::NamedSetting> PairSPHFrac::restart_settings() const
   for (int k = 0; k < RESTART_NREAL; k++) {
     if (!RESTART_REAL_NAMES[k]) continue;
     const std::string name = RESTART_REAL_NAMES[k];
-    add(name, exact(dvals[k]), (name == "contact" || name == "crackcut") ? num_or_no(dvals[k]) : num(dvals[k]));
+    const bool or_no = name == "contact" || name == "crackcut" || name.compare(0, 6, "hetero") == 0;
+    add(name, exact(dvals[k]), or_no ? num_or_no(dvals[k]) : num(dvals[k]));
   }
   // in restart_values() order: kernel, plane_strain, correct, failure_on, dtcheck
   const char *const *words[RESTART_NINT] = {KERNEL_WORDS, PLANE_WORDS, CORRECT_WORDS, YESNO_WORDS, DTCHECK_WORDS};
@@ -584,13 +617,14 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   const int nd = RESTART_NREAL, ni = RESTART_NINT;
   if (me == 0) utils::sfread(FLERR, head + 2, sizeof(int), 2, fp, nullptr, error);
   MPI_Bcast(head + 2, 2, MPI_INT, 0, world);
-  if (head[2] != nd || head[3] != ni)
-    error->all(FLERR, "pair sphfrac: the restart file has {} real and {} integer settings, format {} has {} and {}: "
-               "the file is damaged", head[2], head[3], RESTART_VERSION, nd, ni);
+  if ((head[2] != nd && head[2] != RESTART_NREAL_NOHETERO) || head[3] != ni)
+    error->all(FLERR, "pair sphfrac: the restart file has {} real and {} integer settings, format {} has {} (or {}) "
+               "and {}: the file is damaged", head[2], head[3], RESTART_VERSION, nd, RESTART_NREAL_NOHETERO, ni);
   double dvals[nd];
   int ivals[ni];
+  for (int k = 0; k < nd; k++) dvals[k] = 0.0;
   if (me == 0) {
-    utils::sfread(FLERR, dvals, sizeof(double), nd, fp, nullptr, error);
+    utils::sfread(FLERR, dvals, sizeof(double), head[2], fp, nullptr, error);
     utils::sfread(FLERR, ivals, sizeof(int), ni, fp, nullptr, error);
   }
   MPI_Bcast(dvals, nd, MPI_DOUBLE, 0, world);
@@ -639,6 +673,9 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   clock_last = update->ntimestep;
   clock_restored = 1;
   crackcut = dvals[9];
+  hetero_m = dvals[10];
+  hetero_corr = dvals[11];
+  hetero_seed = dvals[12];
   kernel = ivals[0];
   plane_strain = ivals[1];
   correct = ivals[2];

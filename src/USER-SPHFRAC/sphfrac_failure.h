@@ -79,6 +79,19 @@ struct FailureInput {
   double s1avg;
 };
 
+// Heterogeneous strength (pair_style keyword hetero, sphfrac_hetero.h): particle i's strengths
+// are those of its type times f_i.  Every criterion is positively homogeneous of degree one in
+// the stresses and its strength coefficients together (sigma_t, c, sigma_ci; phi, m and s are
+// dimensionless, K_Ic enters only the averaging radius), so its check with the scaled strengths
+// is the type's check of the stresses divided by f_i: the one place where f enters the failure
+// decision (inv_f = 1/f_i; the homogeneous material never calls it).
+inline void failure_input_scale(FailureInput &in, double inv_f)
+{
+  in.s1 *= inv_f;
+  in.s3 *= inv_f;
+  in.s1avg *= inv_f;
+}
+
 // a criterion as the pair style sees it (built by the registry from the criterion's struct)
 struct FailureModel {
   const char *name;          // value of the pair_style keyword 'failure'
