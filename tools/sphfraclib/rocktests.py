@@ -24,6 +24,7 @@ import numpy as np
 
 from . import __version__
 from . import analysis as an
+from .hetero import summary_keys as hetero_summary_keys
 from .specimen import rocktest as sp
 from . import casesettings
 from . import engine
@@ -585,6 +586,7 @@ def run_case(test, args, out, progress=True, command=None):
             "scheme": args.scheme or "intact", "seed": args.seed, "nx": spec["nx"], "np": args.np,
             "specimen": spec, "data_file": SPECIMEN}
     summ.update(res)
+    summ.update(hetero_summary_keys(out, allvars))
     summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran), as 'sphfrac run' records them
     summ["lammps"] = lammps.lammps_record(cmd, lmp, deck, prefix, out, args.lmp, args.mpirun,

@@ -8,6 +8,7 @@ import sys
 
 from .caseparams import TESTS, default_nx, fissure_width_rule
 from .errors import UsageError
+from .hetero import add_hetero_options, apply_hetero_options
 from .lammps import DECK, DEFAULT_LMP, check_var_names
 
 #: exit code of 'sphfrac run' for a case without a peak (status no_peak)
@@ -39,6 +40,7 @@ def add_common_run_options(p):
                         "the fissures are pair cuts only (default auto: dx/2 in the paper mode, "
                         "0 in the toughness mode --var KIc VALUE, so that the flaws do not "
                         "change with dx; see doc/toughness.rst)")
+    add_hetero_options(p)
 
 
 def add_test_argument(p):
@@ -68,6 +70,7 @@ def validate_common(args):
     if args.dumpevery < 0:
         raise UsageError("--dumpevery must be >= 0, got %d" % args.dumpevery)
     check_fissure_width_args(args)
+    apply_hetero_options(args)
     for name, _ in args.var:
         if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
             raise UsageError("--var: bad variable name %r" % name)
