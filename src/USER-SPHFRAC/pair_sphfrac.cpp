@@ -64,7 +64,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane_strain(0), alpha(1.0),
     beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
     dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), hetero_m(0.0), hetero_corr(0.0), hetero_seed(0.0), hfield(nullptr),
-    idx_fstr(-1), hetero_fmin(1.0), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
+    idx_fstr(-1), hetero_fmin(1.0), comm_fstr(0), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
@@ -341,9 +341,13 @@ const double *PairSPHFrac::strength_factors() const
   return (hetero_m > 0.0 && idx_fstr >= 0) ? atom->dvector[idx_fstr] : nullptr;
 }
 
-// the smallest factor of all atoms, and the realised statistics in the log
+// the factors of the ghosts (drawn by their owners), the smallest factor of all atoms, and the
+// realised statistics in the log
 void PairSPHFrac::hetero_setup()
 {
+  comm_fstr = 1;
+  forward_comm_pair(comm, this);
+  comm_fstr = 0;
   const double *f = atom->dvector[idx_fstr];
   const int *mode = atom->ivector[idx_mode];
   double loc[3] = {0.0, 0.0, 0.0}, all[3];
@@ -408,11 +412,13 @@ void PairSPHFrac::init_new_atoms()
   double *rho = atom->dvector[idx_rho];
   int *kappa = (idx_kappa >= 0) ? atom->ivector[idx_kappa] : nullptr;
   const int *type = atom->type;
-  // the strength factor of a new particle: the field at its position
+  // the strength factor of a particle that has none yet (a factor is > 0; the property starts at
+  // 0): the field at its position (a new particle's: the data file's)
   double *fstr = (hetero_m > 0.0) ? atom->dvector[idx_fstr] : nullptr;
   // per atom (its own state only)
   for_pieces(atom->nlocal, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
+      if (fstr && !(fstr[i] > 0.0)) fstr[i] = weibull_from_gaussian(hfield->gaussian(atom->x[i]), hetero_m);
       if (mode[i] != MODE_UNSET) continue;
       const int t = type[i];
       rho[i] = rho0[t];
@@ -420,7 +426,6 @@ void PairSPHFrac::init_new_atoms()
       atom->dvector[idx_tfail][i] = -1.0;
       for (int k = 0; k < 3; k++) atom->dvector[idx_cn[k]][i] = 0.0;
       for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = atom->v[i][k];
-      if (fstr) fstr[i] = weibull_from_gaussian(hfield->gaussian(atom->x[i]), hetero_m);
       const int pre = prefailed[t] || (kappa && kappa[i] == 0);
       mode[i] = pre ? MODE_FISSURE : MODE_INTACT;
       if (kappa) kappa[i] = pre ? 0 : 1;
@@ -842,6 +847,11 @@ int PairSPHFrac::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_fla
       for (int k = 0; k < 9; k++) buf[m++] = Bg[list_[ii]][k];
     return m;
   }
+  if (comm_fstr) {
+    const double *f = atom->dvector[idx_fstr];
+    for (int ii = 0; ii < n; ii++) buf[m++] = f[list_[ii]];
+    return m;
+  }
   for (int ii = 0; ii < n; ii++) {
     const int j = list_[ii];
     buf[m++] = mode[j];
@@ -864,6 +874,11 @@ void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
   if (comm_corr) {
     for (int i = first; i < last; i++)
       for (int k = 0; k < 9; k++) Bg[i][k] = buf[m++];
+    return;
+  }
+  if (comm_fstr) {
+    double *f = atom->dvector[idx_fstr];
+    for (int i = first; i < last; i++) f[i] = buf[m++];
     return;
   }
   for (int i = first; i < last; i++) {

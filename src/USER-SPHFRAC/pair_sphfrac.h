@@ -91,6 +91,7 @@ class PairSPHFrac : public Pair {
   SPHFRAC_NS::HeteroField *hfield;
   int idx_fstr;
   double hetero_fmin;
+  int comm_fstr;    // forward comm of the factors only
   void create_hetero_fix();
   void hetero_setup();
   // the factors of the local + ghost atoms, nullptr for the homogeneous material

@@ -131,6 +131,9 @@ TEST(HeteroField, CopulaTailsAndDeterminism)
   EXPECT_EQ(a.gaussian(x), b.gaussian(x));
   EXPECT_EQ(a.gaussian(x), a.gaussian(xz));
   EXPECT_NE(a.gaussian(x), c.gaussian(x));
+  // in 3D it does
+  const HeteroField a3(5, 0.02, 3);
+  EXPECT_NE(a3.gaussian(x), a3.gaussian(xz));
 }
 
 // ---- the pair style ------------------------------------------------------------------------------
@@ -170,6 +173,22 @@ TEST(Hetero, FactorIsTheFieldAtTheParticleForAnySpacing)
       const double p[3] = {x[i], y[i], 0.0};
       ASSERT_EQ(fs[i], weibull_from_gaussian(f.gaussian(p), 3.0)) << "atom " << i + 1 << " dx " << dx;
     }
+  }
+}
+
+TEST(Hetero, SwitchedOnAfterAHomogeneousRunDrawsEveryFactor)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, notched(DX, "", false) + "run 20\n");
+  run_commands(lmp, "pair_style sphfrac h " + std::to_string(1.2 * DX) + " failgroup body " + HETERO +
+                        "\npair_coeff * * 2600 17e9 0.2 100000 3e6 30\npair_coeff 2 2 2600 17e9 0.2 100000 3e6 30 "
+                        "prefailed\nrun 0\n");
+  const std::vector<double> fs = gather(lmp, "fstrength"), x = gather(lmp, "x0"), y = gather(lmp, "x1");
+  close_lammps(lmp);
+  const HeteroField f(9, 0.02, 2);
+  for (size_t i = 0; i < fs.size(); i++) {
+    const double p[3] = {x[i], y[i], 0.0};
+    ASSERT_EQ(fs[i], weibull_from_gaussian(f.gaussian(p), 3.0)) << "atom " << i + 1;
   }
 }
 
