@@ -176,7 +176,7 @@ def main():
     ax_h.set_title("strength distribution, L = %g mm at two spacings" % (args.corr * 1e3), fontsize=9)
     tag = "%s_hetero_m%g_L%gmm" % (args.test, args.m, args.corr * 1e3) + ("_KIc%g" % args.KIc if args.KIc else "")
     fig.tight_layout()
-    fig.savefig(os.path.join(RESULTS, "%s_patterns.png" % tag), dpi=110)
+    fig.savefig(os.path.join(RESULTS, "%s_patterns.png" % tag), dpi=75)
     fig_h.tight_layout()
     fig_h.savefig(os.path.join(RESULTS, "%s_distribution.png" % tag), dpi=110)
     with open(os.path.join(RESULTS, "%s.csv" % tag), "w", newline="") as fh:
