@@ -25,6 +25,7 @@ struct FailureParams;
 struct FailureModel;
 enum KernelType : int;    // sphfrac_kernels.h
 enum Planar : int;        // sphfrac_physics.h
+struct HeteroField;
 }    // namespace SPHFRAC_NS
 
 namespace LAMMPS_NS {
@@ -57,6 +58,8 @@ class PairSPHFrac : public Pair {
 
   // names of the per-atom fields kept in the internal fix property/atom
   static constexpr const char *STATE_FIX_ID = "SPHFRAC_STATE";
+  // the per-atom strength factor of the heterogeneous material (keyword hetero), d_fstrength
+  static constexpr const char *HETERO_FIX_ID = "SPHFRAC_HETERO";
 
   // the values of the pair_style keywords correct and dtcheck; restart files store them as these
   // integers, and the word tables of pair_sphfrac_settings.cpp are indexed by them
@@ -96,6 +99,18 @@ class PairSPHFrac : public Pair {
   double clock_dt;
   std::string failgroup;
   int failbit;
+  // heterogeneous strength (sphfrac_hetero.h): Weibull index m (0 = homogeneous), correlation
+  // length of the field, its seed; the field, the per-atom factor's index and the smallest factor
+  // of all atoms (the non-local pre-selection of candidates compares with sigma_t * fmin)
+  double hetero_m, hetero_corr, hetero_seed;
+  SPHFRAC_NS::HeteroField *hfield;
+  int idx_fstr;
+  double hetero_fmin;
+  int comm_fstr;    // forward comm of the factors only
+  void create_hetero_fix();
+  void hetero_setup();
+  // the factors of the local + ghost atoms, nullptr for the homogeneous material
+  const double *strength_factors() const;
   std::vector<double> seg;    // fissures: segstride numbers each, 4 (x1 y1 x2 y2) or 7 (3D disc)
   int segstride;              // 4 = 2D segments, 7 = discs (cx cy cz nx ny nz R)
 
