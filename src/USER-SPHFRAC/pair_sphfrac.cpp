@@ -83,7 +83,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   comm_chosen = 0;
   loops = nullptr;    // chosen at init (choose_isa)
   bonds_stale = 1;
-  rpk = fpk = nullptr;    // (rate_prepare, force_prepare)
+  rpk = fpk = corr_pk = nullptr;    // (rate_prepare, force_prepare, correction_pass)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
   for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
 }
@@ -631,7 +631,12 @@ template <int DIM> void PairSPHFrac::correction_pass()
   using AR = AccRec<DIM>;
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
   ensure_kernel_cache();
+  // the records of the pair sums: position and volume m/rho of this step (after the update)
+  corr_rec.resize((size_t) CorrRec::N * (nall > 0 ? nall : 1) + 8);
+  corr_pk = align64(corr_rec.data());
+  for_pieces(nall, [&](int from, int to, int) { correction_pack(from, to); });
   accumulate_pairs([this](int iifrom, int iito, double *a) { correction_pairs<DIM>(iifrom, iito, a); });
   comm_corr = 1;
   if (force->newton_pair) reverse_comm_pair(comm, this);
@@ -651,42 +656,89 @@ template <int DIM> void PairSPHFrac::correction_pass()
   comm_corr = 0;
 }
 
-// the sums of M over list entries iifrom .. iito-1 into the M block of the accumulators a
-template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
+// the correction records of atoms from .. to-1: x, y, z and the volume m/rho of an intact atom,
+// volume 0 for the others (the pair sums leave their pairs out, as the force loop does)
+void PairSPHFrac::correction_pack(int from, int to)
 {
-  using AR = AccRec<DIM>;
   double **x = atom->x;
   const int *type = atom->type;
   const double *mass = atom->mass;
   const int *mode = atom->ivector[idx_mode];
   const double *rho = atom->dvector[idx_rho];
+  double *_noalias C = corr_pk;
+  for (int i = from; i < to; i++) {
+    double *c = C + (size_t) CorrRec::N * i;
+    for (int d = 0; d < 3; d++) c[CorrRec::X + d] = x[i][d];
+    c[CorrRec::VOL] = (mode[i] == MODE_INTACT) ? mass[type[i]] / rho[i] : 0.0;
+  }
+}
+
+// the sums of M over list entries iifrom .. iito-1 into the M block of the accumulators a:
+//   M_i -= V_j (x_i - x_j) g^T,  M_j -= V_i (x_i - x_j) g^T  (g = grad_i W_ij, symmetric part),
+// x and y on a pair of lanes, z apart, each product (V (x_i - x_j)_r) g_c as in the rate loop's
+// M block; i's sums in registers from its accumulator's value on (the order of the sums into
+// memory: i never is one of its own j)
+template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
+{
+  using AR = AccRec<DIM>;
+  const double *_noalias C = corr_pk;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const int *ilist = list->ilist;
   const bool recheck = recheck_cuts;
+  const unsigned char *cut = paircut.data();
+  const int *cj = pjx.data(), *cpos = ppos.data();
+  const double *cfr = pfr.data();
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
-    if (mode[i] != MODE_INTACT) continue;
-    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
-    const double Vi = mass[type[i]] / rho[i];
-    double *Mi = a + (size_t) AR::N * i + AR::M;
+    const double *ci = C + (size_t) CorrRec::N * i;
+    const double Vi = ci[CorrRec::VOL];
+    if (Vi == 0.0) continue;    // not intact
+    const v2d xi01 = load2(ci + CorrRec::X), Vi2 = splat2(Vi);
+    const double xi2 = ci[CorrRec::X + 2];
+    double *_noalias Mi = a + (size_t) AR::N * i + AR::M;
+    // 2D: (xx, yy), xy; 3D: (xx, yy), zz, xy, (xz, yz)
+    v2d Md = load2(Mi), Mz = (DIM == 3) ? load2(Mi + 4) : splat2(0.0);
+    double Mxy = Mi[DIM == 2 ? 2 : 3], Mzz = (DIM == 3) ? Mi[2] : 0.0;
     const int off = pairoff[ii], cs = pstart[ii];
     for (int k = cs; k < cs + pnb[ii]; k++) {
-      const int j = pjx[k];
-      if (mode[j] != MODE_INTACT) continue;
-      if (recheck && paircut[off + ppos[k]]) continue;
-      const double fr = pfr[k];
-      double xij[DIM], g[DIM];
-      for (int k = 0; k < DIM; k++) {
-        xij[k] = xi[k] - x[j][k];
-        g[k] = fr * xij[k];
+      // the records of the neighbour PREFETCH_PAIRS pairs ahead (the compacted arrays are padded)
+      prefetch_64(C + (size_t) CorrRec::N * cj[k + PREFETCH_PAIRS]);
+      prefetch_64(a + (size_t) AR::N * cj[k + PREFETCH_PAIRS] + AR::M);
+      const int j = cj[k];
+      const double *cjr = C + (size_t) CorrRec::N * j;
+      const double Vj = cjr[CorrRec::VOL];
+      if (Vj == 0.0) continue;    // j not intact
+      if (recheck && cut[off + cpos[k]]) continue;
+      const double fr = cfr[k];
+      const v2d d01 = xi01 - load2(cjr + CorrRec::X);
+      const v2d g01 = splat2(fr) * d01;
+      const v2d b01 = splat2(Vj) * d01;
+      Md -= b01 * g01;
+      Mxy -= b01[0] * g01[1];
+      double d2 = 0.0, g2 = 0.0;
+      if (DIM == 3) {
+        d2 = xi2 - cjr[CorrRec::X + 2];
+        g2 = fr * d2;
+        Mzz -= (Vj * d2) * g2;
+        Mz -= b01 * splat2(g2);
       }
-      const double Vj = mass[type[j]] / rho[j];
-      for (int k = 0; k < AR::NS; k++) Mi[k] -= Vj * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
       if (newton_pair || j < nlocal) {
-        double *Mj = a + (size_t) AR::N * j + AR::M;
-        for (int k = 0; k < AR::NS; k++) Mj[k] -= Vi * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
+        double *_noalias Mj = a + (size_t) AR::N * j + AR::M;
+        const v2d e01 = Vi2 * d01;
+        store2(Mj, load2(Mj) - e01 * g01);
+        Mj[DIM == 2 ? 2 : 3] -= e01[0] * g01[1];
+        if (DIM == 3) {
+          Mj[2] -= (Vi * d2) * g2;
+          store2(Mj + 4, load2(Mj + 4) - e01 * splat2(g2));
+        }
       }
+    }
+    store2(Mi, Md);
+    Mi[DIM == 2 ? 2 : 3] = Mxy;
+    if (DIM == 3) {
+      Mi[2] = Mzz;
+      store2(Mi + 4, Mz);
     }
   }
 }
@@ -913,7 +965,8 @@ double PairSPHFrac::memory_usage()
 {
   double bytes = (double) nmax * (AccRec<3>::N + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
   if (rstore_ok) bytes += (double) nmax;
-  bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
+  bytes += (double) (rpack.capacity() + fpack.capacity() + corr_rec.capacity() + pw.capacity() + pfr.capacity()) *
+           sizeof(double);
   bytes += (double) (pnb.capacity() + pstart.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
   bytes += (double) (near_off.capacity() + near_j.capacity() + near_pos.capacity()) * sizeof(int);

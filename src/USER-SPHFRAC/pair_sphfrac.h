@@ -125,6 +125,9 @@ class PairSPHFrac : public Pair {
   // (rpk, fpk: the first 64-byte aligned element of each, where the records start)
   std::vector<double> rpack, fpack;
   double *rpk, *fpk;
+  // correct full: x, y, z, m/rho (0 where not intact) of every atom after the update
+  std::vector<double> corr_rec;
+  double *corr_pk;
   int cache_valid;                // pw/pfr hold this step's values
   int bonds_stale;                // a particle of the compacted pairs failed since the rate loop
   int list_epoch;                 // counts the rebuilds of the per-pair arrays (new neighbor list)
@@ -255,6 +258,7 @@ class PairSPHFrac : public Pair {
   void ensure_kernel_cache();
   template <int DIM> void correction_pass();
   template <int DIM> void correction_pairs(int iifrom, int iito, double *a);
+  void correction_pack(int from, int to);
   // records of atoms from .. to-1; with esum also energy_sums() of those below esum_to, added to
   // esum in atom order (the same bits)
   void force_pack_range(int from, int to, double **v, double *esum = nullptr, int esum_to = 0);

@@ -36,6 +36,11 @@ template <int DIM> inline void sym_to_full(const double *m, double M3[3][3])
     M3[a][b] = M3[b][a] = m[k];
   }
 }
+// correct full, the sums of the correction matrix: position and volume m/rho after the update
+// (0: not intact, no pairs summed)
+struct CorrRec {
+  static constexpr int X = 0, VOL = 3, N = 4;
+};
 // force loop: position, velocity, rho, mass, the per-atom tensor A (s/rho^2, symmetric: 2D xx yy
 // xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM row-major) and the
 // artificial stress (symmetric)
