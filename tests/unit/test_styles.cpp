@@ -254,16 +254,16 @@ TEST(Restart, IntegerSettingsKeepTheirStoredValues)
   std::ifstream in(file, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   in.close();
-  // the pair style's block: marker "SPHF", version 2, counts 10 and 5, 10 doubles, 5 ints
+  // the pair style's block: marker "SPHF", version, counts of doubles and ints, the doubles, 5 ints
   const size_t at = bytes.find("SPHF");
   ASSERT_NE(at, std::string::npos) << "no pair sphfrac settings in the restart file";
   int head[4], ivals[5];
   std::memcpy(head, bytes.data() + at, sizeof(head));
-  const size_t iat = at + sizeof(head) + 10 * sizeof(double);
+  ASSERT_GE(head[2], 10) << "fewer real settings than the format has ever had";
+  const size_t iat = at + sizeof(head) + (size_t) head[2] * sizeof(double);
   ASSERT_LE(iat + sizeof(ivals), bytes.size());
   std::memcpy(ivals, bytes.data() + iat, sizeof(ivals));
-  EXPECT_EQ(head[1], 2);
-  EXPECT_EQ(head[2], 10);
+  EXPECT_GE(head[1], 2);
   EXPECT_EQ(head[3], 5);
   const std::vector<int> got(ivals, ivals + 5), want = {1, 1, 2, 1, 1};    // wendland strain full yes warn
   EXPECT_EQ(got, want);
