@@ -108,7 +108,8 @@ add_library(sphfrac_core STATIC
   ${PKG_DIR}/pair_sphfrac_nearlist.cpp ${PKG_DIR}/pair_sphfrac_nonlocal.cpp
   ${PKG_DIR}/fix_sphfrac_pull.cpp ${PKG_DIR}/fix_sphfrac_print.cpp
   ${PKG_DIR}/fix_sphfrac_platen.cpp ${PKG_DIR}/pair_sphfrac_checks.cpp
-  ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/sphfrac_register.cpp ${PKG_DIR}/pair_sphfrac_avx2.cpp
+  ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/pair_sphfrac_faces.cpp ${PKG_DIR}/fix_sphfrac_fluid.cpp
+  ${PKG_DIR}/sphfrac_register.cpp ${PKG_DIR}/pair_sphfrac_avx2.cpp
   ${PKG_DIR}/pair_sphfrac_fma.cpp ${PKG_DIR}/pair_sphfrac_avx512.cpp)
 target_include_directories(sphfrac_core PUBLIC "${PKG_DIR}")
 target_link_libraries(sphfrac_core PUBLIC lammps_headers)

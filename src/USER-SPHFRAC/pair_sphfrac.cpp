@@ -61,15 +61,15 @@ using namespace SPHFRAC_NS;
 
 PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane_strain(0), alpha(1.0),
-    beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
+    beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), faces(0.0), cfl(0.3),
     dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
-    fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
+    fpar(nullptr), prefailed(nullptr), friction(nullptr), cohesion(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
-    rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
+    rstore_ok(nullptr), rstore_on(0), face_history(nullptr), fluid(nullptr), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
-    clock_restored(0), restart_check(0), spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
+    clock_restored(0), restart_check(0), restart_format(0), spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
 {
   fmodel = find_failure_model("mohr/coulomb");
   single_enable = 0;
@@ -100,6 +100,8 @@ PairSPHFrac::~PairSPHFrac()
     memory->destroy(poisson);
     delete[] fpar;
     memory->destroy(prefailed);
+    memory->destroy(friction);
+    memory->destroy(cohesion);
     memory->destroy(lam);
     memory->destroy(shear);
     memory->destroy(cp);
@@ -113,6 +115,8 @@ PairSPHFrac::~PairSPHFrac()
   memory->destroy(vsetup);
   memory->destroy(rstore);
   memory->destroy(rstore_ok);
+  // the per-pair history of the crack faces belongs to this pair style
+  if (face_history && modify) modify->delete_fix(face_history->id);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -244,6 +248,7 @@ void PairSPHFrac::init_style()
                        "strength of cracked bodies depends on it; refine", fp.radius, t, 2.0 * h);
     }
   }
+  faces_init();
   ensure_ghost_cutoff();
   ncracked_built = -1;
   comm_forward = (crackcut > 0.0) ? 14 : 11;    // the forward comm of Bg (correct full) has 9
@@ -437,6 +442,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
       build_crack_cuts();
       time_crackcut += MPI_Wtime() - t0;
     }
+    build_face_list();
   }
   update_near_list();
   cache_valid = 0;
@@ -466,6 +472,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
     const double t0 = MPI_Wtime();
     if (count_cracked() != ncracked_built) {
       build_crack_cuts();
+      build_face_list();
       recheck_cuts = 1;
     }
     time_crackcut += MPI_Wtime() - t0;
@@ -487,7 +494,9 @@ void PairSPHFrac::compute(int eflag, int vflag)
       for (int k = 0; k < 3; k++) vsetup[i][k] = atom->dvector[idx_vh[k]][i];
     vel = vsetup;
   }
+  if (faces_on()) faces_prepare(setup);
   run_force(vel);
+  faces_measure();
   if (setup) {
     memory->destroy(vsetup);
     vsetup = nullptr;

@@ -23,6 +23,7 @@ PairStyle(sphfrac,PairSPHFrac);
 namespace SPHFRAC_NS {
 struct FailureParams;
 struct FailureModel;
+struct FaceLaw;
 }    // namespace SPHFRAC_NS
 
 namespace LAMMPS_NS {
@@ -70,6 +71,7 @@ class PairSPHFrac : public Pair {
   const SPHFRAC_NS::FailureModel *fmodel;    // failure criterion (sphfrac_failure_models.h registry)
   double crackcut;      // half extent of the crack plane of a failed particle in spacings (0 = off)
   double contact;       // compression-only contact stiffness factor (0 = off)
+  double faces;         // crack-face contact of cut pairs (sphfrac_crackface.h): stiffness factor (0 = off)
   double cfl;           // Courant number for the stable time step
   int dtcheck;          // 0 none, 1 warn, 2 error
   int energycheck;      // stop when the kinetic energy exceeds what the grips put in
@@ -88,6 +90,7 @@ class PairSPHFrac : public Pair {
   double *rho0, *youngs, *poisson;
   SPHFRAC_NS::FailureParams *fpar;    // failure coefficients per type, of the criterion fmodel
   int *prefailed;
+  double *friction, *cohesion;    // crack faces: Coulomb friction coefficient and cohesion (Pa) per type
   double *lam, *shear, *cp, *dp;
   double **wdp, **iwdp, **acbar;    // W at the initial spacing, its inverse, alpha x mean sound speed
 
@@ -114,6 +117,26 @@ class PairSPHFrac : public Pair {
   // per-pair fissure cuts, aligned with the half neighbor list
   std::vector<int> pairoff;
   std::vector<unsigned char> paircut;
+  // crack faces (pair_sphfrac_faces.cpp, sphfrac_crackface.h), where faces or fix sphfrac/fluid are
+  // on: per list entry the cut that makes it a face pair (facewho: fissure index >= 0, a cracked
+  // particle k as -(k + 2), FACE_NONE), the face pairs as a list (face_ii, face_jj: entry ii, list
+  // position jj), the face law of each pair of types (type i * (ntypes + 1) + type j), the per-pair
+  // history (fix NEIGH_HISTORY, FACE_HISTORY values per pair: the reference relative position
+  // X_ij, the slip of the last step and of this one) and the fluid fix
+  static constexpr int FACE_NONE = -1;
+  static constexpr int FACE_HISTORY = 9;
+  std::vector<int> facewho, face_ii, face_jj;
+  std::vector<SPHFRAC_NS::FaceLaw> facelaw;
+  std::vector<double> face_volume;
+  class FixNeighHistory *face_history;
+  class FixSPHFracFluid *fluid;
+  bool faces_on() const { return faces > 0.0 || fluid != nullptr; }
+  void faces_init();
+  void build_face_list();
+  void faces_prepare(int setup);
+  void faces_measure();
+  template <int DIM> void face_pair_force(int i, int j, int ii, int jj, const double *d, double r2, double Vi,
+                                          double Vj, int itype, int jtype, double *fp);
   // the interacting (kernel) pairs of this step's rate loop, compacted per list entry ii at
   // pstart[ii] .. pstart[ii] + pnb[ii] - 1 in list order (pstart[ii] <= pairoff[ii]: the pairs of a
   // block of entries follow each other): neighbour index, list position (kept only with cuts or
@@ -187,6 +210,7 @@ class PairSPHFrac : public Pair {
   };
   std::vector<NamedSetting> restart_ref;
   int restart_check;
+  int restart_format;    // format version of the restart file read (read_restart_settings)
   std::vector<NamedSetting> restart_settings() const;
   void check_resumed_settings();
   void restart_values(double *dvals, int *ivals) const;

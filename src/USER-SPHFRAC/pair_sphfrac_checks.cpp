@@ -14,6 +14,8 @@
 
 #include "pair_sphfrac.h"
 
+#include "fix_sphfrac_fluid.h"
+
 #include "fix_sphfrac_platen.h"
 #include "fix_sphfrac_pull.h"
 #include "sphfrac_checks.h"
@@ -161,6 +163,7 @@ double PairSPHFrac::grip_energy(double &work) const
     kin += f->grip_kinetic();
   }
   for (auto *f : platens) work += f->work_done();
+  if (fluid) work += fluid->work_done();
   return kin;
 }
 
@@ -221,8 +224,8 @@ void PairSPHFrac::check_energy()
   const double available = energy_ref + (work - work_ref) + kgrip + floor;
   if (energy_blowup(glob[0] + glob[1], available))
     error->all(FLERR, "pair sphfrac: numerical instability at step {} (time {:.6g} s): kinetic + elastic energy "
-               "{:.4g} + {:.4g} J exceed {} times the energy put in, {:.4g} J (work of the sphfrac/pull grips and "
-               "sphfrac/platen platens {:.4g} J, energy at the run start {:.4g} J): this is a blow-up, not material failure; reduce the "
+               "{:.4g} + {:.4g} J exceed {} times the energy put in, {:.4g} J (work of the sphfrac/pull grips, "
+               "sphfrac/platen platens and sphfrac/fluid pressures {:.4g} J, energy at the run start {:.4g} J): this is a blow-up, not material failure; reduce the "
                "timestep (dt = {:.4g}, stable estimate {:.4g}) or, if other fixes do work on the system, use "
                "'energycheck no'", update->ntimestep, elapsed_time(), glob[0], glob[1], ENERGY_BLOWUP_FACTOR,
                available, work - work_ref, energy_ref, update->dt, dt_stable);

@@ -149,6 +149,8 @@ void PairSPHFrac::build_pair_cuts()
     }
 
   paircut.assign(pairoff[inum], 0);
+  if (faces_on()) facewho.assign(pairoff[inum], FACE_NONE);
+  else facewho.clear();
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (!near[i]) continue;
@@ -161,6 +163,7 @@ void PairSPHFrac::build_pair_cuts()
         if (discs ? SPHFRAC_NS::segment_crosses_disc(x[i], x[j], s)
                   : segments_cross(x[i][0], x[i][1], x[j][0], x[j][1], s[0], s[1], s[2], s[3])) {
           paircut[pairoff[ii] + jj] = 1;
+          if (!facewho.empty()) facewho[pairoff[ii] + jj] = k;
           break;
         }
       }
@@ -204,6 +207,12 @@ void PairSPHFrac::build_crack_cuts()
 
   if ((int) paircut.size() != pairoff[inum]) paircut.assign(pairoff[inum], 0);
   for (auto &c : paircut) c &= ~2;
+  // the face pairs of crack cuts are found again (those of fissures stay)
+  if (!faces_on()) facewho.clear();
+  else if ((int) facewho.size() != pairoff[inum]) facewho.assign(pairoff[inum], FACE_NONE);
+  else
+    for (auto &w : facewho)
+      if (w <= -2) w = FACE_NONE;
   ncracked_built = count_cracked();
   if (ncracked_built == 0) return;
 
@@ -267,6 +276,7 @@ void PairSPHFrac::build_crack_cuts()
         const double nk[3] = {cn[0][k], cn[1][k], cn[2][k]};
         if (pair_crosses_crack(x[i], x[j], x[k], nk, crackcut * dp[type[k]])) {
           paircut[pairoff[ii] + jj] |= 2;
+          if (!facewho.empty() && facewho[pairoff[ii] + jj] == FACE_NONE) facewho[pairoff[ii] + jj] = -(k + 2);
           break;
         }
       }

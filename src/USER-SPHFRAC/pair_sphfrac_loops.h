@@ -16,6 +16,7 @@
 #define LMP_PAIR_SPHFRAC_LOOPS_H
 
 #include "pair_sphfrac.h"
+#include "pair_sphfrac_faces.h"
 
 #include "atom.h"
 #include "force.h"
@@ -462,7 +463,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const bool recheck = recheck_cuts;
   // the modes of the compacted pairs' atoms need a look only if one failed since the rate loop
   const bool checkj = recheck || bonds_stale;
-  const bool use_contact = contact > 0.0;
+  // pairs beyond the bonded ones: contact of failed particles, crack faces of cut pairs
+  const bool use_contact = contact > 0.0 || faces_on();
+  const int *face = facewho.empty() ? nullptr : facewho.data();
   const bool npow4 = (npow == 4.0);
   const double *cw = pw.data(), *cfr = pfr.data();
   const int *cj = pjx.data(), *cpos = ppos.data();
@@ -661,7 +664,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       }
     } else {
       // every list entry: the bonded ones as above (found in the compacted pairs, which are in
-      // list order), compression-only contact across failed particles and fissure cuts for the rest
+      // list order), the crack faces of the cut pairs (with faces or fix sphfrac/fluid) and
+      // compression-only contact across failed particles and the other cuts for the rest
       const int *jlist = firstneigh[i];
       const int jnum = numneigh[i];
       int k = cs;
@@ -680,8 +684,11 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         const bool bonded = listed && intact_i && mode[j] == MODE_INTACT && !(recheck && cut[off + jj]);
         if (bonded) {
           bond_force(pj, jtype, cw[kk], cfr[kk], d, r2, fp);
-        } else {
+        } else if (face && face[off + jj] != FACE_NONE) {
           if (r2 >= cut2) continue;
+          face_pair_force<DIM>(i, j, ii, jj, d, r2, mi / rhoi, pj[FR::M] / pj[FR::RHO], itype, jtype, fp);
+        } else {
+          if (r2 >= cut2 || !(contact > 0.0)) continue;
           const double d0 = 0.5 * (dp[itype] + dp[jtype]);
           if (r2 >= d0 * d0) continue;
           const double r = sqrt(r2);

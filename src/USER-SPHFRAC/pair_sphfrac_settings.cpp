@@ -57,7 +57,9 @@ template <int N> static int word_index(const char *const (&words)[N], const char
 }
 // restart format of the pair style settings (version 1 = first release, without marker)
 static constexpr int RESTART_MAGIC = 0x46485053;    // "SPHF"
-static constexpr int RESTART_VERSION = 2;
+static constexpr int RESTART_VERSION = 3;
+// format 2 (read too): without the crack faces (faces, per-type friction and cohesion: off, 0)
+static constexpr int RESTART_VERSION_NOFACES = 2;
 
 /* ---------------------------------------------------------------------- */
 
@@ -74,6 +76,8 @@ void PairSPHFrac::allocate()
   memory->create(poisson, n + 1, "pair:poisson");
   fpar = new FailureParams[n + 1];
   memory->create(prefailed, n + 1, "pair:prefailed");
+  memory->create(friction, n + 1, "pair:friction");
+  memory->create(cohesion, n + 1, "pair:cohesion");
   memory->create(lam, n + 1, "pair:lam");
   memory->create(shear, n + 1, "pair:shear");
   memory->create(cp, n + 1, "pair:cp");
@@ -81,7 +85,10 @@ void PairSPHFrac::allocate()
   memory->create(wdp, n + 1, n + 1, "pair:wdp");
   memory->create(iwdp, n + 1, n + 1, "pair:iwdp");
   memory->create(acbar, n + 1, n + 1, "pair:acbar");
-  for (int i = 0; i <= n; i++) prefailed[i] = 0;
+  for (int i = 0; i <= n; i++) {
+    prefailed[i] = 0;
+    friction[i] = cohesion[i] = 0.0;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -104,6 +111,7 @@ void PairSPHFrac::settings(int narg, char **arg)
   fmodel = find_failure_model("mohr/coulomb");
   crackcut = 0.0;
   contact = 0.0;
+  faces = 0.0;
   cfl = 0.3;
   dtcheck = 2;
   energycheck = 1;
@@ -219,6 +227,17 @@ void PairSPHFrac::settings(int narg, char **arg)
           error->all(FLERR, "Illegal pair_style sphfrac contact {}: expected no or a stiffness factor > 0", contact);
       }
       iarg += 2;
+    } else if (strcmp(kw, "faces") == 0) {
+      // crack faces of the cut pairs: contact in the cut plane with Coulomb friction
+      need(1, kw);
+      if (strcmp(arg[iarg + 1], "no") == 0) faces = 0.0;
+      else {
+        faces = utils::is_double(arg[iarg + 1]) ? utils::numeric(FLERR, arg[iarg + 1], false, lmp) : -1.0;
+        if (!(faces > 0.0))
+          error->all(FLERR, "Illegal pair_style sphfrac faces {}: expected no or a stiffness factor > 0",
+                     arg[iarg + 1]);
+      }
+      iarg += 2;
     } else if (strcmp(kw, "cfl") == 0) {
       need(1, kw);
       cfl = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -241,7 +260,7 @@ void PairSPHFrac::settings(int narg, char **arg)
       iarg += 2;
     } else {
       error->all(FLERR, "Illegal pair_style sphfrac keyword '{}': allowed h, kernel, plane, visc, astress, "
-                 "correct, failure, crackcut, failgroup, contact, cfl, dtcheck, energycheck, fissures", kw);
+                 "correct, failure, crackcut, failgroup, contact, faces, cfl, dtcheck, energycheck, fissures", kw);
     }
   }
   if (!have_h) error->all(FLERR, "Illegal pair_style sphfrac command: the smoothing length 'h <value>' is required");
@@ -274,9 +293,21 @@ void PairSPHFrac::coeff(int narg, char **arg)
   // the criterion's positional values, then its keywords with the pair style's own word prefailed
   std::vector<const char *> pos(arg + 5, arg + 5 + npos), kw;
   int pre_one = 0;
+  double mu_one = 0.0, coh_one = 0.0;
   for (int iarg = 5 + npos; iarg < narg; iarg++) {
     if (strcmp(arg[iarg], "prefailed") == 0) pre_one = 1;
-    else kw.push_back(arg[iarg]);
+    else if (strcmp(arg[iarg], "friction") == 0 || strcmp(arg[iarg], "cohesion") == 0) {
+      // crack faces (pair_style faces): Coulomb friction coefficient, cohesion (Pa)
+      const bool isfric = (arg[iarg][0] == 'f');
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "Incorrect args for pair coefficients: {} needs a value", arg[iarg]);
+      const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(v >= 0.0) || !std::isfinite(v))
+        error->all(FLERR, "Incorrect args for pair coefficients: {} {} must be a finite number >= 0", arg[iarg],
+                   arg[iarg + 1]);
+      (isfric ? mu_one : coh_one) = v;
+      iarg++;
+    } else kw.push_back(arg[iarg]);
   }
   FailureParams fp;
   const std::string bad = failure_read_coeffs(
@@ -297,6 +328,8 @@ void PairSPHFrac::coeff(int narg, char **arg)
         poisson[i] = nu_one;
         fpar[i] = fp;
         prefailed[i] = pre_one;
+        friction[i] = mu_one;
+        cohesion[i] = coh_one;
         setflag[i][i] = 1;
         count++;
       } else if (ilo == jlo && ihi == jhi) {
@@ -346,6 +379,8 @@ void PairSPHFrac::write_restart(FILE *fp)
       type_values(i, vals);
       fwrite(vals, sizeof(double), 3 + ncoeff, fp);
       fwrite(&prefailed[i], sizeof(int), 1, fp);
+      const double face_vals[2] = {friction[i], cohesion[i]};
+      fwrite(face_vals, sizeof(double), 2, fp);
     }
   }
 }
@@ -365,8 +400,14 @@ void PairSPHFrac::read_restart(FILE *fp)
         utils::sfread(FLERR, vals, sizeof(double), 3 + ncoeff, fp, nullptr, error);
         utils::sfread(FLERR, &prefailed[i], sizeof(int), 1, fp, nullptr, error);
       }
+      double face_vals[2] = {0.0, 0.0};
+      if (me == 0 && restart_format != RESTART_VERSION_NOFACES)
+        utils::sfread(FLERR, face_vals, sizeof(double), 2, fp, nullptr, error);
       MPI_Bcast(vals, 3 + ncoeff, MPI_DOUBLE, 0, world);
       MPI_Bcast(&prefailed[i], 1, MPI_INT, 0, world);
+      MPI_Bcast(face_vals, 2, MPI_DOUBLE, 0, world);
+      friction[i] = face_vals[0];
+      cohesion[i] = face_vals[1];
       rho0[i] = vals[0];
       youngs[i] = vals[1];
       poisson[i] = vals[2];
@@ -392,10 +433,11 @@ void PairSPHFrac::read_restart(FILE *fp)
 namespace {
 // the real and integer settings of restart format 2 in file order (restart_values()), by name;
 // nullptr: the clock base, which is state, not a setting
-constexpr int RESTART_NREAL = 10, RESTART_NINT = 5;
+constexpr int RESTART_NREAL = 11, RESTART_NINT = 5;
+constexpr int RESTART_NREAL_NOFACES = 10;
 const char *const RESTART_REAL_NAMES[RESTART_NREAL] = {"h", "visc alpha", "visc beta", "astress epsilon",
                                                         "astress n", "contact", "cfl", nullptr, nullptr,
-                                                        "crackcut"};
+                                                        "crackcut", "faces"};
 const char *const RESTART_INT_NAMES[RESTART_NINT] = {"kernel", "plane", "correct", "failure", "dtcheck"};
 // settings a resumed run may change: numerical controls of the time step check
 bool changeable_on_resume(const std::string &name)
@@ -414,7 +456,7 @@ void write_string(FILE *fp, const std::string &str)
 void PairSPHFrac::restart_values(double *dvals, int *ivals) const
 {
   const double d[RESTART_NREAL] = {h, alpha, beta, eps_as, npow, contact, cfl, clock_t0, (double) clock_step0,
-                                   crackcut};
+                                   crackcut, faces};
   const int iv[RESTART_NINT] = {kernel, plane_strain, correct, failure_on, dtcheck};
   for (int k = 0; k < RESTART_NREAL; k++) dvals[k] = d[k];
   for (int k = 0; k < RESTART_NINT; k++) ivals[k] = iv[k];
@@ -455,7 +497,8 @@ std::vector<PairSPHFrac::NamedSetting> PairSPHFrac::restart_settings() const
   for (int k = 0; k < RESTART_NREAL; k++) {
     if (!RESTART_REAL_NAMES[k]) continue;
     const std::string name = RESTART_REAL_NAMES[k];
-    add(name, exact(dvals[k]), (name == "contact" || name == "crackcut") ? num_or_no(dvals[k]) : num(dvals[k]));
+    add(name, exact(dvals[k]),
+        (name == "contact" || name == "crackcut" || name == "faces") ? num_or_no(dvals[k]) : num(dvals[k]));
   }
   // in restart_values() order: kernel, plane_strain, correct, failure_on, dtcheck
   const char *const *words[RESTART_NINT] = {KERNEL_WORDS, PLANE_WORDS, CORRECT_WORDS, YESNO_WORDS, DTCHECK_WORDS};
@@ -494,6 +537,8 @@ std::vector<PairSPHFrac::NamedSetting> PairSPHFrac::restart_settings() const
       add(c.token + of, exact(v), shown);
     }
     add("prefailed" + of, std::to_string(prefailed[i]), prefailed[i] ? "yes" : "no");
+    add("friction" + of, exact(friction[i]), num(friction[i]));
+    add("cohesion" + of, exact(cohesion[i]), num(cohesion[i]));
   }
   return out;
 }
@@ -578,16 +623,19 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
     error->all(FLERR, "pair sphfrac: the restart file has no USER-SPHFRAC format marker: it was written by the "
                "first release (format 1, without version) or is damaged; this build reads format {} only. "
                "Start again from the data file", RESTART_VERSION);
-  if (head[1] != RESTART_VERSION)
-    error->all(FLERR, "pair sphfrac: the restart file has format version {}, this build reads version {} only",
-               head[1], RESTART_VERSION);
-  const int nd = RESTART_NREAL, ni = RESTART_NINT;
+  if (head[1] != RESTART_VERSION && head[1] != RESTART_VERSION_NOFACES)
+    error->all(FLERR, "pair sphfrac: the restart file has format version {}, this build reads versions {} and {} "
+               "only", head[1], RESTART_VERSION_NOFACES, RESTART_VERSION);
+  restart_format = head[1];
+  const int nd = (restart_format == RESTART_VERSION_NOFACES) ? RESTART_NREAL_NOFACES : RESTART_NREAL;
+  const int ni = RESTART_NINT;
   if (me == 0) utils::sfread(FLERR, head + 2, sizeof(int), 2, fp, nullptr, error);
   MPI_Bcast(head + 2, 2, MPI_INT, 0, world);
   if (head[2] != nd || head[3] != ni)
     error->all(FLERR, "pair sphfrac: the restart file has {} real and {} integer settings, format {} has {} and {}: "
-               "the file is damaged", head[2], head[3], RESTART_VERSION, nd, ni);
-  double dvals[nd];
+               "the file is damaged", head[2], head[3], restart_format, nd, ni);
+  double dvals[RESTART_NREAL];
+  dvals[RESTART_NREAL - 1] = 0.0;    // faces (format 2: off)
   int ivals[ni];
   if (me == 0) {
     utils::sfread(FLERR, dvals, sizeof(double), nd, fp, nullptr, error);
@@ -639,6 +687,7 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   clock_last = update->ntimestep;
   clock_restored = 1;
   crackcut = dvals[9];
+  faces = dvals[10];
   kernel = ivals[0];
   plane_strain = ivals[1];
   correct = ivals[2];

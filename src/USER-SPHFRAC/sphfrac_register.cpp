@@ -5,6 +5,7 @@
 #include "sphfrac_register.h"
 
 #include "compute_sphfrac_status.h"
+#include "fix_sphfrac_fluid.h"
 #include "fix_sphfrac_print.h"
 #include "fix_sphfrac_platen.h"
 #include "fix_sphfrac_pull.h"
@@ -43,6 +44,11 @@ static Fix *fix_sphfrac_print_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *fix_sphfrac_platen_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixSPHFracPlaten(lmp, argc, argv);
+}
+
+static Fix *fix_sphfrac_fluid_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHFracFluid(lmp, argc, argv);
 }
 
 static Compute *compute_sphfrac_status_creator(LAMMPS *lmp, int argc, char **argv)
@@ -87,6 +93,12 @@ void SPHFRAC_NS::register_styles(void *lmp, void *handle, lammpsplugin_regfunc r
   plugin.name = "sphfrac/platen";
   plugin.info = "USER-SPHFRAC fix style sphfrac/platen v0.1.0";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sphfrac_platen_creator;
+  (*regfunc)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sphfrac/fluid";
+  plugin.info = "USER-SPHFRAC fix style sphfrac/fluid v0.1.0";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sphfrac_fluid_creator;
   (*regfunc)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -1,0 +1,164 @@
+/* ----------------------------------------------------------------------
+   USER-SPHFRAC: pair_style sphfrac, crack faces (sphfrac_crackface.h)
+
+   - faces_init():      at init: the fluid fix, the per-pair history (fix
+                        NEIGH_HISTORY, which carries it across neighbor
+                        list builds, rank changes and restart files), the
+                        face law of each pair of types
+   - build_face_list(): the face pairs of the neighbor list (after the cuts)
+   - faces_prepare():   before the force pass: a new face pair takes its
+                        relative position as its reference; on a step (not
+                        at setup) the slip of the last step becomes the one
+                        the forces start from, so a force pass at setup
+                        (restarted run) repeats the last step's bits
+   - faces_measure():   after the force pass: the volume of each fissure's
+                        opening for fix sphfrac/fluid
+   The force of a face pair: face_pair_force() (pair_sphfrac_faces.h),
+   called by the force loops for the pairs that are not bonded.
+------------------------------------------------------------------------- */
+
+#include "pair_sphfrac.h"
+#include "pair_sphfrac_faces.h"
+
+#include "comm.h"
+#include "error.h"
+#include "fix_neigh_history.h"
+#include "fix_sphfrac_fluid.h"
+#include "force.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "sphfrac_compat.h"
+#include "sphfrac_physics.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace SPHFRAC_NS;
+
+static constexpr const char *FACE_HISTORY_ID = "SPHFRAC_FACE_HISTORY";
+
+void PairSPHFrac::faces_init()
+{
+  fluid = nullptr;
+  int nfluid = 0;
+  for (int k = 0; k < modify->nfix; k++)
+    if (strcmp(modify->fix[k]->style, "sphfrac/fluid") == 0) {
+      fluid = dynamic_cast<FixSPHFracFluid *>(modify->fix[k]);
+      nfluid++;
+    }
+  if (nfluid > 1) error->all(FLERR, "pair sphfrac: at most one fix sphfrac/fluid is allowed, found {}", nfluid);
+  if (fluid) {
+    if (seg.empty())
+      error->all(FLERR, "fix sphfrac/fluid needs the fissures of pair_style sphfrac's 'fissures' keyword");
+    fluid->attach(seg.size() / segstride);
+  }
+  if (!faces_on()) return;
+  face_history = dynamic_cast<FixNeighHistory *>(SPHFRAC_NS::find_fix(modify, FACE_HISTORY_ID));
+  if (!face_history)
+    face_history = dynamic_cast<FixNeighHistory *>(
+        modify->add_fix(fmt::format("{} all NEIGH_HISTORY {}", FACE_HISTORY_ID, FACE_HISTORY)));
+  if (!face_history) error->all(FLERR, "pair sphfrac: fix {} is not a fix NEIGH_HISTORY", FACE_HISTORY_ID);
+  face_history->pair = this;
+  // history for every pair of the list (the list is built to the support + skin, not to a contact)
+  beyond_contact = 1;
+  const int nt = atom->ntypes;
+  facelaw.assign((nt + 1) * (nt + 1), FaceLaw());
+  for (int a = 1; a <= nt; a++)
+    for (int b = 1; b <= nt; b++) {
+      if (!setflag[a][a] || !setflag[b][b]) continue;
+      const double E = 0.5 * (youngs[a] + youngs[b]);
+      const double G = 0.5 * (youngs[a] / (2.0 * (1.0 + poisson[a])) + youngs[b] / (2.0 * (1.0 + poisson[b])));
+      const double d0 = pow(0.5 * (atom->mass[a] / rho0[a] + atom->mass[b] / rho0[b]), 1.0 / dim);
+      facelaw[a * (nt + 1) + b] =
+          face_law(faces, E, G, d0, 0.5 * (friction[a] + friction[b]), 0.5 * (cohesion[a] + cohesion[b]));
+    }
+}
+
+void PairSPHFrac::build_face_list()
+{
+  face_ii.clear();
+  face_jj.clear();
+  if (!faces_on() || (int) facewho.size() != pairoff[list->inum]) return;
+  const int inum = list->inum;
+  for (int ii = 0; ii < inum; ii++)
+    for (int q = pairoff[ii]; q < pairoff[ii + 1]; q++)
+      if (facewho[q] != FACE_NONE) {
+        face_ii.push_back(ii);
+        face_jj.push_back(q - pairoff[ii]);
+      }
+}
+
+void PairSPHFrac::faces_prepare(int setup)
+{
+  if (fluid) fluid->begin_step(elapsed_time());
+  if (!face_history) return;
+  double **x = atom->x;
+  const int *ilist = list->ilist;
+  int **firstneigh = list->firstneigh;
+  for (size_t m = 0; m < face_ii.size(); m++) {
+    const int i = ilist[face_ii[m]], jj = face_jj[m];
+    const int j = firstneigh[i][jj] & NEIGHMASK;
+    int *flag = face_history->firstflag[i] + jj;
+    double *hv = face_history->firstvalue[i] + FACE_HISTORY * jj;
+    if (!*flag) {
+      for (int k = 0; k < 3; k++) {
+        hv[k] = x[i][k] - x[j][k];
+        hv[3 + k] = hv[6 + k] = 0.0;
+      }
+      *flag = 1;
+    } else if (!setup) {
+      for (int k = 0; k < 3; k++) hv[3 + k] = hv[6 + k];
+    }
+  }
+}
+
+void PairSPHFrac::faces_measure()
+{
+  if (!fluid) return;
+  const int nseg = seg.size() / segstride;
+  std::vector<double> vol(nseg, 0.0), all(nseg, 0.0);
+  double **x = atom->x;
+  const int *type = atom->type;
+  const double *mass = atom->mass;
+  const double *rho = atom->dvector[idx_rho];
+  const int *ilist = list->ilist;
+  int **firstneigh = list->firstneigh;
+  const int nlocal = atom->nlocal;
+  const bool newton = force->newton_pair;
+  const double norm = kernel_norm(kernel, dim, h), hinv = 1.0 / h;
+  for (size_t m = 0; m < face_ii.size(); m++) {
+    const int ii = face_ii[m], jj = face_jj[m];
+    const int who = facewho[pairoff[ii] + jj];
+    if (who < 0) continue;
+    const int i = ilist[ii], j = firstneigh[i][jj] & NEIGHMASK;
+    double d[3] = {0.0, 0.0, 0.0}, r2 = 0.0;
+    for (int k = 0; k < dim; k++) {
+      d[k] = x[i][k] - x[j][k];
+      r2 += d[k] * d[k];
+    }
+    if (r2 >= 4.0 * h * h) continue;
+    const double *hv = face_history ? face_history->firstvalue[i] + FACE_HISTORY * jj : nullptr;
+    if (!hv) continue;
+    double nraw[3] = {0.0, 0.0, 0.0}, n[3];
+    const double *s = &seg[segstride * who];
+    if (segstride == 4) segment_normal(s, nraw);
+    else
+      for (int k = 0; k < 3; k++) nraw[k] = s[3 + k];
+    if (!face_orient(dim, nraw, hv, n)) continue;
+    const double r = sqrt(r2);
+    double w, dwdr;
+    kernel_eval(kernel, r * hinv, norm, hinv, w, dwdr);
+    const double a = face_area_weight(mass[type[i]] / rho[i], mass[type[j]] / rho[j], dwdr, r,
+                                      face_opening(dim, n, d));
+    double u[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < dim; k++) u[k] = d[k] - hv[k];
+    const double un = face_opening(dim, n, u);
+    // a pair with a ghost is on both ranks' lists without newton
+    const double share = (newton || j < nlocal) ? 1.0 : 0.5;
+    if (un > 0.0) vol[who] += share * a * un;
+  }
+  if (nseg) MPI_Allreduce(vol.data(), all.data(), nseg, MPI_DOUBLE, MPI_SUM, world);
+  fluid->set_volumes(all, update->setupflag);
+}
