@@ -26,6 +26,10 @@ sphfrac_deck_test_program(test_styles unit/test_styles.cpp)
 add_test(NAME styles.serial COMMAND test_styles)
 add_test(NAME styles.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_styles> --gtest_filter=Mpi*:Smoke*)
 
+sphfrac_deck_test_program(test_crackface unit/test_crackface.cpp unit/pair_decks.cpp)
+add_test(NAME crackface.serial COMMAND test_crackface --gtest_filter=-Mpi*)
+add_test(NAME crackface.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_crackface> --gtest_filter=Mpi*)
+
 sphfrac_deck_test_program(test_validation unit/test_validation.cpp)
 add_test(NAME validation COMMAND test_validation)
 
