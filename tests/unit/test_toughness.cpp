@@ -251,7 +251,7 @@ TEST(RestartFormat, OldAndForeignLayoutsAreRefused)
   memcpy(&v[off + sizeof(int)], &ver, sizeof(int));
   write_bytes(bad, v);
   msg = read_restart_error(bad);
-  EXPECT_NE(msg.find("format version 99, this build reads version 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("format version 99, this build reads versions 2 and 3 only"), std::string::npos) << msg;
 
   // wrong count of real settings
   v = b;
