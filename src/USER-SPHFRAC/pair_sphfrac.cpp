@@ -64,7 +64,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
     dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
-    cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
+    cp(nullptr), dp(nullptr), w_spacing(nullptr), inv_w_spacing(nullptr), alpha_c_mean(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
     rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
@@ -83,7 +83,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   comm_chosen = 0;
   loops = nullptr;    // chosen at init (choose_isa)
   bonds_stale = 1;
-  rpk = fpk = nullptr;    // (rate_prepare, force_prepare)
+  rate_records = force_records = nullptr;    // (rate_prepare, force_prepare)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
   for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
 }
@@ -104,9 +104,9 @@ PairSPHFrac::~PairSPHFrac()
     memory->destroy(shear);
     memory->destroy(cp);
     memory->destroy(dp);
-    memory->destroy(wdp);
-    memory->destroy(iwdp);
-    memory->destroy(acbar);
+    memory->destroy(w_spacing);
+    memory->destroy(inv_w_spacing);
+    memory->destroy(alpha_c_mean);
   }
   memory->destroy(acc);
   memory->destroy(Bg);
@@ -424,12 +424,12 @@ void PairSPHFrac::compute(int eflag, int vflag)
     const int inum = list->inum;
     pairoff.assign(inum + 1, 0);
     for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + list->numneigh[list->ilist[ii]];
-    pw.resize(pairoff[inum]);
-    pfr.resize(pairoff[inum]);
-    pjx.resize(pairoff[inum] + PREFETCH_PAIRS);    // (the 3D loops prefetch this far ahead)
-    ppos.resize(pairoff[inum]);
-    pnb.assign(inum, 0);
-    pstart.assign(inum, 0);
+    pair_w.resize(pairoff[inum]);
+    pair_dw_over_r.resize(pairoff[inum]);
+    pair_j.resize(pairoff[inum] + PREFETCH_PAIRS);    // (the 3D loops prefetch this far ahead)
+    pair_list_pos.resize(pairoff[inum]);
+    pair_count.assign(inum, 0);
+    pair_start.assign(inum, 0);
     list_epoch++;
     if (!seg.empty()) build_pair_cuts();
     if (crackcut > 0.0) {
@@ -535,8 +535,8 @@ void PairSPHFrac::accumulate_pairs(const std::function<void(int, int, double *)>
 void PairSPHFrac::rate_prepare()
 {
   const int nall = atom->nlocal + atom->nghost;
-  rpack.resize((size_t) (dim == 2 ? RateRec<2>::N : RateRec<3>::N) * (nall > 0 ? nall : 1) + 8);
-  rpk = align64(rpack.data());
+  rate_record_store.resize((size_t) (dim == 2 ? RateRec<2>::N : RateRec<3>::N) * (nall > 0 ? nall : 1) + 8);
+  rate_records = align64(rate_record_store.data());
 }
 
 void PairSPHFrac::rate_zero_range(double *a, int from, int to)
@@ -670,12 +670,12 @@ template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, doub
     const double xi[3] = {x[i][0], x[i][1], x[i][2]};
     const double Vi = mass[type[i]] / rho[i];
     double *Mi = a + (size_t) AR::N * i + AR::M;
-    const int off = pairoff[ii], cs = pstart[ii];
-    for (int k = cs; k < cs + pnb[ii]; k++) {
-      const int j = pjx[k];
+    const int off = pairoff[ii], cs = pair_start[ii];
+    for (int k = cs; k < cs + pair_count[ii]; k++) {
+      const int j = pair_j[k];
       if (mode[j] != MODE_INTACT) continue;
-      if (recheck && paircut[off + ppos[k]]) continue;
-      const double fr = pfr[k];
+      if (recheck && paircut[off + pair_list_pos[k]]) continue;
+      const double fr = pair_dw_over_r[k];
       double xij[DIM], g[DIM];
       for (int k = 0; k < DIM; k++) {
         xij[k] = xi[k] - x[j][k];
@@ -720,14 +720,14 @@ void PairSPHFrac::run_force(double **v)
 void PairSPHFrac::force_prepare()
 {
   const int nall = atom->nlocal + atom->nghost;
-  fpack.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1) + 8);
-  fpk = align64(fpack.data());
+  force_record_store.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1) + 8);
+  force_records = align64(force_record_store.data());
   ensure_kernel_cache();
   // a particle (local or ghost) that failed since the rate loop (this step's update, the
   // non-local step, another rank's update through the forward comm) still has its pairs in the
   // compacted lists (its rate record is not FAR_AWAY): then the force loop checks the modes
   const int *mode = atom->ivector[idx_mode];
-  const double *P = rpk;
+  const double *P = rate_records;
   const size_t nrec = (dim == 2) ? RateRec<2>::N : RateRec<3>::N;
   bonds_stale = 0;
   for (int i = 0; i < nall; i++)
@@ -913,8 +913,8 @@ double PairSPHFrac::memory_usage()
 {
   double bytes = (double) nmax * (AccRec<3>::N + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
   if (rstore_ok) bytes += (double) nmax;
-  bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
-  bytes += (double) (pnb.capacity() + pstart.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
+  bytes += (double) (rate_record_store.capacity() + force_record_store.capacity() + pair_w.capacity() + pair_dw_over_r.capacity()) * sizeof(double);
+  bytes += (double) (pair_count.capacity() + pair_start.capacity() + pair_j.capacity() + pair_list_pos.capacity()) * sizeof(int);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
   bytes += (double) (near_off.capacity() + near_j.capacity() + near_pos.capacity()) * sizeof(int);
   bytes += (double) near_x0.capacity() * sizeof(double);

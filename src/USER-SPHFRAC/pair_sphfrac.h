@@ -89,7 +89,8 @@ class PairSPHFrac : public Pair {
   SPHFRAC_NS::FailureParams *fpar;    // failure coefficients per type, of the criterion fmodel
   int *prefailed;
   double *lam, *shear, *cp, *dp;
-  double **wdp, **iwdp, **acbar;    // W at the initial spacing, its inverse, alpha x mean sound speed
+  // per type pair: W at the initial spacing, its inverse, alpha x mean sound speed
+  double **w_spacing, **inv_w_spacing, **alpha_c_mean;
 
   // derived
   double dt_stable, cpmax;
@@ -115,17 +116,18 @@ class PairSPHFrac : public Pair {
   std::vector<int> pairoff;
   std::vector<unsigned char> paircut;
   // the interacting (kernel) pairs of this step's rate loop, compacted per list entry ii at
-  // pstart[ii] .. pstart[ii] + pnb[ii] - 1 in list order (pstart[ii] <= pairoff[ii]: the pairs of a
-  // block of entries follow each other): neighbour index, list position (kept only with cuts or
-  // contact), W, (dW/dr)/r
-  std::vector<int> pnb, pstart, pjx, ppos;
-  std::vector<double> pw, pfr;
+  // pair_start[ii] .. pair_start[ii] + pair_count[ii] - 1 in list order (pair_start[ii] <=
+  // pairoff[ii]: the pairs of a block of entries follow each other): neighbour index, list
+  // position (kept only with cuts or contact), W, (dW/dr)/r
+  std::vector<int> pair_count, pair_start, pair_j, pair_list_pos;
+  std::vector<double> pair_w, pair_dw_over_r;
   // per-atom records (local + ghost) streamed by the pair loops, packed once per step:
   // rate loop x, v, m/rho, m; force loop x, v, rho, m, s/rho^2, artificial stress
-  // (rpk, fpk: the first 64-byte aligned element of each, where the records start)
-  std::vector<double> rpack, fpack;
-  double *rpk, *fpk;
-  int cache_valid;                // pw/pfr hold this step's values
+  // (rate_records, force_records: the first 64-byte aligned element of each, where the records
+  // start)
+  std::vector<double> rate_record_store, force_record_store;
+  double *rate_records, *force_records;
+  int cache_valid;                // pair_w/pair_dw_over_r hold this step's values
   int bonds_stale;                // a particle of the compacted pairs failed since the rate loop
   int list_epoch;                 // counts the rebuilds of the per-pair arrays (new neighbor list)
   // the list entries the rate loop looks at: those closer than the support 2h plus a margin at

@@ -82,7 +82,7 @@ inline double viscous_term(double vx, double r2, double hh, double bet, double a
 // sums of the general loop: (x + y) + z)
 template <int DIM, class FR>
 inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, const double *xi, const double *vi,
-                            double rhoi, const int *type, const double *acbari, double hh, double bet,
+                            double rhoi, const int *type, const double *alpha_c_mean_i, double hh, double bet,
                             double eta2, double *_noalias pv)
 {
   const v2d xi01 = load2(xi), vi01 = load2(vi);
@@ -98,7 +98,7 @@ inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, cons
       r2 = r2 + d2 * d2;
       vx = vx + (vi[2] - pj[FR::V + 2]) * d2;
     }
-    pv[k - k0] = viscous_term(vx, r2, hh, bet, acbari[type[cj[k]]], eta2, rhoi + pj[FR::RHO]);
+    pv[k - k0] = viscous_term(vx, r2, hh, bet, alpha_c_mean_i[type[cj[k]]], eta2, rhoi + pj[FR::RHO]);
   }
 }
 
@@ -124,7 +124,7 @@ void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double norm
 }    // namespace
 
 // pairs of list entries iifrom .. iito-1: the interacting pairs of each i compacted in list order
-// (pnb[ii] of them at pstart[ii] ..: neighbour pjx, list position ppos, W pw, (dW/dr)/r pfr) and,
+// (pair_count[ii] of them at pair_start[ii] ..: neighbour pair_j, list position pair_list_pos, W pair_w, (dW/dr)/r pair_dw_over_r) and,
 // with ACC, the sums of L, M and drho into a (stride AccRec<DIM>::N, i's own sums in registers,
 // j's scattered; with NEWTON also into ghost atoms)
 template <int DIM, int NEWTON, int CUTS, int ACC, int ISA>
@@ -132,7 +132,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
 {
   using RR = RateRec<DIM>;
   using AR = AccRec<DIM>;
-  const double *_noalias P = rpk;
+  const double *_noalias P = rate_records;
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
   const double norm = kernel_norm(kernel, DIM, h);
@@ -142,9 +142,9 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
   const int *ilist = list->ilist;
   const int *noff = near_off.data(), *nj = near_j.data(), *npos = near_pos.data();
   const unsigned char *cut = paircut.data();
-  double *_noalias cw = pw.data(), *_noalias cfr = pfr.data();
-  int *_noalias cj = pjx.data(), *_noalias cpos = ppos.data(), *_noalias nb = pnb.data();
-  int *_noalias cstart = pstart.data();
+  double *_noalias cw = pair_w.data(), *_noalias cfr = pair_dw_over_r.data();
+  int *_noalias cj = pair_j.data(), *_noalias cpos = pair_list_pos.data(), *_noalias nb = pair_count.data();
+  int *_noalias cstart = pair_start.data();
   // list positions are read only with fissure/crack cuts (rechecked in the force loop) or contact
   const bool need_pos = CUTS || contact > 0.0;
 
@@ -448,7 +448,7 @@ template <int DIM, int NEWTON, int AS, int FULL, int TALLY, int ISA>
 int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr)
 {
   using FR = ForceRec<DIM, FULL>;
-  const double *_noalias P = fpk;
+  const double *_noalias P = force_records;
   const int *type = atom->type;
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
@@ -464,8 +464,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const bool checkj = recheck || bonds_stale;
   const bool use_contact = contact > 0.0;
   const bool npow4 = (npow == 4.0);
-  const double *cw = pw.data(), *cfr = pfr.data();
-  const int *cj = pjx.data(), *cpos = ppos.data();
+  const double *cw = pair_w.data(), *cfr = pair_dw_over_r.data();
+  const int *cj = pair_j.data(), *cpos = pair_list_pos.data();
   const unsigned char *cut = paircut.data();
   // index of the tensor components: 2D xx yy xy, 3D xx yy zz xy xz yz
   constexpr int XX = 0, YY = 1, ZZ = 2, XY = (DIM == 2) ? 2 : 3, XZ = 4, YZ = 5;
@@ -483,11 +483,11 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       vi[d] = pi[FR::V + d];
     }
     const double rhoi = pi[FR::RHO], mi = pi[FR::M];
-    const double *wdpi = wdp[itype], *iwdpi = iwdp[itype], *acbari = acbar[itype];
+    const double *w_spacing_i = w_spacing[itype], *inv_w_spacing_i = inv_w_spacing[itype], *alpha_c_mean_i = alpha_c_mean[itype];
     double fi[DIM] = {};
     const int off = pairoff[ii];    // list-aligned arrays (cuts)
-    const int cs = pstart[ii];      // compacted pairs
-    const int nbi = pnb[ii];
+    const int cs = pair_start[ii];      // compacted pairs
+    const int nbi = pair_count[ii];
     // a compacted pair k (neighbour j) that is no longer bonded: j failed since the rate loop, or
     // a crack cut appeared
     auto unbonded = [&](int k, int j) {
@@ -503,17 +503,17 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       for (int k = 0; k < DIM; k++) g[k] = fr * d[k];
       double A[FR::NT];
       for (int k = 0; k < FR::NT; k++) A[k] = FULL ? 0.0 : pi[FR::A + k] + pj[FR::A + k];
-      if (AS && w > wdpi[jtype]) {
+      if (AS && w > w_spacing_i[jtype]) {
         // only pairs closer than the initial spacing: the clumping signal; a stretched
         // lattice keeps its exact elastic response
-        const double wr = w * iwdpi[jtype];
+        const double wr = w * inv_w_spacing_i[jtype];
         const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
         for (int k = 0; k < FR::NT; k++) A[k] += fw * (pi[FR::R + k] + pj[FR::R + k]);
       }
       double vx = 0.0;
       for (int k = 0; k < DIM; k++) vx += (vi[k] - pj[FR::V + k]) * d[k];
       {
-        const double pv = viscous_term(vx, r2, hh, bet, acbari[jtype], eta2, rhoi + pj[FR::RHO]);
+        const double pv = viscous_term(vx, r2, hh, bet, alpha_c_mean_i[jtype], eta2, rhoi + pj[FR::RHO]);
         A[XX] -= pv;
         A[YY] -= pv;
         if (DIM == 3) A[ZZ] -= pv;
@@ -562,7 +562,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         // pre-pass: the viscosity term of each pair (its division off the force's dependency
         // chain, so the processor overlaps more pairs)
         double pvb[PVCHUNK];
-        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
+        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, alpha_c_mean_i, hh, bet, eta2, pvb);
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
           if (unbonded(k, j)) continue;
@@ -574,8 +574,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
           double Axy = Axyi + pj[FR::A + 2];
           if (AS) {
             const int jtype = type[j];
-            if (w > wdpi[jtype]) {
-              const double wr = w * iwdpi[jtype];
+            if (w > w_spacing_i[jtype]) {
+              const double wr = w * inv_w_spacing_i[jtype];
               const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
               Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
               Axy += fw * (Rxyi + pj[FR::R + 2]);
@@ -603,7 +603,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         const int k1 = chunk_end(k0);
         // pre-pass: the viscosity term of each pair, as in 2D
         double pvb[PVCHUNK];
-        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, acbari, hh, bet, eta2, pvb);
+        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, alpha_c_mean_i, hh, bet, eta2, pvb);
         for (int k = k0; k < k1; k++) {
           const int j = cj[k];
           if (unbonded(k, j)) continue;
@@ -617,8 +617,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
           double Azz = Azzi + pj[FR::A + 2], Axy = Axyi + pj[FR::A + 3];
           if (AS) {
             const int jtype = type[j];
-            if (w > wdpi[jtype]) {
-              const double wr = w * iwdpi[jtype];
+            if (w > w_spacing_i[jtype]) {
+              const double wr = w * inv_w_spacing_i[jtype];
               const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
               Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
               Azz += fw * (Rzzi + pj[FR::R + 2]);
@@ -767,7 +767,7 @@ template <int DIM, int ISA> void PairSPHFrac::rate_pack(int from, int to, int vh
   const double *mass = atom->mass;
   const int *mode = atom->ivector[idx_mode];
   const double *rho = atom->dvector[idx_rho];
-  double *P = rpk;
+  double *P = rate_records;
   for (int i = from; i < to; i++) {
     double *p = P + (size_t) RR::N * i;
     const bool intact = (mode[i] == MODE_INTACT);
@@ -913,7 +913,7 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
   // the same stress and density); ghosts, setup steps and the rest compute it here
   const bool stored = (DIM == 3) && rstore_on;
   const int nlocal = atom->nlocal;
-  double *P = fpk;
+  double *P = force_records;
   for (int i = from; i < to; i++) {
     double *p = P + (size_t) FR::N * i;
     for (int a = 0; a < DIM; a++) {

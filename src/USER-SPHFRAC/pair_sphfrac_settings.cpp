@@ -78,9 +78,9 @@ void PairSPHFrac::allocate()
   memory->create(shear, n + 1, "pair:shear");
   memory->create(cp, n + 1, "pair:cp");
   memory->create(dp, n + 1, "pair:dp");
-  memory->create(wdp, n + 1, n + 1, "pair:wdp");
-  memory->create(iwdp, n + 1, n + 1, "pair:iwdp");
-  memory->create(acbar, n + 1, n + 1, "pair:acbar");
+  memory->create(w_spacing, n + 1, n + 1, "pair:w_spacing");
+  memory->create(inv_w_spacing, n + 1, n + 1, "pair:inv_w_spacing");
+  memory->create(alpha_c_mean, n + 1, n + 1, "pair:alpha_c_mean");
   for (int i = 0; i <= n; i++) prefailed[i] = 0;
 }
 
@@ -326,9 +326,9 @@ double PairSPHFrac::init_one(int i, int j)
     dp[t] = pow(atom->mass[t] / rho0[t], 1.0 / dim);
   }
   const double dpij = 0.5 * (dp[i] + dp[j]);
-  wdp[i][j] = wdp[j][i] = kernel_value(kernel, dim, dpij, h);
-  iwdp[i][j] = iwdp[j][i] = 1.0 / wdp[i][j];
-  acbar[i][j] = acbar[j][i] = alpha * (0.5 * (cp[i] + cp[j]));
+  w_spacing[i][j] = w_spacing[j][i] = kernel_value(kernel, dim, dpij, h);
+  inv_w_spacing[i][j] = inv_w_spacing[j][i] = 1.0 / w_spacing[i][j];
+  alpha_c_mean[i][j] = alpha_c_mean[j][i] = alpha * (0.5 * (cp[i] + cp[j]));
   return 2.0 * h;
 }
 
