@@ -10,7 +10,7 @@ files="pair_sphfrac.cpp pair_sphfrac.h pair_sphfrac_settings.cpp pair_sphfrac_cu
        fix_sphfrac_platen.cpp fix_sphfrac_platen.h
        compute_sphfrac_status.cpp compute_sphfrac_status.h
        sphfrac_compat.h sphfrac_kernels.h sphfrac_physics.h sphfrac_loading.h
-       sphfrac_failure*.h sphfrac_geometry.h sphfrac_simd.h sphfrac_records.h"
+       sphfrac_failure*.h sphfrac_geometry.h sphfrac_simd.h sphfrac_records.h sphfrac_pair_terms.h"
 
 action () {
   if [ "$mode" = "0" ]; then

@@ -33,6 +33,7 @@
 #include "sphfrac_failure_models.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
+#include "sphfrac_pair_terms.h"
 #include "sphfrac_records.h"
 #include "sphfrac_simd.h"
 #include "pair_sphfrac_loops.h"
@@ -652,6 +653,7 @@ template <int DIM> void PairSPHFrac::correction_pass()
 }
 
 // the sums of M over list entries iifrom .. iito-1 into the M block of the accumulators a
+// (correction_pair_add, the rate loop's term)
 template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
 {
   using AR = AccRec<DIM>;
@@ -667,26 +669,21 @@ template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, doub
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
     if (mode[i] != MODE_INTACT) continue;
-    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
+    const double *xi = x[i];
     const double Vi = mass[type[i]] / rho[i];
     double *Mi = a + (size_t) AR::N * i + AR::M;
     const int off = pairoff[ii], cs = pair_start[ii];
     for (int k = cs; k < cs + pair_count[ii]; k++) {
       const int j = pair_j[k];
-      if (mode[j] != MODE_INTACT) continue;
-      if (recheck && paircut[off + pair_list_pos[k]]) continue;
+      if (!pair_bonded(true, mode[j] == MODE_INTACT, recheck && paircut[off + pair_list_pos[k]])) continue;
       const double fr = pair_dw_over_r[k];
-      double xij[DIM], g[DIM];
-      for (int k = 0; k < DIM; k++) {
-        xij[k] = xi[k] - x[j][k];
-        g[k] = fr * xij[k];
+      double d[DIM], g[DIM];
+      for (int c = 0; c < DIM; c++) {
+        d[c] = xi[c] - x[j][c];
+        g[c] = fr * d[c];
       }
-      const double Vj = mass[type[j]] / rho[j];
-      for (int k = 0; k < AR::NS; k++) Mi[k] -= Vj * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
-      if (newton_pair || j < nlocal) {
-        double *Mj = a + (size_t) AR::N * j + AR::M;
-        for (int k = 0; k < AR::NS; k++) Mj[k] -= Vi * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
-      }
+      correction_pair_add<DIM>(Mi, mass[type[j]] / rho[j], d, g);
+      if (newton_pair || j < nlocal) correction_pair_add<DIM>(a + (size_t) AR::N * j + AR::M, Vi, d, g);
     }
   }
 }

@@ -25,6 +25,7 @@
 #include "sphfrac_failure_models.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
+#include "sphfrac_pair_terms.h"
 #include "sphfrac_records.h"
 #include "sphfrac_simd.h"
 
@@ -65,41 +66,6 @@ SPHFRAC_SIMD_INLINE void prefetch_128(const double *p)
 {
   prefetch_64(p);
   prefetch_64(p + 8);
-}
-
-// Monaghan viscosity for approaching pairs only (v_ij . x_ij = vx < 0), without a branch (its sign
-// is no branch the processor can predict): t = h min(vx, 0) is 0 for the others, and so is Pi.
-// With D = r^2 + eta^2, mu = t / D and Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division
-// (ac = alpha c, rhosum = rho_i + rho_j):
-inline double viscous_term(double vx, double r2, double hh, double bet, double ac, double eta2, double rhosum)
-{
-  const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
-  return 2.0 * t * (bet * t - ac * D) / (D * D * rhosum);
-}
-
-// viscous_term of the compacted pairs k0 .. k1-1 of atom i (position xi, velocity vi, density
-// rhoi) into pv[0 ..]: the distance and v_ij . x_ij with x and y on a pair of lanes, z apart (the
-// sums of the general loop: (x + y) + z)
-template <int DIM, class FR>
-inline void viscous_prepass(const double *P, const int *cj, int k0, int k1, const double *xi, const double *vi,
-                            double rhoi, const int *type, const double *alpha_c_mean_i, double hh, double bet,
-                            double eta2, double *_noalias pv)
-{
-  const v2d xi01 = load2(xi), vi01 = load2(vi);
-  for (int k = k0; k < k1; k++) {
-    if (DIM == 3) prefetch_128(P + (size_t) FR::N * cj[k + PREFETCH_PAIRS]);
-    const double *pj = P + (size_t) FR::N * cj[k];
-    const v2d d01 = xi01 - load2(pj + FR::X);
-    const v2d dd = d01 * d01;
-    const v2d dv = (vi01 - load2(pj + FR::V)) * d01;
-    double r2 = dd[0] + dd[1], vx = dv[0] + dv[1];
-    if (DIM == 3) {
-      const double d2 = xi[2] - pj[FR::X + 2];
-      r2 = r2 + d2 * d2;
-      vx = vx + (vi[2] - pj[FR::V + 2]) * d2;
-    }
-    pv[k - k0] = viscous_term(vx, r2, hh, bet, alpha_c_mean_i[type[cj[k]]], eta2, rhoi + pj[FR::RHO]);
-  }
 }
 
 // in place: wr[c] holds a squared distance inside the support on entry (the rate loop keeps only
@@ -179,7 +145,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
           const double dk = xi[k] - pj[RR::X + k];
           r2 += dk * dk;
         }
-        const double rc = ((CUTS && cut[off + jj]) || !intact) ? cut2 : r2;
+        // (a failed j lies FAR_AWAY: r2 >= cut2)
+        const double rc = pair_bonded(intact, true, CUTS && cut[off + jj]) ? r2 : cut2;
         cw[cur + n] = rc;
         n += (rc < cut2);
       }
@@ -193,232 +160,22 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
       else kernel_inplace<KERNEL_WENDLAND>(cw + p0, cfr + p0, np, norm, hinv);
     }
     if (!ACC) continue;
+    // stage 2: the sums over the interacting pairs (rate_sums_of, sphfrac_pair_terms.h): i's in
+    // registers, j's into its record; on 4 lanes (AVX2), 3D on 8 (AVX-512), else one
+    constexpr int W = (ISA == ISA_GENERIC) ? 1 : (ISA == ISA_AVX512 && DIM == 3 ? 8 : 4);
     for (int ii = ib; ii < ie; ii++) {
       const int i = ilist[ii];
       if (mode[i] != MODE_INTACT) continue;    // (no pairs kept)
-      const int n = nb[ii];
-      const double *pi = P + (size_t) RR::N * i;
-      // stage 2: the sums over the interacting pairs
-      const double Vi = pi[RR::VOL], mi = pi[RR::M];
       const int *_noalias cji = cj + cstart[ii];
-      const double *_noalias cfri = cfr + cstart[ii];
-      double *_noalias ai = a + (size_t) AR::N * i;
-      if (DIM == 2) {
-        // 2D on pairs of lanes (x, y): per lane the same operations as the scalar sums.  The AVX2
-        // loops add them as quadruples, L (xx xy yx yy) and (M xx, M yy, M xy, drho), the
-        // accumulator record's layout (L 0-3, M 4-6, drho 7; a subtraction is the addition of the
-        // product with one factor negated); the default loops keep pairs (the rows of L, the diagonal of M): GCC
-        // splits quadruples through memory there, which costs more than it saves
-        const bool quad = (ISA != ISA_GENERIC);
-        const v2d xi2 = load2(pi + RR::X), vi2 = load2(pi + RR::V);
-        v4d L4 = make4(0.0, 0.0, 0.0, 0.0), M4 = make4(0.0, 0.0, 0.0, 0.0);
-        v2d L0 = splat2(0.0), L1 = splat2(0.0), Md = splat2(0.0);
-        double Mxy = 0.0, dri = 0.0;
-        for (int k = 0; k < n; k++) {
-          const int j = cji[k];
-          const double *pj = P + (size_t) RR::N * j;
-          const v2d fr = splat2(cfri[k]);
-          const v2d d = xi2 - load2(pj + RR::X);    // x_i - x_j
-          const v2d g = fr * d;                     // grad_i W_ij
-          const v2d vji = load2(pj + RR::V) - vi2;  // v_j - v_i
-          const v2d vg = vji * g;
-          const double vdotg = -(vg[0] + vg[1]);    // v_ij . g
-          const double Vj = pj[RR::VOL], mj = pj[RR::M];
-          const v2d aV = splat2(Vj) * vji, dV = splat2(Vj) * d;
-          double *_noalias aj = a + (size_t) AR::N * j;
-          const bool to_j = NEWTON || j < nlocal;
-          const v2d bV = splat2(Vi) * vji, eV = splat2(Vi) * d;
-          if (quad) {
-            // M's lanes as products with the volume times -(x_i - x_j): the negated product, bit
-            // for bit
-            const v2d nd = -d, ndV = splat2(Vj) * nd, neV = splat2(Vi) * nd;
-            const v4d gg = make4(g[0], g[1], g[0], g[1]), gm = make4(g[0], g[1], g[1], vdotg);
-            L4 += make4(aV[0], aV[0], aV[1], aV[1]) * gg;
-            M4 += make4(ndV[0], ndV[1], ndV[0], mj) * gm;
-            if (to_j) {
-              store4(aj + AR::L, load4(aj + AR::L) + make4(bV[0], bV[0], bV[1], bV[1]) * gg);
-              store4(aj + AR::M, load4(aj + AR::M) + make4(neV[0], neV[1], neV[0], mi) * gm);
-            }
-          } else {
-            L0 += splat2(aV[0]) * g;
-            L1 += splat2(aV[1]) * g;
-            Md -= dV * g;
-            Mxy -= dV[0] * g[1];
-            dri += mj * vdotg;
-            if (to_j) {
-              store2(aj + AR::L, load2(aj + AR::L) + splat2(bV[0]) * g);
-              store2(aj + AR::L + 2, load2(aj + AR::L + 2) + splat2(bV[1]) * g);
-              store2(aj + AR::M, load2(aj + AR::M) - eV * g);
-              aj[AR::M + 2] -= eV[0] * g[1];
-              aj[AR::RHO] += mi * vdotg;
-            }
-          }
-        }
-        if (quad) {
-          store4(ai + AR::L, load4(ai + AR::L) + L4);
-          store4(ai + AR::M, load4(ai + AR::M) + M4);
-        } else {
-          store2(ai + AR::L, load2(ai + AR::L) + L0);
-          store2(ai + AR::L + 2, load2(ai + AR::L + 2) + L1);
-          store2(ai + AR::M, load2(ai + AR::M) + Md);
-          ai[AR::M + 2] += Mxy;
-          ai[AR::RHO] += dri;
-        }
-        continue;
-      }
-      if (ISA == ISA_AVX512) {
-        // 3D, AVX-512: the four quadruples below as two octuples, (Q0 Q1) and (Q2 Q3), per lane the
-        // same operations.  One load of j's record (x, v, V, m) and one subtraction give
-        // sd = (x_i - x_j, v_i - v_j, ..), so every left operand is the negated one of the
-        // quadruples (components of v_j - v_i and of -(x_i - x_j); negation is exact) and the
-        // products are subtracted: a - (-p) r is a + p r with the same rounding.  The drho lane keeps
-        // the mass as its left operand and takes -(v_ij . g) as its right one
-        // (broadcasts as lane shuffles and scalar operands, see sphfrac_simd.h)
-        static_assert(DIM != 3 || (RR::X == 0 && RR::V == 3 && RR::VOL == 6 && RR::M == 7 && RR::N == 8 &&
-                                   AR::N == 16),
-                      "the octuples follow the 3D rate and accumulator record layouts");
-        const v8d pi8 = load8(pi), Vi8 = shuf8<6, 6, 6, 6, 6, 6, 6, 6>(pi8, pi8);
-        v8d QA = {}, QB = {};
-        for (int k = 0; k < n; k++) {
+      auto to_j = [&](int j) SPHFRAC_LAMBDA_INLINE { return NEWTON || j < nlocal; };
+      auto prefetch = [&](int k) SPHFRAC_LAMBDA_INLINE {
+        if (DIM == 3) {
           prefetch_64(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
           prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
-          const int j = cji[k];
-          const v8d pj8 = load8(P + (size_t) RR::N * j);
-          const v8d sd = pi8 - pj8;                               // (x_i - x_j, v_i - v_j, V, m)
-          const v8d g = cfri[k] * sd;                             // lanes 0-2: grad_i W_ij
-          const v8d vg = shuf8<3, 4, 5, 3, 4, 5, 3, 4>(sd, sd) * g;
-          const double vdotg = (vg[0] + vg[1]) + vg[2];           // v_ij . g
-          v8d nv = g;
-          nv[0] = -vdotg;
-          const v8d rA = shuf8<0, 1, 2, 0, 1, 2, 0, 1>(g, g);
-          const v8d rB = shuf8<2, 0, 1, 2, 1, 2, 2, 8>(g, nv);
-          const v8d lA = shuf8<3, 3, 3, 4, 4, 4, 5, 5>(sd, sd);
-          const v8d lB = shuf8<5, 0, 1, 2, 0, 0, 1, 1>(sd, sd);
-          const v8d Vj8 = shuf8<6, 6, 6, 6, 6, 6, 6, 6>(pj8, pj8);
-          QA -= (Vj8 * lA) * rA;
-          QB -= shuf8<0, 1, 2, 3, 4, 5, 6, 15>(Vj8 * lB, pj8) * rB;
-          if (NEWTON || j < nlocal) {
-            double *_noalias aj = a + (size_t) AR::N * j;
-            store8(aj, load8(aj) - (Vi8 * lA) * rA);
-            store8(aj + 8, load8(aj + 8) - shuf8<0, 1, 2, 3, 4, 5, 6, 15>(Vi8 * lB, pi8) * rB);
-          }
         }
-        store8(ai, load8(ai) + QA);
-        store8(ai + 8, load8(ai + 8) + QB);
-        continue;
-      }
-      if (ISA != ISA_GENERIC) {
-        // 3D, AVX2: the 16 sums of the accumulator record as four quadruples in its layout,
-        //   (L00 L01 L02 L10) (L11 L12 L20 L21) (L22 Mxx Myy Mzz) (Mxy Mxz Myz drho),
-        // each the product of a left operand (components of v_j - v_i or of -(x_i - x_j) times
-        // the volume; drho: the mass) and a right one (components of g; drho: v_ij . g).  Per
-        // lane the operations of the sums below (a subtraction is the addition of the product
-        // with one factor negated: the same bits); the lanes of the records past x and v (the
-        // fourth lane of a load) enter no sum.  The right operands are shared by i and j.
-        const v4d xi4 = load4(pi + RR::X), vi4 = load4(pi + RR::V);
-        const v4d Vi4 = splat4(Vi), mi4 = splat4(mi);
-        v4d Q0 = splat4(0.0), Q1 = splat4(0.0), Q2 = splat4(0.0), Q3 = splat4(0.0);
-        for (int k = 0; k < n; k++) {
-          prefetch_64(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
-          prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
-          const int j = cji[k];
-          const double *pj = P + (size_t) RR::N * j;
-          const v4d d = xi4 - load4(pj + RR::X);    // x_i - x_j (lane 3: not used)
-          const v4d g = splat4(cfri[k]) * d;         // grad_i W_ij
-          const v4d vj4 = load4(pj + RR::V);         // (v_j, V_j)
-          const v4d v = vj4 - vi4;                   // v_j - v_i
-          const v4d vg = v * g;
-          const double vdotg = -((vg[0] + vg[1]) + vg[2]);    // v_ij . g
-          const v4d nd = -d;
-          const v4d Vj4 = perm4<3, 3, 3, 3>(vj4);
-          const v4d mj4 = splat4(pj[RR::M]);
-          const v4d r0 = perm4<0, 1, 2, 0>(g), r1 = perm4<1, 2, 0, 1>(g), r2 = perm4<2, 0, 1, 2>(g);
-          const v4d r3 = shuf4<1, 2, 2, 7>(g, splat4(vdotg));
-          const v4d l0 = perm4<0, 0, 0, 1>(v), l1 = perm4<1, 1, 2, 2>(v);
-          const v4d l2 = shuf4<2, 4, 5, 6>(v, nd), l3 = perm4<0, 0, 1, 1>(nd);
-          Q0 += (Vj4 * l0) * r0;
-          Q1 += (Vj4 * l1) * r1;
-          Q2 += (Vj4 * l2) * r2;
-          Q3 += shuf4<0, 1, 2, 7>(Vj4 * l3, mj4) * r3;
-          if (NEWTON || j < nlocal) {
-            double *_noalias aj = a + (size_t) AR::N * j;
-            store4(aj + 0, load4(aj + 0) + (Vi4 * l0) * r0);
-            store4(aj + 4, load4(aj + 4) + (Vi4 * l1) * r1);
-            store4(aj + 8, load4(aj + 8) + (Vi4 * l2) * r2);
-            store4(aj + 12, load4(aj + 12) + shuf4<0, 1, 2, 7>(Vi4 * l3, mi4) * r3);
-          }
-        }
-        store4(ai + 0, load4(ai + 0) + Q0);
-        store4(ai + 4, load4(ai + 4) + Q1);
-        store4(ai + 8, load4(ai + 8) + Q2);
-        store4(ai + 12, load4(ai + 12) + Q3);
-        continue;
-      }
-      // 3D: x and y on pairs of lanes, z apart; L row-major (p, q), M xx yy zz xy xz yz.  Per
-      // lane the same operations as the scalar sums
-      //   L_i += V_j (v_j - v_i) g^T,  M_i -= V_j (x_i - x_j) g^T (symmetric part kept),
-      //   drho_i += m_j (v_i - v_j) . g,  and the same with V_i, m_i for j.
-      const v2d xi01 = load2(pi + RR::X), vi01 = load2(pi + RR::V);
-      const double xi2 = pi[RR::X + 2], vi2 = pi[RR::V + 2];
-      v2d L0 = splat2(0.0), L1 = splat2(0.0), L2 = splat2(0.0), Lz = splat2(0.0);    // Lz = (L02, L12)
-      v2d Md = splat2(0.0), Mz = splat2(0.0);    // (xx, yy), (xz, yz)
-      double L22 = 0.0, Mzz = 0.0, Mxy = 0.0, dri = 0.0;
-      for (int k = 0; k < n; k++) {
-        prefetch_64(P + (size_t) RR::N * cji[k + PREFETCH_PAIRS]);
-        prefetch_128(a + (size_t) AR::N * cji[k + PREFETCH_PAIRS]);
-        const int j = cji[k];
-        const double *pj = P + (size_t) RR::N * j;
-        const double fr = cfri[k];
-        const v2d d01 = xi01 - load2(pj + RR::X);
-        const double d2 = xi2 - pj[RR::X + 2];
-        const v2d g01 = splat2(fr) * d01;
-        const double g2 = fr * d2;
-        const v2d v01 = load2(pj + RR::V) - vi01;
-        const double v2 = pj[RR::V + 2] - vi2;
-        const v2d vg = v01 * g01;
-        const double vdotg = -((vg[0] + vg[1]) + v2 * g2);
-        const double Vj = pj[RR::VOL], mj = pj[RR::M];
-        const v2d a01 = splat2(Vj) * v01, b01 = splat2(Vj) * d01;
-        const double a2 = Vj * v2, b2 = Vj * d2;
-        L0 += splat2(a01[0]) * g01;
-        L1 += splat2(a01[1]) * g01;
-        L2 += splat2(a2) * g01;
-        Lz += a01 * splat2(g2);
-        L22 += a2 * g2;
-        Md -= b01 * g01;
-        Mzz -= b2 * g2;
-        Mxy -= b01[0] * g01[1];
-        Mz -= b01 * splat2(g2);
-        dri += mj * vdotg;
-        if (NEWTON || j < nlocal) {
-          double *_noalias aj = a + (size_t) AR::N * j;
-          const v2d c01 = splat2(Vi) * v01, e01 = splat2(Vi) * d01;
-          const double c2 = Vi * v2, e2 = Vi * d2;
-          const v2d cz = c01 * splat2(g2), ez = e01 * splat2(g2);
-          store2(aj + AR::L + 0, load2(aj + AR::L + 0) + splat2(c01[0]) * g01);
-          store2(aj + AR::L + 3, load2(aj + AR::L + 3) + splat2(c01[1]) * g01);
-          store2(aj + AR::L + 6, load2(aj + AR::L + 6) + splat2(c2) * g01);
-          aj[AR::L + 2] += cz[0];
-          aj[AR::L + 5] += cz[1];
-          aj[AR::L + 8] += c2 * g2;
-          store2(aj + AR::M + 0, load2(aj + AR::M + 0) - e01 * g01);
-          aj[AR::M + 2] -= e2 * g2;
-          aj[AR::M + 3] -= e01[0] * g01[1];
-          store2(aj + AR::M + 4, load2(aj + AR::M + 4) - ez);
-          aj[AR::RHO] += mi * vdotg;
-        }
-      }
-      store2(ai + AR::L + 0, load2(ai + AR::L + 0) + L0);
-      store2(ai + AR::L + 3, load2(ai + AR::L + 3) + L1);
-      store2(ai + AR::L + 6, load2(ai + AR::L + 6) + L2);
-      ai[AR::L + 2] += Lz[0];
-      ai[AR::L + 5] += Lz[1];
-      ai[AR::L + 8] += L22;
-      store2(ai + AR::M + 0, load2(ai + AR::M + 0) + Md);
-      ai[AR::M + 2] += Mzz;
-      ai[AR::M + 3] += Mxy;
-      store2(ai + AR::M + 4, load2(ai + AR::M + 4) + Mz);
-      ai[AR::RHO] += dri;
+      };
+      rate_sums_of<DIM, W>(P, a, P + (size_t) RR::N * i, a + (size_t) AR::N * i, cji, cfr + cstart[ii], nb[ii],
+                           to_j, prefetch);
     }
   }
 }
@@ -443,7 +200,8 @@ template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double
 // first atom with a non-finite force, else 0.  TALLY: the virial tallies of the same pairs
 // (tally_pair) instead, f untouched: on the steps that need them (evflag) a pass after the force
 // pass, so that the forces of every step come from the same instance (with FMA the compiler may
-// fuse differently in another one, and the results would depend on the thermo output)
+// fuse differently in another one, and the results would depend on the thermo output).  Both
+// passes take each pair's force from pair_force (sphfrac_pair_terms.h).
 template <int DIM, int NEWTON, int AS, int FULL, int TALLY, int ISA>
 int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr)
 {
@@ -467,8 +225,6 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const double *cw = pair_w.data(), *cfr = pair_dw_over_r.data();
   const int *cj = pair_j.data(), *cpos = pair_list_pos.data();
   const unsigned char *cut = paircut.data();
-  // index of the tensor components: 2D xx yy xy, 3D xx yy zz xy xz yz
-  constexpr int XX = 0, YY = 1, ZZ = 2, XY = (DIM == 2) ? 2 : 3, XZ = 4, YZ = 5;
   int nonfinite = 0;
 
   for (int ii = iifrom; ii < iito; ii++) {
@@ -477,187 +233,59 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     const bool intact_i = (mode[i] == MODE_INTACT);
     if (!intact_i && !use_contact) continue;
     const double *pi = P + (size_t) FR::N * i;
-    double xi[DIM], vi[DIM];
-    for (int d = 0; d < DIM; d++) {
-      xi[d] = pi[FR::X + d];
-      vi[d] = pi[FR::V + d];
-    }
-    const double rhoi = pi[FR::RHO], mi = pi[FR::M];
-    const double *w_spacing_i = w_spacing[itype], *inv_w_spacing_i = inv_w_spacing[itype], *alpha_c_mean_i = alpha_c_mean[itype];
-    double fi[DIM] = {};
+    const ForceSide<DIM, FULL> side_i(pi);
+    const PairVec<DIM> xi = vec_load<DIM>(pi + FR::X), vi = vec_load<DIM>(pi + FR::V);
+    const double rhoi = pi[FR::RHO];
+    const double *w_spacing_i = w_spacing[itype], *inv_w_spacing_i = inv_w_spacing[itype];
+    const double *alpha_c_mean_i = alpha_c_mean[itype];
+    v2d fi_xy = splat2(0.0);
+    double fi_z = 0.0;
     const int off = pairoff[ii];    // list-aligned arrays (cuts)
-    const int cs = pair_start[ii];      // compacted pairs
+    const int cs = pair_start[ii];  // compacted pairs
     const int nbi = pair_count[ii];
-    // a compacted pair k (neighbour j) that is no longer bonded: j failed since the rate loop, or
-    // a crack cut appeared
-    auto unbonded = [&](int k, int j) {
-      return checkj && (mode[j] != MODE_INTACT || (recheck && cut[off + cpos[k]]));
+    // the force of a bonded pair (kernel values w, fr of this step's rate loop; d = x_i - x_j,
+    // pv = Pi_ij)
+    auto bond_force = [&](const double *pj, int jtype, double w, double fr, const PairVec<DIM> &d,
+                          double pv) SPHFRAC_LAMBDA_INLINE {
+      double fw = 0.0;
+      const bool has_fw = AS && artificial_stress_weight(w, w_spacing_i[jtype], inv_w_spacing_i[jtype], npow4, np, fw);
+      return pair_force<DIM, FULL>(side_i, pj, fr * d, has_fw, fw, pv);
     };
-    // end of the chunk of the viscosity pre-pass that starts at k0
-    auto chunk_end = [&](int k0) { return (cs + nbi - k0 < PVCHUNK) ? cs + nbi : k0 + PVCHUNK; };
-
-    // the force of a bonded pair (kernel values w, fr of this step's rate loop)
-    auto bond_force = [&](const double *pj, int jtype, double w, double fr, const double *d, double r2,
-                          double *fp) {
-      double g[DIM];
-      for (int k = 0; k < DIM; k++) g[k] = fr * d[k];
-      double A[FR::NT];
-      for (int k = 0; k < FR::NT; k++) A[k] = FULL ? 0.0 : pi[FR::A + k] + pj[FR::A + k];
-      if (AS && w > w_spacing_i[jtype]) {
-        // only pairs closer than the initial spacing: the clumping signal; a stretched
-        // lattice keeps its exact elastic response
-        const double wr = w * inv_w_spacing_i[jtype];
-        const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
-        for (int k = 0; k < FR::NT; k++) A[k] += fw * (pi[FR::R + k] + pj[FR::R + k]);
-      }
-      double vx = 0.0;
-      for (int k = 0; k < DIM; k++) vx += (vi[k] - pj[FR::V + k]) * d[k];
-      {
-        const double pv = viscous_term(vx, r2, hh, bet, alpha_c_mean_i[jtype], eta2, rhoi + pj[FR::RHO]);
-        A[XX] -= pv;
-        A[YY] -= pv;
-        if (DIM == 3) A[ZZ] -= pv;
-      }
-      const double mm = mi * pj[FR::M];
-      // F = m_i m_j A . g
-      if (DIM == 2) {
-        fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1]);
-        fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1]);
-      } else {
-        fp[0] = mm * (A[XX] * g[0] + A[XY] * g[1] + A[XZ] * g[DIM - 1]);
-        fp[1] = mm * (A[XY] * g[0] + A[YY] * g[1] + A[YZ] * g[DIM - 1]);
-        fp[DIM - 1] = mm * (A[XZ] * g[0] + A[YZ] * g[1] + A[ZZ] * g[DIM - 1]);
-      }
-      if (FULL) {
-        // correct full: + m_i m_j (T_i + T_j) . g, T general (row-major)
-        for (int a = 0; a < DIM; a++) {
-          double sum = 0.0;
-          for (int c = 0; c < DIM; c++) sum += (pi[FR::A + DIM * a + c] + pj[FR::A + DIM * a + c]) * g[c];
-          fp[a] += mm * sum;
-        }
-      }
-    };
-    auto apply = [&](int j, const double *fp, const double *d) {
+    auto apply = [&](int j, const PairVec<DIM> &fp, const PairVec<DIM> &d) SPHFRAC_LAMBDA_INLINE {
       if (TALLY) {
-        tally_pair(i, j, nlocal, NEWTON, fp[0], fp[1], (DIM == 3) ? fp[DIM - 1] : 0.0, d[0], d[1],
-                   (DIM == 3) ? d[DIM - 1] : 0.0, thr);
+        tally_pair(i, j, nlocal, NEWTON, fp.x(), fp.y(), (DIM == 3) ? fp.z : 0.0, d.x(), d.y(),
+                   (DIM == 3) ? d.z : 0.0, thr);
         return;
       }
-      for (int k = 0; k < DIM; k++) fi[k] += fp[k];
-      if (NEWTON || j < nlocal)
-        for (int k = 0; k < DIM; k++) f[3 * j + k] -= fp[k];
+      fi_xy += fp.xy;
+      if (DIM == 3) fi_z += fp.z;
+      if (NEWTON || j < nlocal) {
+        store2(f + 3 * j, load2(f + 3 * j) - fp.xy);
+        if (DIM == 3) f[3 * j + 2] -= fp.z;
+      }
     };
 
-    // the loops on pairs of lanes (the forces of every step where neither correct full nor contact
-    // is on; the general loop below gives the same bits in the default and AVX2 loops)
-    if (!TALLY && DIM == 2 && !FULL && !use_contact) {
-      // as the general loop below, on pairs of lanes (x, y; the xx and yy components of the
-      // tensors): per lane the same operations
-      const v2d xi2 = load2(pi + FR::X);
-      const v2d Adi = load2(pi + FR::A), Rdi = load2(pi + FR::R);
-      const double Axyi = pi[FR::A + 2], Rxyi = pi[FR::R + 2];
-      v2d fi2 = splat2(0.0);
-      for (int k0 = cs; k0 < cs + nbi; k0 += PVCHUNK) {
-        const int k1 = chunk_end(k0);
-        // pre-pass: the viscosity term of each pair (its division off the force's dependency
-        // chain, so the processor overlaps more pairs)
-        double pvb[PVCHUNK];
-        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, alpha_c_mean_i, hh, bet, eta2, pvb);
-        for (int k = k0; k < k1; k++) {
-          const int j = cj[k];
-          if (unbonded(k, j)) continue;
-          const double *pj = P + (size_t) FR::N * j;
-          const double w = cw[k];
-          const v2d d = xi2 - load2(pj + FR::X);
-          const v2d g = splat2(cfr[k]) * d;
-          v2d Ad = Adi + load2(pj + FR::A);
-          double Axy = Axyi + pj[FR::A + 2];
-          if (AS) {
-            const int jtype = type[j];
-            if (w > w_spacing_i[jtype]) {
-              const double wr = w * inv_w_spacing_i[jtype];
-              const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
-              Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
-              Axy += fw * (Rxyi + pj[FR::R + 2]);
-            }
-          }
-          Ad -= splat2(pvb[k - k0]);
-          const v2d fp = splat2(mi * pj[FR::M]) * (Ad * g + splat2(Axy) * swap2(g));
-          fi2 += fp;
-          if (NEWTON || j < nlocal) store2(f + 3 * j, load2(f + 3 * j) - fp);
-        }
-      }
-      fi[0] = fi2[0];
-      fi[DIM - 1] = fi2[1];
-    } else if (!TALLY && DIM == 3 && !FULL && !use_contact) {
-      // 3D: x and y (and the tensor pairs xx yy, xz yz) on pairs of lanes, z apart; per lane the
-      // same operations as the general loop below
-      const v2d xi01 = load2(pi + FR::X);
-      const double xi2 = pi[FR::X + 2];
-      const v2d Adi = load2(pi + FR::A), Azi = load2(pi + FR::A + 4);
-      const v2d Rdi = load2(pi + FR::R), Rzi = load2(pi + FR::R + 4);
-      const double Azzi = pi[FR::A + 2], Axyi = pi[FR::A + 3], Rzzi = pi[FR::R + 2], Rxyi = pi[FR::R + 3];
-      v2d fi01 = splat2(0.0);
-      double fi2 = 0.0;
-      for (int k0 = cs; k0 < cs + nbi; k0 += PVCHUNK) {
-        const int k1 = chunk_end(k0);
-        // pre-pass: the viscosity term of each pair, as in 2D
-        double pvb[PVCHUNK];
-        viscous_prepass<DIM, FR>(P, cj, k0, k1, xi, vi, rhoi, type, alpha_c_mean_i, hh, bet, eta2, pvb);
-        for (int k = k0; k < k1; k++) {
-          const int j = cj[k];
-          if (unbonded(k, j)) continue;
-          const double *pj = P + (size_t) FR::N * j;
-          const double w = cw[k], fr = cfr[k];
-          const v2d d01 = xi01 - load2(pj + FR::X);
-          const double d2 = xi2 - pj[FR::X + 2];
-          const v2d g01 = splat2(fr) * d01;
-          const double g2 = fr * d2;
-          v2d Ad = Adi + load2(pj + FR::A), Az = Azi + load2(pj + FR::A + 4);    // (xx, yy), (xz, yz)
-          double Azz = Azzi + pj[FR::A + 2], Axy = Axyi + pj[FR::A + 3];
-          if (AS) {
-            const int jtype = type[j];
-            if (w > w_spacing_i[jtype]) {
-              const double wr = w * inv_w_spacing_i[jtype];
-              const double fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
-              Ad += splat2(fw) * (Rdi + load2(pj + FR::R));
-              Azz += fw * (Rzzi + pj[FR::R + 2]);
-              Axy += fw * (Rxyi + pj[FR::R + 3]);
-              Az += splat2(fw) * (Rzi + load2(pj + FR::R + 4));
-            }
-          }
-          const double pv = pvb[k - k0];
-          Ad -= splat2(pv);
-          Azz -= pv;
-          const double mm = mi * pj[FR::M];
-          const v2d fp01 = splat2(mm) * ((Ad * g01 + splat2(Axy) * swap2(g01)) + Az * splat2(g2));
-          const v2d tz = Az * g01;
-          const double fp2 = mm * ((tz[0] + tz[1]) + Azz * g2);
-          fi01 += fp01;
-          fi2 += fp2;
-          if (NEWTON || j < nlocal) {
-            store2(f + 3 * j, load2(f + 3 * j) - fp01);
-            f[3 * j + 2] -= fp2;
-          }
-        }
-      }
-      fi[0] = fi01[0];
-      fi[1] = fi01[1];
-      fi[DIM - 1] = fi2;
-    } else if (!use_contact) {
+    if (!use_contact) {
       // the compacted interacting pairs of the rate loop; a pair bonded there is bonded here
-      // unless j failed in between or a crack cut appeared
-      for (int k = cs; k < cs + nbi; k++) {
-        const int j = cj[k];
-        if (unbonded(k, j)) continue;
-        const double *pj = P + (size_t) FR::N * j;
-        double d[DIM], r2 = 0.0, fp[DIM];
-        for (int q = 0; q < DIM; q++) {
-          d[q] = xi[q] - pj[FR::X + q];
-          r2 += d[q] * d[q];
+      // unless j failed in between or a crack cut appeared.  In chunks: first the viscosity term
+      // of each pair (its division off the force's dependency chain, so the processor overlaps
+      // more pairs), then the forces
+      for (int k0 = cs; k0 < cs + nbi; k0 += PVCHUNK) {
+        const int k1 = (cs + nbi - k0 < PVCHUNK) ? cs + nbi : k0 + PVCHUNK;
+        double pvb[PVCHUNK];
+        for (int k = k0; k < k1; k++) {
+          if (DIM == 3) prefetch_128(P + (size_t) FR::N * cj[k + PREFETCH_PAIRS]);
+          const double *pj = P + (size_t) FR::N * cj[k];
+          pvb[k - k0] = pair_viscosity<DIM>(xi - vec_load<DIM>(pj + FR::X), vi - vec_load<DIM>(pj + FR::V), hh,
+                                            bet, alpha_c_mean_i[type[cj[k]]], eta2, rhoi + pj[FR::RHO]);
         }
-        bond_force(pj, type[j], cw[k], cfr[k], d, r2, fp);
-        apply(j, fp, d);
+        for (int k = k0; k < k1; k++) {
+          const int j = cj[k];
+          if (checkj && !pair_bonded(true, mode[j] == MODE_INTACT, recheck && cut[off + cpos[k]])) continue;
+          const double *pj = P + (size_t) FR::N * j;
+          const PairVec<DIM> d = xi - vec_load<DIM>(pj + FR::X);
+          apply(j, bond_force(pj, type[j], cw[k], cfr[k], d, pvb[k - k0]), d);
+        }
       }
     } else {
       // every list entry: the bonded ones as above (found in the compacted pairs, which are in
@@ -671,28 +299,30 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         if (listed) k++;
         const int j = jlist[jj] & NEIGHMASK;
         const double *pj = P + (size_t) FR::N * j;
-        double d[DIM], r2 = 0.0, fp[DIM];
-        for (int q = 0; q < DIM; q++) {
-          d[q] = xi[q] - pj[FR::X + q];
-          r2 += d[q] * d[q];
-        }
+        const PairVec<DIM> d = xi - vec_load<DIM>(pj + FR::X);
         const int jtype = type[j];
-        const bool bonded = listed && intact_i && mode[j] == MODE_INTACT && !(recheck && cut[off + jj]);
+        const bool bonded = listed && pair_bonded(intact_i, mode[j] == MODE_INTACT, recheck && cut[off + jj]);
+        PairVec<DIM> fp;
         if (bonded) {
-          bond_force(pj, jtype, cw[kk], cfr[kk], d, r2, fp);
+          const double pv = pair_viscosity<DIM>(d, vi - vec_load<DIM>(pj + FR::V), hh, bet, alpha_c_mean_i[jtype],
+                                                eta2, rhoi + pj[FR::RHO]);
+          fp = bond_force(pj, jtype, cw[kk], cfr[kk], d, pv);
         } else {
+          double r2 = 0.0;
+          for (int q = 0; q < DIM; q++) r2 += d[q] * d[q];
           if (r2 >= cut2) continue;
           const double d0 = 0.5 * (dp[itype] + dp[jtype]);
           if (r2 >= d0 * d0) continue;
           const double r = sqrt(r2);
           const double kc = contact * 0.5 * (youngs[itype] + youngs[jtype]) * ((DIM == 3) ? d0 : 1.0);
           const double fmag = kc * (d0 - r) / r;
-          for (int q = 0; q < DIM; q++) fp[q] = fmag * d[q];
+          fp = fmag * d;
         }
         apply(j, fp, d);
       }
     }
     if (TALLY) continue;
+    const double fi[3] = {fi_xy[0], fi_xy[1], fi_z};
     for (int k = 0; k < DIM; k++) f[3 * i + k] += fi[k];
     bool finite = true;
     for (int k = 0; k < DIM; k++) finite = finite && std::isfinite(fi[k]);

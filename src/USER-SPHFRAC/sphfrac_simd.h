@@ -20,6 +20,9 @@ namespace SPHFRAC_NS {
 // and a 32-byte vector passed to an out-of-line copy would take another calling convention there
 // (GCC's -Wpsabi note, silenced here: no such call remains)
 #define SPHFRAC_SIMD_INLINE inline __attribute__((always_inline))
+// the same for a lambda of a pair loop (its body is part of the loop's arithmetic: with FMA the
+// compiler fuses across it only where it is inlined)
+#define SPHFRAC_LAMBDA_INLINE __attribute__((always_inline))
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
@@ -105,6 +108,7 @@ SPHFRAC_SIMD_INLINE v8d shuf8(v8d a, v8d b)
 #else
 
 #define SPHFRAC_SIMD_INLINE inline
+#define SPHFRAC_LAMBDA_INLINE
 
 struct v2d {
   double e[2];

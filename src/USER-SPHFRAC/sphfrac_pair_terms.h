@@ -1,0 +1,474 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   USER-SPHFRAC: the per-pair terms of pair sphfrac, each written once and
+   called by every pair loop (rate loop, force loop, virial tally, the
+   correction pass, the contact branch) and by every instruction set's
+   instance of them (pair_sphfrac_loops.h, compiled once per ISA):
+
+     pair_bonded           the bonding rule (both intact, no cut)
+     PairVec               a vector of DIM components in lanes: x and y on a
+                           pair of lanes, z apart
+     SymLanes              a symmetric tensor in lanes (xx yy | zz | xy | xz yz)
+     RateTerms             the velocity-gradient, correction-matrix and
+                           density-rate sums, as a table of products, and
+                           rate_sums_of, their loop on 1, 4 or 8 lanes
+     viscous_term / pair_viscosity   Monaghan's artificial viscosity Pi_ij
+     artificial_stress_weight        f(w) = (W / W(dp))^n
+     pair_force            the momentum pair term F_ij
+
+   Every function is a chain of operations on lanes that is, per lane, the
+   scalar operation of the formula: the default build and the AVX2 build give
+   the same bits; the FMA builds fuse multiplies and adds where the compiler
+   chooses (the last bits differ).  A new per-pair force term goes into
+   pair_force (and its per-atom data into ForceRec / force_pack); a new rate
+   sum into AccRec and RateTerms.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_SPHFRAC_PAIR_TERMS_H
+#define LMP_SPHFRAC_PAIR_TERMS_H
+
+#include "sphfrac_records.h"
+#include "sphfrac_simd.h"
+
+#include <cmath>
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"    // values of always-inlined code only (see sphfrac_simd.h)
+#endif
+
+namespace SPHFRAC_NS {
+
+// The bonding rule: a pair interacts through the kernel (stress, viscosity, artificial stress,
+// rate sums) when both particles are intact and no fissure or crack cut crosses it; otherwise at
+// most by contact.  (The rate loop also needs the pair inside the support; a failed particle's
+// rate record lies FAR_AWAY, so that test covers intact_j there.)
+SPHFRAC_SIMD_INLINE bool pair_bonded(bool intact_i, bool intact_j, bool cut)
+{
+  return intact_i && intact_j && !cut;
+}
+
+// DIM components: x, y on a pair of lanes, z apart (2D: z unused, 0)
+template <int DIM> struct PairVec {
+  v2d xy;
+  double z;
+  SPHFRAC_SIMD_INLINE double x() const { return xy[0]; }
+  SPHFRAC_SIMD_INLINE double y() const { return xy[1]; }
+  SPHFRAC_SIMD_INLINE double operator[](int k) const { return k < 2 ? xy[k] : z; }
+};
+template <int DIM> SPHFRAC_SIMD_INLINE PairVec<DIM> vec_load(const double *p)
+{
+  return PairVec<DIM>{load2(p), (DIM == 3) ? p[2] : 0.0};
+}
+template <int DIM> SPHFRAC_SIMD_INLINE PairVec<DIM> operator-(const PairVec<DIM> &a, const PairVec<DIM> &b)
+{
+  return PairVec<DIM>{a.xy - b.xy, (DIM == 3) ? a.z - b.z : 0.0};
+}
+// s a (the scalar on the left: the order of the scalar products it replaces)
+template <int DIM> SPHFRAC_SIMD_INLINE PairVec<DIM> operator*(double s, const PairVec<DIM> &a)
+{
+  return PairVec<DIM>{splat2(s) * a.xy, (DIM == 3) ? s * a.z : 0.0};
+}
+// a . b summed as (x + y) + z
+template <int DIM> SPHFRAC_SIMD_INLINE double dot(const PairVec<DIM> &a, const PairVec<DIM> &b)
+{
+  const v2d p = a.xy * b.xy;
+  return (DIM == 3) ? (p[0] + p[1]) + a.z * b.z : p[0] + p[1];
+}
+
+// symmetric tensor in the record layout (2D xx yy xy, 3D xx yy zz xy xz yz) as lanes: d = (xx, yy),
+// zz, xy, o = (xz, yz)
+template <int DIM> struct SymLanes {
+  v2d d;
+  double zz, xy;
+  v2d o;
+};
+template <int DIM> SPHFRAC_SIMD_INLINE SymLanes<DIM> sym_zero()
+{
+  return SymLanes<DIM>{splat2(0.0), 0.0, 0.0, splat2(0.0)};
+}
+template <int DIM> SPHFRAC_SIMD_INLINE SymLanes<DIM> sym_load(const double *p)
+{
+  if (DIM == 2) return SymLanes<DIM>{load2(p), 0.0, p[2], splat2(0.0)};
+  return SymLanes<DIM>{load2(p), p[2], p[3], load2(p + 4)};
+}
+template <int DIM> SPHFRAC_SIMD_INLINE void sym_store(double *p, const SymLanes<DIM> &a)
+{
+  store2(p, a.d);
+  if (DIM == 2) {
+    p[2] = a.xy;
+  } else {
+    p[2] = a.zz;
+    p[3] = a.xy;
+    store2(p + 4, a.o);
+  }
+}
+// a -= sym(b g^T): the components b_r g_c of the layout (xx yy | zz | xy | xz yz)
+template <int DIM>
+SPHFRAC_SIMD_INLINE void sym_sub_outer(SymLanes<DIM> &a, const PairVec<DIM> &b, const PairVec<DIM> &g)
+{
+  a.d -= b.xy * g.xy;
+  a.xy -= b.x() * g.y();
+  if (DIM == 3) {
+    a.zz -= b.z * g.z;
+    a.o -= b.xy * splat2(g.z);
+  }
+}
+template <int DIM> SPHFRAC_SIMD_INLINE SymLanes<DIM> operator+(const SymLanes<DIM> &a, const SymLanes<DIM> &b)
+{
+  if (DIM == 2) return SymLanes<DIM>{a.d + b.d, 0.0, a.xy + b.xy, splat2(0.0)};
+  return SymLanes<DIM>{a.d + b.d, a.zz + b.zz, a.xy + b.xy, a.o + b.o};
+}
+// a += s b
+template <int DIM> SPHFRAC_SIMD_INLINE void sym_add_scaled(SymLanes<DIM> &a, double s, const SymLanes<DIM> &b)
+{
+  a.d += splat2(s) * b.d;
+  a.xy += s * b.xy;
+  if (DIM == 3) {
+    a.zz += s * b.zz;
+    a.o += splat2(s) * b.o;
+  }
+}
+// a -= p 1
+template <int DIM> SPHFRAC_SIMD_INLINE void sym_sub_diagonal(SymLanes<DIM> &a, double p)
+{
+  a.d -= splat2(p);
+  if (DIM == 3) a.zz -= p;
+}
+// m (a . g): rows (xx g_x + xy g_y) + xz g_z, (yy g_y + xy g_x) + yz g_z, (xz g_x + yz g_y) + zz g_z
+template <int DIM>
+SPHFRAC_SIMD_INLINE PairVec<DIM> sym_times_scaled(double m, const SymLanes<DIM> &a, const PairVec<DIM> &g)
+{
+  const v2d t = a.d * g.xy + splat2(a.xy) * swap2(g.xy);
+  if (DIM == 2) return PairVec<DIM>{splat2(m) * t, 0.0};
+  const v2d tz = a.o * g.xy;
+  return PairVec<DIM>{splat2(m) * (t + a.o * splat2(g.z)), m * ((tz[0] + tz[1]) + a.zz * g.z)};
+}
+
+/* ----------------------------------------------------------------------
+   the rate sums: per pair, for i (with V_j, m_j) and for j (with V_i, m_i)
+     L += V (v_j - v_i) g^T,  M -= V (x_i - x_j) g^T (symmetric part),
+     drho += m (v_i - v_j) . g,     g = grad_i W_ij = (dW/dr / r) (x_i - x_j),
+   written once, as a table: every field k of the accumulator record (AccRec) is a product
+     sum_k -= (V sd[left(k)]) rhs[right(k)]
+   of the difference of the two rate records, sd = (x_i - x_j, v_i - v_j, ..), and
+   rhs = (g, -(v_i - v_j) . g); left(k) = MASS: the mass m, unscaled.  (The negated operands give
+   the same bits as the formulas: negation is exact.)  A new sum is a new field of AccRec and its
+   two entries here.
+------------------------------------------------------------------------- */
+
+template <int DIM> struct RateTerms {
+  using RR = RateRec<DIM>;
+  using AR = AccRec<DIM>;
+  static constexpr int MASS = -1;     // left operand: the mass of the other particle
+  static constexpr int VDOTG = DIM;   // right operand: -(v_i - v_j) . g
+  static constexpr int left(int k)
+  {
+    return k < AR::M ? RR::V + (k - AR::L) / DIM : (k < AR::RHO ? RR::X + SymIdx<DIM>::row(k - AR::M) : MASS);
+  }
+  static constexpr int right(int k)
+  {
+    return k < AR::M ? (k - AR::L) % DIM : (k < AR::RHO ? SymIdx<DIM>::col(k - AR::M) : VDOTG);
+  }
+};
+
+// correct full's pass over the bonded pairs: the M fields of the table for one side, into m (the
+// M block of an accumulator record); d = x_i - x_j, g
+template <int DIM>
+SPHFRAC_SIMD_INLINE void correction_pair_add(double *m, double vol, const double *d, const double *g)
+{
+  using RT = RateTerms<DIM>;
+  using AR = AccRec<DIM>;
+  for (int k = AR::M; k < AR::RHO; k++) m[k - AR::M] -= (vol * d[RT::left(k) - RT::RR::X]) * g[RT::right(k)];
+}
+
+// The table's products on W lanes at a time: the W fields C W .. C W + W - 1 (chunk C) of the
+// record as one value.  RateLanes<DIM, W> holds what a width needs: Rec, a rate record (the
+// operand source), Rhs, the right operands, and the lane selections (shuffles) by the table.
+template <int DIM, int W> struct RateLanes;
+template <int DIM, int W, int C> struct RateChunk {
+  using RT = RateTerms<DIM>;
+  static constexpr int k(int t) { return C * W + t; }
+  // left operand's lane of sd (the mass lane: any, replaced below)
+  static constexpr int src(int t) { return RT::left(k(t)) == RT::MASS ? 0 : RT::left(k(t)); }
+  static constexpr bool has_mass(int t) { return RT::left(k(t)) == RT::MASS; }
+  // lane t of (l, the part of the record that holds the mass): the mass lane's mass, else l's
+  static constexpr int blend(int t) { return has_mass(t) ? W + (W == 4 ? 3 : RT::RR::M % W) : t; }
+  // right operand's lane of (g, the lanes of which the first is -(v_i - v_j) . g)
+  static constexpr int rhs(int t) { return RT::right(k(t)) == RT::VDOTG ? W : RT::right(k(t)); }
+};
+
+// one lane: the scalar loops (any DIM, any instruction set)
+template <int DIM> struct RateLanes<DIM, 1> {
+  using RR = RateRec<DIM>;
+  using V = double;
+  struct Rec {
+    double e[RR::N];
+  };
+  struct Rhs {
+    double e[DIM + 1];
+  };
+  static SPHFRAC_SIMD_INLINE Rec load_rec(const double *p)
+  {
+    Rec r;
+    for (int k = 0; k < RR::N; k++) r.e[k] = p[k];
+    return r;
+  }
+  static SPHFRAC_SIMD_INLINE Rec sub(const Rec &a, const Rec &b)
+  {
+    Rec r;
+    for (int k = 0; k < RR::N; k++) r.e[k] = a.e[k] - b.e[k];
+    return r;
+  }
+  static SPHFRAC_SIMD_INLINE V vol(const Rec &r) { return r.e[RR::VOL]; }
+  static SPHFRAC_SIMD_INLINE Rhs rhs(double fr, const Rec &sd)
+  {
+    Rhs q;
+    for (int c = 0; c < DIM; c++) q.e[c] = fr * sd.e[RR::X + c];
+    // (x, y) products as a pair of lanes, the order of the other widths' sums: no contraction
+    // with FMA
+    const v2d vxy = make2(sd.e[RR::V], sd.e[RR::V + 1]) * make2(q.e[0], q.e[1]);
+    double vg = vxy[0] + vxy[1];
+    if (DIM == 3) vg = vg + sd.e[RR::V + DIM - 1] * q.e[DIM - 1];
+    q.e[DIM] = -vg;
+    return q;
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V left(const Rec &sd, V volume, const Rec &other)
+  {
+    using CH = RateChunk<DIM, 1, C>;
+    return CH::has_mass(0) ? other.e[RR::M] : volume * sd.e[CH::src(0)];
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V right(const Rhs &q) { return q.e[RateTerms<DIM>::right(C)]; }
+  static SPHFRAC_SIMD_INLINE V load(const double *p) { return *p; }
+  static SPHFRAC_SIMD_INLINE void store(double *p, V v) { *p = v; }
+  static SPHFRAC_SIMD_INLINE V zero() { return 0.0; }
+};
+
+#if defined(__GNUC__) || defined(__clang__)
+// four lanes: a rate record as two quadruples, its first four values and its last four (2D: the
+// two overlap); lane r of the record is lane src4(r) of the pair (lo, hi)
+template <int DIM> struct RateLanes<DIM, 4> {
+  using RR = RateRec<DIM>;
+  using V = v4d;
+  struct Rec {
+    v4d lo, hi;
+  };
+  struct Rhs {
+    v4d g, x;
+  };
+  static_assert(RR::N >= 4 && RR::N <= 8, "a rate record is two quadruples");
+  static constexpr int src4(int r) { return r < 4 ? r : 4 + r - (RR::N - 4); }
+  static SPHFRAC_SIMD_INLINE Rec load_rec(const double *p) { return Rec{load4(p), load4(p + RR::N - 4)}; }
+  static SPHFRAC_SIMD_INLINE Rec sub(const Rec &a, const Rec &b) { return Rec{a.lo - b.lo, a.hi - b.hi}; }
+  static SPHFRAC_SIMD_INLINE V vol(const Rec &r)
+  {
+    constexpr int K = src4(RR::VOL);
+    return shuf4<K, K, K, K>(r.lo, r.hi);
+  }
+  static SPHFRAC_SIMD_INLINE Rhs rhs(double fr, const Rec &sd)
+  {
+    Rhs q;
+    q.g = splat4(fr) * sd.lo;    // lanes 0 .. DIM-1: g
+    constexpr int A = src4(RR::V), B = src4(RR::V + 1), C = src4(RR::V + DIM - 1);
+    const v4d vg = shuf4<A, B, C, A>(sd.lo, sd.hi) * q.g;
+    q.x = q.g;
+    q.x[0] = (DIM == 3) ? -((vg[0] + vg[1]) + vg[2]) : -(vg[0] + vg[1]);
+    return q;
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V left(const Rec &sd, V volume, const Rec &other)
+  {
+    using CH = RateChunk<DIM, 4, C>;
+    V l = volume * shuf4<src4(CH::src(0)), src4(CH::src(1)), src4(CH::src(2)), src4(CH::src(3))>(sd.lo, sd.hi);
+    // the mass lies in the second quadruple (lane 3)
+    static_assert(RR::M == RR::N - 1, "the mass is the last value of a rate record");
+    if (CH::has_mass(0) || CH::has_mass(1) || CH::has_mass(2) || CH::has_mass(3))
+      l = shuf4<CH::blend(0), CH::blend(1), CH::blend(2), CH::blend(3)>(l, other.hi);
+    return l;
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V right(const Rhs &q)
+  {
+    using CH = RateChunk<DIM, 4, C>;
+    return shuf4<CH::rhs(0), CH::rhs(1), CH::rhs(2), CH::rhs(3)>(q.g, q.x);
+  }
+  static SPHFRAC_SIMD_INLINE V load(const double *p) { return load4(p); }
+  static SPHFRAC_SIMD_INLINE void store(double *p, V v) { store4(p, v); }
+  static SPHFRAC_SIMD_INLINE V zero() { return splat4(0.0); }
+};
+
+// eight lanes: a 3D record as one octuple (broadcasts as lane shuffles, see sphfrac_simd.h)
+template <> struct RateLanes<3, 8> {
+  using RR = RateRec<3>;
+  using V = v8d;
+  using Rec = v8d;
+  struct Rhs {
+    v8d g, x;
+  };
+  static_assert(RR::N == 8, "a 3D rate record is one octuple");
+  static SPHFRAC_SIMD_INLINE Rec load_rec(const double *p) { return load8(p); }
+  static SPHFRAC_SIMD_INLINE Rec sub(const Rec &a, const Rec &b) { return a - b; }
+  static SPHFRAC_SIMD_INLINE V vol(const Rec &r)
+  {
+    constexpr int K = RR::VOL;
+    return shuf8<K, K, K, K, K, K, K, K>(r, r);
+  }
+  static SPHFRAC_SIMD_INLINE Rhs rhs(double fr, const Rec &sd)
+  {
+    Rhs q;
+    q.g = fr * sd;    // lanes 0-2: g
+    constexpr int A = RR::V;
+    const v8d vg = shuf8<A, A + 1, A + 2, A, A + 1, A + 2, A, A + 1>(sd, sd) * q.g;
+    q.x = q.g;
+    q.x[0] = -((vg[0] + vg[1]) + vg[2]);
+    return q;
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V left(const Rec &sd, V volume, const Rec &other)
+  {
+    using CH = RateChunk<3, 8, C>;
+    V l = volume * shuf8<CH::src(0), CH::src(1), CH::src(2), CH::src(3), CH::src(4), CH::src(5), CH::src(6),
+                         CH::src(7)>(sd, sd);
+    if (CH::has_mass(0) || CH::has_mass(1) || CH::has_mass(2) || CH::has_mass(3) || CH::has_mass(4) ||
+        CH::has_mass(5) || CH::has_mass(6) || CH::has_mass(7))
+      l = shuf8<CH::blend(0), CH::blend(1), CH::blend(2), CH::blend(3), CH::blend(4), CH::blend(5), CH::blend(6),
+                CH::blend(7)>(l, other);
+    return l;
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V right(const Rhs &q)
+  {
+    using CH = RateChunk<3, 8, C>;
+    return shuf8<CH::rhs(0), CH::rhs(1), CH::rhs(2), CH::rhs(3), CH::rhs(4), CH::rhs(5), CH::rhs(6), CH::rhs(7)>(
+        q.g, q.x);
+  }
+  static SPHFRAC_SIMD_INLINE V load(const double *p) { return load8(p); }
+  static SPHFRAC_SIMD_INLINE void store(double *p, V v) { store8(p, v); }
+  static SPHFRAC_SIMD_INLINE V zero() { return V{}; }
+};
+#endif
+
+// the table's chunks C .. NC-1 of one pair: i's sums (registers) and, with aj, j's record
+template <int DIM, int W, int C, int NC> struct RateChunks {
+  using LN = RateLanes<DIM, W>;
+  using V = typename LN::V;
+  static SPHFRAC_SIMD_INLINE void add(V *sum_i, double *aj, const typename LN::Rec &sd, const typename LN::Rhs &q,
+                                      V vol_j, const typename LN::Rec &rec_j, V vol_i,
+                                      const typename LN::Rec &rec_i)
+  {
+    const V r = LN::template right<C>(q);
+    sum_i[C] = sum_i[C] - LN::template left<C>(sd, vol_j, rec_j) * r;
+    if (aj) LN::store(aj + C * W, LN::load(aj + C * W) - LN::template left<C>(sd, vol_i, rec_i) * r);
+    RateChunks<DIM, W, C + 1, NC>::add(sum_i, aj, sd, q, vol_j, rec_j, vol_i, rec_i);
+  }
+};
+template <int DIM, int W, int NC> struct RateChunks<DIM, W, NC, NC> {
+  using LN = RateLanes<DIM, W>;
+  using V = typename LN::V;
+  static SPHFRAC_SIMD_INLINE void add(V *, double *, const typename LN::Rec &, const typename LN::Rhs &, V,
+                                      const typename LN::Rec &, V, const typename LN::Rec &)
+  {
+  }
+};
+
+// The rate sums of particle i (rate record pi, accumulator record ai) over its n interacting
+// pairs (neighbours cj, (dW/dr)/r fr), W fields at a time; j's sums into its record where to_j(j)
+template <int DIM, int W, class ToJ, class Prefetch>
+SPHFRAC_SIMD_INLINE void rate_sums_of(const double *P, double *a, const double *pi, double *ai, const int *cj,
+                                      const double *fr, int n, ToJ to_j, Prefetch prefetch)
+{
+  using LN = RateLanes<DIM, W>;
+  using V = typename LN::V;
+  using AR = AccRec<DIM>;
+  using RR = RateRec<DIM>;
+  static_assert(AR::N % W == 0, "the accumulator record is a whole number of lane groups (pad AccRec)");
+  constexpr int NC = AR::N / W;
+  const typename LN::Rec rec_i = LN::load_rec(pi);
+  const V vol_i = LN::vol(rec_i);
+  V sum[NC];
+  for (int c = 0; c < NC; c++) sum[c] = LN::zero();
+  for (int k = 0; k < n; k++) {
+    prefetch(k);
+    const int j = cj[k];
+    const typename LN::Rec rec_j = LN::load_rec(P + (size_t) RR::N * j);
+    const typename LN::Rec sd = LN::sub(rec_i, rec_j);
+    const typename LN::Rhs q = LN::rhs(fr[k], sd);
+    double *aj = to_j(j) ? a + (size_t) AR::N * j : nullptr;
+    RateChunks<DIM, W, 0, NC>::add(sum, aj, sd, q, LN::vol(rec_j), rec_j, vol_i, rec_i);
+  }
+  for (int c = 0; c < NC; c++) LN::store(ai + c * W, LN::load(ai + c * W) + sum[c]);
+}
+
+/* ----------------------------------------------------------------------
+   the momentum pair term
+------------------------------------------------------------------------- */
+
+// Monaghan viscosity for approaching pairs only (v_ij . x_ij = vx < 0), without a branch (its sign
+// is no branch the processor can predict): t = h min(vx, 0) is 0 for the others, and so is Pi.
+// With D = r^2 + eta^2, mu = t / D and Pi = (-alpha c mu + beta mu^2) / rho_avg, in one division
+// (ac = alpha c, rhosum = rho_i + rho_j):
+SPHFRAC_SIMD_INLINE double viscous_term(double vx, double r2, double hh, double bet, double ac, double eta2,
+                                        double rhosum)
+{
+  const double t = hh * ((vx < 0.0) ? vx : 0.0), D = r2 + eta2;
+  return 2.0 * t * (bet * t - ac * D) / (D * D * rhosum);
+}
+// viscous_term of a pair: d = x_i - x_j, vij = v_i - v_j
+template <int DIM>
+SPHFRAC_SIMD_INLINE double pair_viscosity(const PairVec<DIM> &d, const PairVec<DIM> &vij, double hh, double bet,
+                                          double ac, double eta2, double rhosum)
+{
+  return viscous_term(dot(vij, d), dot(d, d), hh, bet, ac, eta2, rhosum);
+}
+
+// f(w) = (w / w_dp)^n for a pair closer than the initial spacing (w > w_dp: the clumping signal;
+// a stretched lattice keeps its exact elastic response); false where no artificial stress acts
+SPHFRAC_SIMD_INLINE bool artificial_stress_weight(double w, double w_dp, double inv_w_dp, bool npow4, double np,
+                                                  double &fw)
+{
+  if (!(w > w_dp)) return false;
+  const double wr = w * inv_w_dp;
+  fw = npow4 ? (wr * wr) * (wr * wr) : pow(wr, np);
+  return true;
+}
+
+// What the force term needs of particle i, taken once per i (its force record pi)
+template <int DIM, int FULL> struct ForceSide {
+  using FR = ForceRec<DIM, FULL>;
+  const double *rec;
+  SymLanes<DIM> A, R;    // A: s/rho^2 (FULL: not used, see T in the record), R: artificial stress
+  double m;
+  explicit SPHFRAC_SIMD_INLINE ForceSide(const double *pi) :
+      rec(pi), A(FULL ? sym_zero<DIM>() : sym_load<DIM>(pi + FR::A)), R(sym_load<DIM>(pi + FR::R)), m(pi[FR::M])
+  {
+  }
+};
+
+// F_ij = m_i m_j (A_i + A_j + f(w) (R_i + R_j) - Pi_ij 1) . g   (correct full: A_i + A_j replaced
+// by (T_i + T_j) . g with T = (s/rho^2) B^T, general); the force on i, -F_ij on j.  pj: j's
+// force record, has_fw: whether the artificial stress acts (weight fw), pv = Pi_ij.
+template <int DIM, int FULL>
+SPHFRAC_SIMD_INLINE PairVec<DIM> pair_force(const ForceSide<DIM, FULL> &I, const double *pj,
+                                            const PairVec<DIM> &g, bool has_fw, double fw, double pv)
+{
+  using FR = ForceRec<DIM, FULL>;
+  SymLanes<DIM> A = FULL ? sym_zero<DIM>() : I.A + sym_load<DIM>(pj + FR::A);
+  if (has_fw) sym_add_scaled(A, fw, I.R + sym_load<DIM>(pj + FR::R));
+  sym_sub_diagonal(A, pv);
+  const double mm = I.m * pj[FR::M];
+  PairVec<DIM> f = sym_times_scaled(mm, A, g);
+  if (FULL) {
+    double fa[DIM];
+    for (int a = 0; a < DIM; a++) {
+      double sum = 0.0;
+      for (int c = 0; c < DIM; c++) sum += (I.rec[FR::A + DIM * a + c] + pj[FR::A + DIM * a + c]) * g[c];
+      fa[a] = (a < 2 ? f.xy[a] : f.z) + mm * sum;
+    }
+    f.xy = make2(fa[0], fa[1]);
+    if (DIM == 3) f.z = fa[DIM - 1];
+  }
+  return f;
+}
+
+}    // namespace SPHFRAC_NS
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+#endif
