@@ -274,6 +274,13 @@ class PairSPHFrac : public Pair {
   // Instruction sets of the pair loops: the template argument of the loops in
   // pair_sphfrac_loops.h (which test it where an ISA has a body of its own)
   enum { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
+  // the lanes of the rate sums per instruction set (RateLanes, sphfrac_pair_terms.h): one in the
+  // default loops (any processor), four with AVX2 (a rate record as two quadruples), eight in 3D
+  // with AVX-512 (a 3D record as one octuple; the 2D record of 6 values stays on four)
+  template <int DIM, int ISA> static constexpr int rate_lanes()
+  {
+    return (ISA == ISA_GENERIC) ? 1 : ((ISA == ISA_AVX512 && DIM == 3) ? 8 : 4);
+  }
   // One set of pair loops: the range functions of pair_sphfrac_loops.h instantiated for one
   // instruction set, in a unit of its own (sphfrac_isa_unit.h) or, for the build's default
   // target, in pair_sphfrac.cpp.  The passes call the chosen set through these pointers; the

@@ -10,6 +10,9 @@
    The default and AVX2 loops execute the same IEEE operations, so their
    results are the same bits; the FMA and AVX-512 loops fuse multiplies and
    adds (one rounding instead of two), so theirs differ in the last bits.
+   The physics of each pair is not here but in sphfrac_pair_terms.h (the
+   bonding rule, the rate-sum table, viscosity, artificial stress, the force
+   pair term), which every loop below and every instruction set calls.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_PAIR_SPHFRAC_LOOPS_H
@@ -161,8 +164,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
     }
     if (!ACC) continue;
     // stage 2: the sums over the interacting pairs (rate_sums_of, sphfrac_pair_terms.h): i's in
-    // registers, j's into its record; on 4 lanes (AVX2), 3D on 8 (AVX-512), else one
-    constexpr int W = (ISA == ISA_GENERIC) ? 1 : (ISA == ISA_AVX512 && DIM == 3 ? 8 : 4);
+    // registers, j's into its record, rate_lanes<DIM, ISA>() fields at a time
+    constexpr int W = rate_lanes<DIM, ISA>();
     for (int ii = ib; ii < ie; ii++) {
       const int i = ilist[ii];
       if (mode[i] != MODE_INTACT) continue;    // (no pairs kept)

@@ -270,8 +270,9 @@ template <int DIM> struct RateLanes<DIM, 4> {
     q.g = splat4(fr) * sd.lo;    // lanes 0 .. DIM-1: g
     constexpr int A = src4(RR::V), B = src4(RR::V + 1), C = src4(RR::V + DIM - 1);
     const v4d vg = shuf4<A, B, C, A>(sd.lo, sd.hi) * q.g;
-    q.x = q.g;
-    q.x[0] = (DIM == 3) ? -((vg[0] + vg[1]) + vg[2]) : -(vg[0] + vg[1]);
+    // (a broadcast: a lane inserted into a vector goes through memory)
+    const double x = (DIM == 3) ? -((vg[0] + vg[1]) + vg[2]) : -(vg[0] + vg[1]);
+    q.x = v4d{x, x, x, x};
     return q;
   }
   template <int C> static SPHFRAC_SIMD_INLINE V left(const Rec &sd, V volume, const Rec &other)
@@ -316,8 +317,8 @@ template <> struct RateLanes<3, 8> {
     q.g = fr * sd;    // lanes 0-2: g
     constexpr int A = RR::V;
     const v8d vg = shuf8<A, A + 1, A + 2, A, A + 1, A + 2, A, A + 1>(sd, sd) * q.g;
-    q.x = q.g;
-    q.x[0] = -((vg[0] + vg[1]) + vg[2]);
+    const double x = -((vg[0] + vg[1]) + vg[2]);
+    q.x = v8d{x, x, x, x, x, x, x, x};
     return q;
   }
   template <int C> static SPHFRAC_SIMD_INLINE V left(const Rec &sd, V volume, const Rec &other)
@@ -343,27 +344,41 @@ template <> struct RateLanes<3, 8> {
 };
 #endif
 
-// the table's chunks C .. NC-1 of one pair: i's sums (registers) and, with aj, j's record
+// the table's chunks C .. NC-1 of one pair: i's sums (registers) and, where to_j, j's record aj;
+// zero and flush: i's sums set to 0, added to i's record
 template <int DIM, int W, int C, int NC> struct RateChunks {
   using LN = RateLanes<DIM, W>;
   using V = typename LN::V;
-  static SPHFRAC_SIMD_INLINE void add(V *sum_i, double *aj, const typename LN::Rec &sd, const typename LN::Rhs &q,
-                                      V vol_j, const typename LN::Rec &rec_j, V vol_i,
-                                      const typename LN::Rec &rec_i)
+  using Rec = typename LN::Rec;
+  static SPHFRAC_SIMD_INLINE void add(V *sum_i, bool to_j, double *aj, const Rec &sd, const typename LN::Rhs &q,
+                                      V vol_j, const Rec &rec_j, V vol_i, const Rec &rec_i)
   {
     const V r = LN::template right<C>(q);
     sum_i[C] = sum_i[C] - LN::template left<C>(sd, vol_j, rec_j) * r;
-    if (aj) LN::store(aj + C * W, LN::load(aj + C * W) - LN::template left<C>(sd, vol_i, rec_i) * r);
-    RateChunks<DIM, W, C + 1, NC>::add(sum_i, aj, sd, q, vol_j, rec_j, vol_i, rec_i);
+    if (to_j) LN::store(aj + C * W, LN::load(aj + C * W) - LN::template left<C>(sd, vol_i, rec_i) * r);
+    RateChunks<DIM, W, C + 1, NC>::add(sum_i, to_j, aj, sd, q, vol_j, rec_j, vol_i, rec_i);
+  }
+  static SPHFRAC_SIMD_INLINE void zero(V *sum)
+  {
+    sum[C] = LN::zero();
+    RateChunks<DIM, W, C + 1, NC>::zero(sum);
+  }
+  static SPHFRAC_SIMD_INLINE void flush(double *ai, const V *sum)
+  {
+    LN::store(ai + C * W, LN::load(ai + C * W) + sum[C]);
+    RateChunks<DIM, W, C + 1, NC>::flush(ai, sum);
   }
 };
 template <int DIM, int W, int NC> struct RateChunks<DIM, W, NC, NC> {
   using LN = RateLanes<DIM, W>;
   using V = typename LN::V;
-  static SPHFRAC_SIMD_INLINE void add(V *, double *, const typename LN::Rec &, const typename LN::Rhs &, V,
-                                      const typename LN::Rec &, V, const typename LN::Rec &)
+  using Rec = typename LN::Rec;
+  static SPHFRAC_SIMD_INLINE void add(V *, bool, double *, const Rec &, const typename LN::Rhs &, V, const Rec &, V,
+                                      const Rec &)
   {
   }
+  static SPHFRAC_SIMD_INLINE void zero(V *) {}
+  static SPHFRAC_SIMD_INLINE void flush(double *, const V *) {}
 };
 
 // The rate sums of particle i (rate record pi, accumulator record ai) over its n interacting
@@ -381,17 +396,17 @@ SPHFRAC_SIMD_INLINE void rate_sums_of(const double *P, double *a, const double *
   const typename LN::Rec rec_i = LN::load_rec(pi);
   const V vol_i = LN::vol(rec_i);
   V sum[NC];
-  for (int c = 0; c < NC; c++) sum[c] = LN::zero();
+  RateChunks<DIM, W, 0, NC>::zero(sum);
   for (int k = 0; k < n; k++) {
     prefetch(k);
     const int j = cj[k];
     const typename LN::Rec rec_j = LN::load_rec(P + (size_t) RR::N * j);
     const typename LN::Rec sd = LN::sub(rec_i, rec_j);
     const typename LN::Rhs q = LN::rhs(fr[k], sd);
-    double *aj = to_j(j) ? a + (size_t) AR::N * j : nullptr;
-    RateChunks<DIM, W, 0, NC>::add(sum, aj, sd, q, LN::vol(rec_j), rec_j, vol_i, rec_i);
+    RateChunks<DIM, W, 0, NC>::add(sum, to_j(j), a + (size_t) AR::N * j, sd, q, LN::vol(rec_j), rec_j, vol_i,
+                                   rec_i);
   }
-  for (int c = 0; c < NC; c++) LN::store(ai + c * W, LN::load(ai + c * W) + sum[c]);
+  RateChunks<DIM, W, 0, NC>::flush(ai, sum);
 }
 
 /* ----------------------------------------------------------------------
