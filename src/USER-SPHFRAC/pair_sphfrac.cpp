@@ -34,6 +34,7 @@
 #include "sphfrac_hetero.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
+#include "sphfrac_pair_terms.h"
 #include "sphfrac_records.h"
 #include "sphfrac_simd.h"
 #include "pair_sphfrac_loops.h"
@@ -66,7 +67,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     dtcheck(DtCheck::ERROR), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), hetero_m(0.0), hetero_corr(0.0), hetero_seed(0.0), hfield(nullptr),
     idx_fstr(-1), hetero_fmin(1.0), comm_fstr(0), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
     fpar(nullptr), prefailed(nullptr), friction(nullptr), cohesion(nullptr), lam(nullptr), shear(nullptr),
-    cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
+    cp(nullptr), dp(nullptr), w_spacing(nullptr), inv_w_spacing(nullptr), alpha_c_mean(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
     rstore_ok(nullptr), rstore_on(0), face_history(nullptr), fluid(nullptr), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
@@ -85,7 +86,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   comm_chosen = 0;
   loops = nullptr;    // chosen at init (choose_isa)
   bonds_stale = 1;
-  rpk = fpk = corr_pk = nullptr;    // (rate_prepare, force_prepare, correction_pass)
+  rate_records = force_records = corr_pk = nullptr;    // (rate_prepare, force_prepare, correction_pass)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
   for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
 }
@@ -109,9 +110,9 @@ PairSPHFrac::~PairSPHFrac()
     memory->destroy(shear);
     memory->destroy(cp);
     memory->destroy(dp);
-    memory->destroy(wdp);
-    memory->destroy(iwdp);
-    memory->destroy(acbar);
+    memory->destroy(w_spacing);
+    memory->destroy(inv_w_spacing);
+    memory->destroy(alpha_c_mean);
   }
   memory->destroy(acc);
   memory->destroy(Bg);
@@ -493,12 +494,12 @@ void PairSPHFrac::compute(int eflag, int vflag)
     const int inum = list->inum;
     pairoff.assign(inum + 1, 0);
     for (int ii = 0; ii < inum; ii++) pairoff[ii + 1] = pairoff[ii] + list->numneigh[list->ilist[ii]];
-    pw.resize(pairoff[inum]);
-    pfr.resize(pairoff[inum]);
-    pjx.resize(pairoff[inum] + PREFETCH_PAIRS);    // (the 3D loops prefetch this far ahead)
-    ppos.resize(pairoff[inum]);
-    pnb.assign(inum, 0);
-    pstart.assign(inum, 0);
+    pair_w.resize(pairoff[inum]);
+    pair_dw_over_r.resize(pairoff[inum]);
+    pair_j.resize(pairoff[inum] + PREFETCH_PAIRS);    // (the 3D loops prefetch this far ahead)
+    pair_list_pos.resize(pairoff[inum]);
+    pair_count.assign(inum, 0);
+    pair_start.assign(inum, 0);
     list_epoch++;
     if (!seg.empty()) build_pair_cuts();
     if (crackcut > 0.0) {
@@ -608,8 +609,8 @@ void PairSPHFrac::accumulate_pairs(const std::function<void(int, int, double *)>
 void PairSPHFrac::rate_prepare()
 {
   const int nall = atom->nlocal + atom->nghost;
-  rpack.resize((size_t) (dim == 2 ? RateRec<2>::N : RateRec<3>::N) * (nall > 0 ? nall : 1) + 8);
-  rpk = align64(rpack.data());
+  rate_record_store.resize((size_t) (dim == 2 ? RateRec<2>::N : RateRec<3>::N) * (nall > 0 ? nall : 1) + 8);
+  rate_records = align64(rate_record_store.data());
 }
 
 void PairSPHFrac::rate_zero_range(double *a, int from, int to)
@@ -760,8 +761,8 @@ template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, doub
   const int *ilist = list->ilist;
   const bool recheck = recheck_cuts;
   const unsigned char *cut = paircut.data();
-  const int *cj = pjx.data(), *cpos = ppos.data();
-  const double *cfr = pfr.data();
+  const int *cj = pair_j.data(), *cpos = pair_list_pos.data();
+  const double *cfr = pair_dw_over_r.data();
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
     const double *ci = C + (size_t) CorrRec::N * i;
@@ -773,8 +774,8 @@ template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, doub
     // 2D: (xx, yy), xy; 3D: (xx, yy), zz, xy, (xz, yz)
     v2d Md = load2(Mi), Mz = (DIM == 3) ? load2(Mi + 4) : splat2(0.0);
     double Mxy = Mi[DIM == 2 ? 2 : 3], Mzz = (DIM == 3) ? Mi[2] : 0.0;
-    const int off = pairoff[ii], cs = pstart[ii];
-    for (int k = cs; k < cs + pnb[ii]; k++) {
+    const int off = pairoff[ii], cs = pair_start[ii];
+    for (int k = cs; k < cs + pair_count[ii]; k++) {
       // the records of the neighbour PREFETCH_PAIRS pairs ahead (the compacted arrays are padded)
       prefetch_64(C + (size_t) CorrRec::N * cj[k + PREFETCH_PAIRS]);
       prefetch_64(a + (size_t) AR::N * cj[k + PREFETCH_PAIRS] + AR::M);
@@ -845,14 +846,14 @@ void PairSPHFrac::run_force(double **v)
 void PairSPHFrac::force_prepare()
 {
   const int nall = atom->nlocal + atom->nghost;
-  fpack.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1) + 8);
-  fpk = align64(fpack.data());
+  force_record_store.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1) + 8);
+  force_records = align64(force_record_store.data());
   ensure_kernel_cache();
   // a particle (local or ghost) that failed since the rate loop (this step's update, the
   // non-local step, another rank's update through the forward comm) still has its pairs in the
   // compacted lists (its rate record is not FAR_AWAY): then the force loop checks the modes
   const int *mode = atom->ivector[idx_mode];
-  const double *P = rpk;
+  const double *P = rate_records;
   const size_t nrec = (dim == 2) ? RateRec<2>::N : RateRec<3>::N;
   bonds_stale = 0;
   for (int i = 0; i < nall; i++)
@@ -1048,9 +1049,9 @@ double PairSPHFrac::memory_usage()
 {
   double bytes = (double) nmax * (AccRec<3>::N + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
   if (rstore_ok) bytes += (double) nmax;
-  bytes += (double) (rpack.capacity() + fpack.capacity() + corr_rec.capacity() + pw.capacity() + pfr.capacity()) *
-           sizeof(double);
-  bytes += (double) (pnb.capacity() + pstart.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
+  bytes += (double) (rate_record_store.capacity() + force_record_store.capacity() + corr_rec.capacity() +
+                     pair_w.capacity() + pair_dw_over_r.capacity()) * sizeof(double);
+  bytes += (double) (pair_count.capacity() + pair_start.capacity() + pair_j.capacity() + pair_list_pos.capacity()) * sizeof(int);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
   bytes += (double) (near_off.capacity() + near_j.capacity() + near_pos.capacity()) * sizeof(int);
   bytes += (double) near_x0.capacity() * sizeof(double);

@@ -122,7 +122,8 @@ class PairSPHFrac : public Pair {
   int *prefailed;
   double *friction, *cohesion;    // crack faces: Coulomb friction coefficient and cohesion (Pa) per type
   double *lam, *shear, *cp, *dp;
-  double **wdp, **iwdp, **acbar;    // W at the initial spacing, its inverse, alpha x mean sound speed
+  // per type pair: W at the initial spacing, its inverse, alpha x mean sound speed
+  double **w_spacing, **inv_w_spacing, **alpha_c_mean;
 
   // derived
   double dt_stable, cpmax;
@@ -168,20 +169,21 @@ class PairSPHFrac : public Pair {
   template <int DIM> void face_pair_force(int i, int j, int ii, int jj, const double *d, double r2, double Vi,
                                           double Vj, int itype, int jtype, double *fp);
   // the interacting (kernel) pairs of this step's rate loop, compacted per list entry ii at
-  // pstart[ii] .. pstart[ii] + pnb[ii] - 1 in list order (pstart[ii] <= pairoff[ii]: the pairs of a
-  // block of entries follow each other): neighbour index, list position (kept only with cuts or
-  // contact), W, (dW/dr)/r
-  std::vector<int> pnb, pstart, pjx, ppos;
-  std::vector<double> pw, pfr;
+  // pair_start[ii] .. pair_start[ii] + pair_count[ii] - 1 in list order (pair_start[ii] <=
+  // pairoff[ii]: the pairs of a block of entries follow each other): neighbour index, list
+  // position (kept only with cuts or contact), W, (dW/dr)/r
+  std::vector<int> pair_count, pair_start, pair_j, pair_list_pos;
+  std::vector<double> pair_w, pair_dw_over_r;
   // per-atom records (local + ghost) streamed by the pair loops, packed once per step:
   // rate loop x, v, m/rho, m; force loop x, v, rho, m, s/rho^2, artificial stress
-  // (rpk, fpk: the first 64-byte aligned element of each, where the records start)
-  std::vector<double> rpack, fpack;
-  double *rpk, *fpk;
+  // (rate_records, force_records: the first 64-byte aligned element of each, where the records
+  // start)
+  std::vector<double> rate_record_store, force_record_store;
+  double *rate_records, *force_records;
   // correct full: x, y, z, m/rho (0 where not intact) of every atom after the update
   std::vector<double> corr_rec;
   double *corr_pk;
-  int cache_valid;                // pw/pfr hold this step's values
+  int cache_valid;                // pair_w/pair_dw_over_r hold this step's values
   int bonds_stale;                // a particle of the compacted pairs failed since the rate loop
   int list_epoch;                 // counts the rebuilds of the per-pair arrays (new neighbor list)
   // the list entries the rate loop looks at: those closer than the support 2h plus a margin at
@@ -330,6 +332,13 @@ class PairSPHFrac : public Pair {
   // Instruction sets of the pair loops: the template argument of the loops in
   // pair_sphfrac_loops.h (which test it where an ISA has a body of its own)
   enum IsaId : int { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
+  // the lanes of the rate sums per instruction set (RateLanes, sphfrac_pair_terms.h): one in the
+  // default loops (any processor), four with AVX2 (a rate record as two quadruples), eight in 3D
+  // with AVX-512 (a 3D record as one octuple; the 2D record of 6 values stays on four)
+  template <int DIM, int ISA> static constexpr int rate_lanes()
+  {
+    return (ISA == ISA_GENERIC) ? 1 : ((ISA == ISA_AVX512 && DIM == 3) ? 8 : 4);
+  }
   // One set of pair loops: the range functions of pair_sphfrac_loops.h instantiated for one
   // instruction set, in a unit of its own (sphfrac_isa_unit.h) or, for the build's default
   // target, in pair_sphfrac.cpp.  The passes call the chosen set through these pointers; the
