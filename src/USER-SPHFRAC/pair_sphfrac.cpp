@@ -27,6 +27,7 @@
 
 #include "pair_sphfrac.h"
 
+#include "fix_sphfrac_insitu.h"
 #include "fix_sphfrac_platen.h"
 #include "fix_sphfrac_pull.h"
 #include "sphfrac_compat.h"
@@ -201,11 +202,14 @@ void PairSPHFrac::init_style()
   // the package's loading devices, whose work enters the blow-up check
   pulls.clear();
   platens.clear();
+  insitu.clear();
   for (int k = 0; k < modify->nfix; k++) {
     if (strcmp(modify->fix[k]->style, "sphfrac/pull") == 0)
       pulls.push_back(dynamic_cast<FixSPHFracPull *>(modify->fix[k]));
     if (strcmp(modify->fix[k]->style, "sphfrac/platen") == 0)
       platens.push_back(dynamic_cast<FixSPHFracPlaten *>(modify->fix[k]));
+    if (strcmp(modify->fix[k]->style, "sphfrac/insitu") == 0)
+      insitu.push_back(dynamic_cast<FixSPHFracInsitu *>(modify->fix[k]));
   }
 
   // failure criterion: per type, the coefficients of the selected criterion (converted where
@@ -364,7 +368,11 @@ void PairSPHFrac::init_new_atoms()
       if (mode[i] != MODE_UNSET) continue;
       const int t = type[i];
       rho[i] = rho0[t];
-      for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = 0.0;
+      // the initial stress: zero, or the in-situ stress of a fix sphfrac/insitu (the last one whose
+      // group holds the atom)
+      double s0[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+      for (const auto *fi : insitu) fi->initial_stress(i, s0);
+      for (int k = 0; k < 6; k++) atom->dvector[idx_s[k]][i] = s0[k];
       atom->dvector[idx_tfail][i] = -1.0;
       for (int k = 0; k < 3; k++) atom->dvector[idx_cn[k]][i] = 0.0;
       for (int k = 0; k < 3; k++) atom->dvector[idx_vh[k]][i] = atom->v[i][k];
@@ -447,6 +455,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
   update_near_list();
   cache_valid = 0;
   recheck_cuts = 0;
+  fluid_cluster(update->setupflag);
 
   // at setup the state is as stored (no update), and the viscous forces use the half-step
   // velocities of the last step (d_vh*), so a restarted run continues exactly

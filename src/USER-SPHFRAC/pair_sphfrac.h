@@ -135,6 +135,7 @@ class PairSPHFrac : public Pair {
   void build_face_list();
   void faces_prepare(int setup);
   void faces_measure();
+  void fluid_cluster(int setup);    // the cluster of fix sphfrac/fluid inject (pair_sphfrac_cluster.cpp)
   template <int DIM> void face_pair_force(int i, int j, int ii, int jj, const double *d, double r2, double Vi,
                                           double Vj, int itype, int jtype, double *fp);
   // the interacting (kernel) pairs of this step's rate loop, compacted per list entry ii at
@@ -176,6 +177,7 @@ class PairSPHFrac : public Pair {
   // s1 = largest principal stress, elig = may fail (failgroup), tag = tie-break of the localisation
   struct PackedAtom {
     double x[3], m, rho, s[6], s1;
+    double pf;    // fluid pressure on the particle as a face of a pressurised cut (effective stress)
     tagint tag;
     int idx, elig;
   };
@@ -232,6 +234,7 @@ class PairSPHFrac : public Pair {
   int esum_ready;
   std::vector<class FixSPHFracPull *> pulls;
   std::vector<class FixSPHFracPlaten *> platens;
+  std::vector<class FixSPHFracInsitu *> insitu;    // initial stress of new atoms (fix sphfrac/insitu)
   void check_atoms();
   void check_spacing();
   void check_energy();

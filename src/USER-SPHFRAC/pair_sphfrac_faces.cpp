@@ -53,6 +53,9 @@ void PairSPHFrac::faces_init()
     if (seg.empty())
       error->all(FLERR, "fix sphfrac/fluid needs the fissures of pair_style sphfrac's 'fissures' keyword");
     fluid->attach(seg.size() / segstride);
+    if (fluid->injecting() && failure_on && !(crackcut > 0.0))
+      error->all(FLERR, "fix sphfrac/fluid inject needs pair_style sphfrac crackcut (the fluid fills the crack "
+                 "cuts of the failed particles), or failure no");
   }
   if (!faces_on()) return;
   face_history = dynamic_cast<FixNeighHistory *>(SPHFRAC_NS::find_fix(modify, FACE_HISTORY_ID));
@@ -92,7 +95,7 @@ void PairSPHFrac::build_face_list()
 
 void PairSPHFrac::faces_prepare(int setup)
 {
-  if (fluid) fluid->begin_step(elapsed_time());
+  if (fluid) fluid->begin_step(elapsed_time(), setup != 0);
   if (!face_history) return;
   double **x = atom->x;
   const int *ilist = list->ilist;
@@ -118,7 +121,8 @@ void PairSPHFrac::faces_measure()
 {
   if (!fluid) return;
   const int nseg = seg.size() / segstride;
-  std::vector<double> vol(nseg, 0.0), all(nseg, 0.0);
+  // per fissure, then the wet crack cuts of an injection's cluster
+  std::vector<double> vol(nseg + 1, 0.0), all(nseg + 1, 0.0);
   double **x = atom->x;
   const int *type = atom->type;
   const double *mass = atom->mass;
@@ -131,8 +135,10 @@ void PairSPHFrac::faces_measure()
   for (size_t m = 0; m < face_ii.size(); m++) {
     const int ii = face_ii[m], jj = face_jj[m];
     const int who = facewho[pairoff[ii] + jj];
-    if (who < 0) continue;
     const int i = ilist[ii], j = firstneigh[i][jj] & NEIGHMASK;
+    // the crack cuts of failed particles count for the cluster of an injection once wet
+    const bool wetcrack = who < 0 && fluid->injecting() && fluid->particle_wet(-(who + 2));
+    if (who < 0 && !wetcrack) continue;
     double d[3] = {0.0, 0.0, 0.0}, r2 = 0.0;
     for (int k = 0; k < dim; k++) {
       d[k] = x[i][k] - x[j][k];
@@ -142,10 +148,14 @@ void PairSPHFrac::faces_measure()
     const double *hv = face_history ? face_history->firstvalue[i] + FACE_HISTORY * jj : nullptr;
     if (!hv) continue;
     double nraw[3] = {0.0, 0.0, 0.0}, n[3];
-    const double *s = &seg[segstride * who];
-    if (segstride == 4) segment_normal(s, nraw);
-    else
-      for (int k = 0; k < 3; k++) nraw[k] = s[3 + k];
+    if (who >= 0) {
+      const double *s = &seg[segstride * who];
+      if (segstride == 4) segment_normal(s, nraw);
+      else
+        for (int k = 0; k < 3; k++) nraw[k] = s[3 + k];
+    } else {
+      for (int k = 0; k < 3; k++) nraw[k] = atom->dvector[idx_cn[k]][-(who + 2)];
+    }
     if (!face_orient(dim, nraw, hv, n)) continue;
     const double r = sqrt(r2);
     double w, dwdr;
@@ -157,8 +167,19 @@ void PairSPHFrac::faces_measure()
     const double un = face_opening(dim, n, u);
     // a pair with a ghost is on both ranks' lists without newton
     const double share = (newton || j < nlocal) ? 1.0 : 0.5;
-    if (un > 0.0) vol[who] += share * a * un;
+    if (un > 0.0) {
+      if (who >= 0) vol[who] += share * a * un;
+      else vol[nseg] += share * a * un;
+    }
   }
-  if (nseg) MPI_Allreduce(vol.data(), all.data(), nseg, MPI_DOUBLE, MPI_SUM, world);
+  if (nseg) MPI_Allreduce(vol.data(), all.data(), nseg + 1, MPI_DOUBLE, MPI_SUM, world);
+  // the cluster: its wet fissures and the wet crack cuts
+  double vcluster = all[nseg];
+  all.resize(nseg);
+  if (fluid->injecting()) {
+    for (int k = 0; k < nseg; k++)
+      if (fluid->fissure_is_wet(k)) vcluster += all[k];
+    fluid->set_cluster_volume(vcluster, update->setupflag);
+  }
   fluid->set_volumes(all, update->setupflag);
 }

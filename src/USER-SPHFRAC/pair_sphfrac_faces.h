@@ -56,7 +56,13 @@ void PairSPHFrac::face_pair_force(int i, int j, int ii, int jj, const double *d,
     for (int k = 0; k < DIM; k++) u[k] = d[k] - hv[k];
     face_contact(DIM, n, u, hv + 3, a, facelaw[itype * (atom->ntypes + 1) + jtype], f, hv + 6);
   }
-  if (fluid && who >= 0) face_pressure(DIM, n, fluid->pressure_of(who), a, f);
+  if (fluid) {
+    // a fissure's pressure, or the cluster's on the crack cut of a wet failed particle
+    const double p = (who >= 0) ? fluid->pressure_of(who)
+                                : (fluid->injecting() && fluid->particle_wet(-(who + 2))) ? fluid->cluster_pressure()
+                                                                                          : 0.0;
+    if (p != 0.0) face_pressure(DIM, n, p, a, f);
+  }
   for (int k = 0; k < DIM; k++) fp[k] = f[k];
 }
 

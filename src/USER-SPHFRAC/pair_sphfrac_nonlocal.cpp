@@ -13,6 +13,8 @@
 
 #include "pair_sphfrac.h"
 
+#include "fix_sphfrac_fluid.h"
+
 #include "sphfrac_compat.h"
 #include "sphfrac_failure_models.h"
 #include "sphfrac_physics.h"
@@ -115,6 +117,7 @@ void PairSPHFrac::bin_atoms(double cut)
       // the same function on the same stress for local and ghost atoms: identical on every rank
       double s3;
       principal_extremes(p.s, planar, p.s1, s3);
+      p.pf = fluid ? fluid->pore_pressure(i) : 0.0;
       p.tag = atom->tag[i];
       p.elig = (amask[i] & failbit) ? 1 : 0;
       p.idx = i;
@@ -238,6 +241,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         const FailureParams &fp = fpar[type[i]];
         const double R2 = fp.radius * fp.radius;
         double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
+        double pore = 0.0;    // the largest fluid pressure on a cut face in the disc
         // localisation: the intact particle of the disc that may fail with the largest local s1
         const PackedAtom *best = nullptr;
         const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
@@ -268,11 +272,16 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
                   sum[4] += wv * pj->s[4];
                   sum[5] += wv * pj->s[5];
                 }
+                if (pj->pf > pore) pore = pj->pf;
                 if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
               }
             }
         double *a = &savg[6 * (size_t) i];
         for (int q = 0; q < 6; q++) a[q] = sum[q] / wsum;
+        // effective stress: a fluid-filled crack in the disc adds its pressure to the normal stresses
+        // (doc: the fluid in the process zone; the superposition of a pressurised crack)
+        if (pore > 0.0)
+          for (int q = 0; q < 3; q++) a[q] += pore;
         double s3;
         FailureInput in;
         in.s1 = s1loc[i];
@@ -304,7 +313,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
   for_pieces(nlocal, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
       const bool cand = anyhot && candidate[i];
-      if (cand && chosen[i] > 0.0 && nonlocal_chosen_fails(s1loc[i], fpar[type[i]])) newmode[i] = MODE_TENSILE;
+      if (cand && chosen[i] > 0.0 && nonlocal_chosen_fails(s1loc[i] + (fluid ? fluid->pore_pressure(i) : 0.0), fpar[type[i]])) newmode[i] = MODE_TENSILE;
       if (!cand && mode[i] == MODE_INTACT && (amask[i] & failbit)) {
         FailureInput in;
         in.s1 = s1loc[i];

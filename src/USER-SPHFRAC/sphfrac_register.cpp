@@ -6,6 +6,7 @@
 
 #include "compute_sphfrac_status.h"
 #include "fix_sphfrac_fluid.h"
+#include "fix_sphfrac_insitu.h"
 #include "fix_sphfrac_print.h"
 #include "fix_sphfrac_platen.h"
 #include "fix_sphfrac_pull.h"
@@ -49,6 +50,11 @@ static Fix *fix_sphfrac_platen_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *fix_sphfrac_fluid_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixSPHFracFluid(lmp, argc, argv);
+}
+
+static Fix *fix_sphfrac_insitu_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHFracInsitu(lmp, argc, argv);
 }
 
 static Compute *compute_sphfrac_status_creator(LAMMPS *lmp, int argc, char **argv)
@@ -99,6 +105,12 @@ void SPHFRAC_NS::register_styles(void *lmp, void *handle, lammpsplugin_regfunc r
   plugin.name = "sphfrac/fluid";
   plugin.info = "USER-SPHFRAC fix style sphfrac/fluid v0.1.0";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sphfrac_fluid_creator;
+  (*regfunc)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sphfrac/insitu";
+  plugin.info = "USER-SPHFRAC fix style sphfrac/insitu v0.1.0";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sphfrac_insitu_creator;
   (*regfunc)(&plugin, lmp);
 
   plugin.style = "compute";
