@@ -26,6 +26,10 @@ sphfrac_deck_test_program(test_styles unit/test_styles.cpp)
 add_test(NAME styles.serial COMMAND test_styles)
 add_test(NAME styles.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_styles> --gtest_filter=Mpi*:Smoke*)
 
+sphfrac_deck_test_program(test_hydrofrac unit/test_hydrofrac.cpp)
+add_test(NAME hydrofrac.serial COMMAND test_hydrofrac --gtest_filter=-Mpi*)
+add_test(NAME hydrofrac.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_hydrofrac> --gtest_filter=Mpi*)
+
 sphfrac_deck_test_program(test_validation unit/test_validation.cpp)
 add_test(NAME validation COMMAND test_validation)
 

@@ -4,7 +4,7 @@
    fix ID group sphfrac/insitu keyword value ...
      sxx V, syy V, szz V, sxy V, sxz V, syz V = in-situ stress components
        (Pa, tension positive: compression is negative; unset ones are 0)
-     surface auto | GROUP-ID = the atoms that carry the balancing forces:
+     surface auto | none | GROUP-ID = the atoms that carry the balancing forces:
        auto (default) = the atoms of the fix group within 'depth' of the
        faces of the group's bounding box (non-periodic directions only)
      depth D = auto surface depth (default: 2h of pair sphfrac)
@@ -56,10 +56,13 @@ FixSPHFracInsitu::FixSPHFracInsitu(LAMMPS *lmp, int narg, char **arg) :
       if (strcmp(arg[iarg + 1], "auto") == 0) {
         surface_auto = 1;
         surface_bit = 0;
+      } else if (strcmp(arg[iarg + 1], "none") == 0) {
+        surface_auto = 0;
+        surface_bit = 0;
       } else {
         const int ig = group->find(arg[iarg + 1]);
         if (ig < 0)
-          error->all(FLERR, "Illegal fix sphfrac/insitu surface {}: no such group (or 'auto')", arg[iarg + 1]);
+          error->all(FLERR, "Illegal fix sphfrac/insitu surface {}: no such group (or 'auto', 'none')", arg[iarg + 1]);
         surface_auto = 0;
         surface_bit = group->bitmask[ig];
       }

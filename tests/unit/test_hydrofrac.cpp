@@ -1,0 +1,260 @@
+// Fluid-driven fracture: the volume balance and the cluster sweep (pure functions), the in-situ
+// stress (fix sphfrac/insitu) and the injection (fix sphfrac/fluid inject) through decks.
+#include "lmp_fixture.h"
+#include "sphfrac_fluid_balance.h"
+
+#include "lammps.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+using namespace sphfrac_test;
+using namespace SPHFRAC_NS;
+using LAMMPS_NS::LAMMPS;
+
+namespace sphfrac_test {
+std::string tmp_path(const std::string &name);
+double max_abs_diff(const std::vector<double> &a, const std::vector<double> &b);
+double max_abs(const std::vector<double> &a);
+}    // namespace sphfrac_test
+
+// ---- volume balance ----------------------------------------------------------------------------
+
+TEST(FluidBalance, PressureFromTheMassOfFluid)
+{
+  // (1 + p/Kf)(Vs + Vc) = Vs + Vinj
+  const double Kf = 2e9, Vs = 3e-6, Vc = 1e-6, Vinj = 1.001e-6;
+  const double p = fluid_pressure(Vinj, Vc, Vs, Kf);
+  EXPECT_NEAR((1.0 + p / Kf) * (Vs + Vc), Vs + Vinj, 1e-18);
+  // no storage: p = Kf (Vinj / Vc - 1)
+  EXPECT_NEAR(fluid_pressure(1.002e-6, 1e-6, 0.0, Kf), Kf * 0.002, 1e-6 * Kf * 0.002);
+  // an opening beyond the fluid: no suction; nothing to fill: no pressure
+  EXPECT_EQ(fluid_pressure(0.9e-6, 1e-6, 0.0, Kf), 0.0);
+  EXPECT_EQ(fluid_pressure(1e-9, 0.0, 0.0, Kf), 0.0);
+}
+
+// a row of particles 0..5; fissure 0 cuts pair (0,1); the cracked particles 2, 3 and 4 own crack
+// cuts of the pairs (2,6), (3,7), (4,8); fissure 1 cuts pair (5,9). Adjacent pairs: (1,2) (2,3)
+// (3,4) (4,5). The fluid in fissure 0 reaches one more cut per sweep and fissure 1 last
+TEST(FluidBalance, ClusterGrowsOneCutPerSweepAndMergesAFissure)
+{
+  const std::vector<int> pi = {0, 2, 3, 4, 5}, pj = {1, 6, 7, 8, 9}, who = {0, -(2 + 2), -(3 + 2), -(4 + 2), 1};
+  const std::vector<int> ai = {1, 2, 3, 4}, aj = {2, 3, 4, 5};
+  const std::vector<char> cracked = {0, 0, 1, 1, 1, 0, 0, 0, 0, 0};
+  std::vector<char> fis = {1, 0};
+  std::vector<double> wet(10, 0.0);
+  auto sweep = [&]() {
+    std::vector<double> touched(10, 0.0), nearv(10, 0.0);
+    cluster_touch(pi.size(), pi.data(), pj.data(), who.data(), fis.data(), wet.data(), 10, touched.data());
+    cluster_near(10, touched.data(), ai.size(), ai.data(), aj.data(), nearv.data());
+    cluster_wet(pi.size(), pi.data(), pj.data(), who.data(), nearv.data(), cracked.data(), 10, wet.data(), fis.data());
+  };
+  sweep();
+  EXPECT_EQ(wet[2], 1.0);    // next to particle 1, a face of fissure 0
+  EXPECT_EQ(wet[3], 0.0);
+  sweep();
+  EXPECT_EQ(wet[3], 1.0);
+  EXPECT_EQ(wet[4], 0.0);
+  EXPECT_EQ(fis[1], 0);
+  sweep();
+  EXPECT_EQ(wet[4], 1.0);
+  EXPECT_EQ(fis[1], 0);
+  sweep();
+  EXPECT_EQ(fis[1], 1) << "particle 4 is wet and adjacent to particle 5, a face of fissure 1";
+  // wetness stays; an uncracked particle never becomes wet
+  sweep();
+  EXPECT_EQ(wet[0] + wet[1] + wet[5], 0.0);
+}
+
+// ---- decks -------------------------------------------------------------------------------------
+
+// a 40 x 40 plate (dx = 5 mm) in plane strain; with a fissure: a central crack of half-length
+// 10 spacings (fissure 1), crack faces on
+static std::string plate(const std::string &pair_extra, bool crack)
+{
+  std::string s = "units si\ndimension 2\nboundary f f p\natom_style atomic\natom_modify map array\n"
+                  "comm_modify vel yes\nnewton on\nlattice sq 0.005 origin 0.5 0.5 0\n"
+                  "region box block -20 20 -20 20 -0.5 0.5\ncreate_box 1 box\ncreate_atoms 1 box\n"
+                  "mass 1 0.065\n";
+  std::string extra = pair_extra;
+  if (crack) {
+    const std::string file = tmp_path("hydro_crack.fissures");
+    FILE *fp = fopen(file.c_str(), "w");
+    fprintf(fp, "-0.05 0 0.05 0\n");
+    fclose(fp);
+    extra += " fissures " + file + " faces 10";
+  }
+  s += "pair_style sphfrac h 0.006 plane strain " + extra + "\n";
+  s += "pair_coeff 1 1 2600 17e9 0.2 1e6 3e6 30" + std::string(extra.find("nonlocal") != std::string::npos ?
+                                                                   " KIc 0.3e6" : "") + " friction 0.6\n";
+  s += "neighbor 0.0015 bin\ntimestep 5.4e-7\n";
+  return s;
+}
+
+static const std::string PROBES = "fix x0 all store/state 0 x y\n"
+                                  "variable d2 atom (x-f_x0[1])^2+(y-f_x0[2])^2\n"
+                                  "compute dmax all reduce max v_d2\ncompute ke all ke\n"
+                                  "compute sp all property/atom d_sxx d_syy\n"
+                                  "compute st all reduce ave c_sp[1] c_sp[2]\n"
+                                  "thermo_style custom step c_ke c_dmax c_st[1] c_st[2]\n";
+
+TEST(InSitu, BalancedPlateStaysAtRest)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate("failure no", false) + "fix insitu all sphfrac/insitu sxx -2e6 syy -1e6\n"
+                        "fix nve all nve\n" + PROBES + "run 2000\n");
+  // elastic energy ~ sigma^2 / (2E) x area ~ 2 J: at rest means round-off
+  EXPECT_LT(evaluate(lmp, "c_ke"), 1e-20);
+  EXPECT_LT(std::sqrt(evaluate(lmp, "c_dmax")), 1e-15);
+  EXPECT_NEAR(evaluate(lmp, "c_st[1]"), -2e6, 1e-6);
+  EXPECT_NEAR(evaluate(lmp, "c_st[2]"), -1e6, 1e-6);
+  close_lammps(lmp);
+}
+
+TEST(InSitu, WithoutTheBalanceThePlateMoves)
+{
+  // the same stress without the surface forces: the free faces expand
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate("failure no", false) + "fix insitu all sphfrac/insitu sxx -2e6 syy -1e6 surface none\n"
+                        "fix nve all nve\n" + PROBES + "run 200\n");
+  EXPECT_GT(evaluate(lmp, "c_ke"), 1e-3);
+  close_lammps(lmp);
+}
+
+TEST(InSitu, ClosedCrackUnderCompressionSettles)
+{
+  // the crack faces carry the compression by contact: a settling of the order sigma / k_n, kinetic
+  // energy a tiny fraction of the elastic energy (~2 J)
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate("failure no", true) + "fix insitu all sphfrac/insitu sxx -2e6 syy -1e6\n"
+                        "fix nve all nve\n" + PROBES + "run 1000\n");
+  EXPECT_LT(evaluate(lmp, "c_ke"), 1e-3);
+  EXPECT_LT(std::sqrt(evaluate(lmp, "c_dmax")), 2e-6);
+  close_lammps(lmp);
+}
+
+TEST(InSitu, BadInputIsRejected)
+{
+  const std::string base = plate("failure no", false);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"fix a all sphfrac/insitu", "expected at least one stress component"},
+      {"fix a all sphfrac/insitu sxx", "expected a value"},
+      {"fix a all sphfrac/insitu sxx -1e6 sxz 1e5", "a 2D stress has no xz or yz shear"},
+      {"fix a all sphfrac/insitu sxx -1e6 surface nogroup", "no such group"},
+      {"fix a all sphfrac/insitu sxx -1e6 depth 0", "depth 0: must be > 0"},
+      {"fix a all sphfrac/insitu sxx -1e6 bogus 1", "allowed sxx syy szz"}};
+  for (const auto &b : bad) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, base);
+    const std::string err = error_of(lmp, b.first + "\n");
+    EXPECT_NE(err.find(b.second), std::string::npos) << b.first << ": " << err;
+    close_lammps(lmp);
+  }
+}
+
+// injection into the crack at 4e-3 m^2/s, fluid modulus 2.2 GPa, storage 2e-3 m^2 (the storage's
+// compliance about the crack's: the explicit coupling is then smooth), damped; the crack grows
+// (toughness mode, K_Ic = 0.3 MPa m^1/2) within the run
+static std::string injection(int steps)
+{
+  return plate("failure nonlocal crackcut yes", true) +
+         "fix fluid all sphfrac/fluid inject 1 4e-3 modulus 2.2e9 storage 2e-3\nfix nve all nve\n"
+         "fix damp all viscous 5614\ncompute st all sphfrac/status\n"
+         "thermo_style custom step f_fluid[1] f_fluid[2] f_fluid[3] f_fluid[4]\nrun " +
+         std::to_string(steps) + "\n";
+}
+
+TEST(Inject, PressureFollowsTheVolumeBalanceAndTheCrackGrows)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, injection(900));
+  const double V = evaluate(lmp, "f_fluid[2]"), pmax_seen = evaluate(lmp, "f_fluid[1]");
+  EXPECT_GT(pmax_seen, 0.0);
+  EXPECT_GT(evaluate(lmp, "f_fluid[4]"), 0.0) << "the crack should have grown and the fluid filled it";
+  // one more step: its pressure comes from the opening V at the end of the last step
+  run_commands(lmp, "run 1\n");
+  const double Vinj = evaluate(lmp, "f_fluid[3]"), p = evaluate(lmp, "f_fluid[1]");
+  EXPECT_NEAR(p, 2.2e9 * (Vinj - V) / (2e-3 + V), 1e-9 * p);
+  close_lammps(lmp);
+}
+
+TEST(Inject, MomentumIsConserved)
+{
+  // the pressure pushes the two faces of each pair apart by equal and opposite forces: a free
+  // plate does not start to move (no damping here)
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate("failure nonlocal crackcut yes", true) +
+                        "fix fluid all sphfrac/fluid inject 1 4e-3 modulus 2.2e9 storage 2e-3\nfix nve all nve\n"
+                        "variable px atom mass*vx\nvariable py atom mass*vy\nvariable pp atom mass*abs(vy)\n"
+                        "compute P all reduce sum v_px v_py v_pp\nthermo_style custom step c_P[1] c_P[2] c_P[3]\n"
+                        "run 900\n");
+  const double scale = evaluate(lmp, "c_P[3]");
+  ASSERT_GT(scale, 1e-6);
+  EXPECT_LT(std::fabs(evaluate(lmp, "c_P[1]")), 1e-10 * scale);
+  EXPECT_LT(std::fabs(evaluate(lmp, "c_P[2]")), 1e-10 * scale);
+  close_lammps(lmp);
+}
+
+TEST(Inject, BadInputIsRejected)
+{
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"fix f all sphfrac/fluid inject 0 1e-3", "counts the lines of the fissure file from 1"},
+      {"fix f all sphfrac/fluid inject 1 -1", "the rate must be finite and >= 0"},
+      {"fix f all sphfrac/fluid inject 1 1e-3 modulus 0", "bulk modulus must be finite and > 0"},
+      {"fix f all sphfrac/fluid inject 1 1e-3 storage -1", "storage volume must be finite and >= 0"},
+      {"fix f all sphfrac/fluid inject 1 1e-3 pressure 1 1e6", "cannot also be prescribed"}};
+  for (const auto &b : bad) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate("failure nonlocal crackcut yes", true));
+    const std::string err = error_of(lmp, b.first + "\n");
+    EXPECT_NE(err.find(b.second), std::string::npos) << b.first << ": " << err;
+    close_lammps(lmp);
+  }
+  // failure without crack cuts: the fluid would have no crack to fill
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate("failure nonlocal", true) + "fix f all sphfrac/fluid inject 1 1e-3\nfix nve all nve\n");
+  EXPECT_NE(error_of(lmp, "run 1\n").find("needs pair_style sphfrac crackcut"), std::string::npos);
+  close_lammps(lmp);
+}
+
+TEST(Inject, SplitRunAtARestartMatchesUnsplitRun)
+{
+  std::vector<double> p(3), V(3), y0, y2;
+  run_split_at_restart(injection(0).substr(0, injection(0).rfind("run")), 900, 450,
+                       "comm_modify vel yes\nneighbor 0.0015 bin\n"
+                       "fix fluid all sphfrac/fluid inject 1 4e-3 modulus 2.2e9 storage 2e-3\nfix nve all nve\n"
+                       "fix damp all viscous 5614\n",
+                       tmp_path("inject.restart"), [&](LAMMPS *lmp, int part) {
+                         p[part] = evaluate(lmp, "f_fluid[1]");
+                         V[part] = evaluate(lmp, "f_fluid[2]");
+                         if (part == 0) y0 = gather(lmp, "x1");
+                         if (part == 2) y2 = gather(lmp, "x1");
+                       });
+  // the crack-face mechanism underneath (a prescribed pressure as well) resumes close to, not bit
+  // for bit with, the unbroken run (a deviation of ~1e-4 after 450 steps, also with failure no):
+  // the fluid's own state (pressure, opening, injected volume, wet marks) is what this checks
+  ASSERT_GT(V[0], 0.0);
+  EXPECT_NEAR(p[0], p[2], 1e-3 * p[0]);
+  EXPECT_NEAR(V[0], V[2], 1e-3 * V[0]);
+  EXPECT_LT(max_abs_diff(y0, y2), 1e-7);
+}
+
+TEST(Mpi, InjectionOneAndTwoRanksAgree)
+{
+  double p[2] = {0, 0}, V[2] = {0, 0}, nw[2] = {0, 0};
+  const int me = run_on_one_and_all_ranks(injection(900), [&](LAMMPS *lmp, bool one) {
+    p[one] = evaluate(lmp, "f_fluid[1]");
+    V[one] = evaluate(lmp, "f_fluid[2]");
+    nw[one] = evaluate(lmp, "f_fluid[4]");
+  });
+  if (me == 0) {
+    ASSERT_GT(nw[1], 0.0);
+    EXPECT_EQ(nw[0], nw[1]);
+    EXPECT_NEAR(V[0], V[1], 1e-9 * V[1]);
+    EXPECT_NEAR(p[0], p[1], 1e-7 * p[1] + 1e-3);
+  }
+}
