@@ -29,6 +29,9 @@ add_test(NAME styles.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_styles> --gtest_f
 sphfrac_deck_test_program(test_hydrofrac unit/test_hydrofrac.cpp)
 add_test(NAME hydrofrac.serial COMMAND test_hydrofrac --gtest_filter=-Mpi*)
 add_test(NAME hydrofrac.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_hydrofrac> --gtest_filter=Mpi*)
+sphfrac_deck_test_program(test_crackface unit/test_crackface.cpp unit/pair_decks.cpp)
+add_test(NAME crackface.serial COMMAND test_crackface --gtest_filter=-Mpi*)
+add_test(NAME crackface.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_crackface> --gtest_filter=Mpi*)
 
 sphfrac_deck_test_program(test_validation unit/test_validation.cpp)
 add_test(NAME validation COMMAND test_validation)
