@@ -99,6 +99,10 @@ FixSPHFracFluid::FixSPHFracFluid(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
   if (injecting()) {
     restart_peratom = 1;
+    // per-atom output: 1 for a wet cracked particle (its crack is in the injected cluster), else 0
+    peratom_flag = 1;
+    size_peratom_cols = 0;
+    peratom_freq = 1;
     comm_forward = 1;
     comm_reverse = 1;
     FixSPHFracFluid::grow_arrays(atom->nmax);
@@ -238,6 +242,7 @@ double FixSPHFracFluid::memory_usage()
 void FixSPHFracFluid::grow_arrays(int nmax)
 {
   memory->grow(wet, nmax, "sphfrac/fluid:wet");
+  vector_atom = wet;
 }
 
 void FixSPHFracFluid::copy_arrays(int i, int j, int /*delflag*/)

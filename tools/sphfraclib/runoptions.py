@@ -42,9 +42,9 @@ def add_common_run_options(p):
 
 
 def add_test_argument(p):
-    p.add_argument("--test", choices=("tension",) + TESTS, default="tension",
+    p.add_argument("--test", choices=("tension",) + TESTS + ("hydrofrac",), default="tension",
                    help="tension (default: the paper's plate between grips), brazilian (disc), "
-                        "ucs (uniaxial compression), scb (semi-circular bend); see doc/tools_run.rst")
+                        "ucs (uniaxial compression), scb (semi-circular bend), hydrofrac (injection into a notch); see doc/tools_run.rst")
 
 
 def check_fissure_width_args(args):

@@ -11,6 +11,7 @@ from .. import runoptions
 from ..caseparams import DEFAULTS, TESTS, deck_path
 from ..errors import Interrupted, NoPeak, RunError, UsageError
 from ..rocktests import build_specimen, check_args, headline, run_case
+from .. import hydrofrac
 
 
 def add_test_options(p):
@@ -28,15 +29,30 @@ def add_test_options(p):
                    "coordinates (ucs: origin at the lower left corner; brazilian and scb: origin at "
                    "the disc centre)")
     g.add_argument("--radius", type=float, help="scb: radius R [m] (default 0.05)")
-    g.add_argument("--notch", type=float, help="scb: notch length a [m] (default 0.5 R)")
+    g.add_argument("--notch", type=float, help="scb: notch length a [m] (default 0.5 R); hydrofrac: "
+                   "notch half-length A0 [m] (default 0.05)")
     g.add_argument("--span", type=float, help="scb: half support span s [m] (default 0.8 R)")
     g.add_argument("--roller", type=float, help="scb: roller radius [m] (default 0.1 R)")
     g.add_argument("--rho", type=float, default=2600.0, help="density of the specimen [kg/m^3]")
+    h = p.add_argument_group("hydraulic fracture (--test hydrofrac; plate side --width, default 0.6 m)")
+    h.add_argument("--rate", type=float, help="injection rate Q0 [m^2/s per unit thickness] (default: "
+                   "the notch reaches its breakdown volume in %g P-wave transits of the plate)"
+                   % hydrofrac.BREAKDOWN_TRANSITS)
+    h.add_argument("--fluid-modulus", type=float, help="fluid bulk modulus K_f [Pa] (default 2.2e9)")
+    h.add_argument("--storage", type=float, help="storage volume V_s [m^2] (default 2 pi a0^2 K_f/E')")
+    h.add_argument("--insitu", type=float, nargs=2, metavar=("SXX", "SYY"),
+                   help="in-situ stresses along and normal to the notch [Pa, compression positive] "
+                        "(default none)")
 
 
 def handle_run(args, parser):
-    """'sphfrac run --test brazilian|ucs|scb'."""
+    """'sphfrac run --test brazilian|ucs|scb|hydrofrac'."""
     test = args.test
+    if test == hydrofrac.TEST:
+        return handle_hydrofrac(args, parser)
+    for name in ("rate", "fluid_modulus", "storage", "insitu"):
+        if getattr(args, name, None) is not None:
+            parser.error("--%s applies to --test hydrofrac only" % name.replace("_", "-"))
     try:
         if not args.out:
             raise UsageError("--out DIR is required")
@@ -65,6 +81,38 @@ def handle_run(args, parser):
     sys.stdout.write("sphfrac run --test %s: %s done in %.1f s: %s; %d tensile / %d shear failures -> %s\n"
                      % (test, os.path.basename(os.path.abspath(args.out)), s["wall_time_s"], headline(s),
                         s["n_tensile"], s["n_shear"], os.path.join(args.out, "summary.json")))
+    return 0
+
+
+def handle_hydrofrac(args, parser):
+    """'sphfrac run --test hydrofrac'."""
+    try:
+        if not args.out:
+            raise UsageError("--out DIR is required")
+        for name in ("diameter", "flat_angle", "height", "radius", "span", "roller"):
+            if getattr(args, name, None) is not None:
+                raise UsageError("--%s does not apply to --test hydrofrac" % name.replace("_", "-"))
+        if args.nx is None:
+            args.nx = hydrofrac.DEFAULTS["nx"]
+        hydrofrac.check_args(args)
+        args.deck = hydrofrac.deck_path()
+        runoptions.validate_common(args)
+    except UsageError as e:
+        parser.error(str(e))
+    lammps.install_signal_handlers()
+    try:
+        s = hydrofrac.run_case(args, args.out, progress=not args.quiet, command=["sphfrac"] + sys.argv[1:])
+    except UsageError as e:
+        parser.error(str(e))
+    except Interrupted as e:
+        sys.stderr.write("sphfrac run: %s\n" % e)
+        return lammps.exit_code_of(e)
+    except (RunError, an.AnalysisError) as e:
+        sys.stderr.write("sphfrac run: error: %s\n" % e)
+        return 1
+    sys.stdout.write("sphfrac run --test hydrofrac: %s done in %.1f s: %s -> %s\n"
+                     % (os.path.basename(os.path.abspath(args.out)), s["wall_time_s"],
+                        hydrofrac.headline(s), os.path.join(args.out, "summary.json")))
     return 0
 
 
