@@ -347,13 +347,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadFaces{"fluid index 0", "fissures FIS", "", "fix fl all sphfrac/fluid pressure 0 1e5\n",
                  "counts the lines of the fissure file from 1"},
         BadFaces{"fluid no pressure", "fissures FIS", "", "fix fl all sphfrac/fluid ramp 1\n",
-                 "expected at least one 'pressure"},
+                 "expected 'pressure <fissure> <p>' or 'inject <fissure> <Q0>'"},
         BadFaces{"fluid negative ramp", "fissures FIS", "", "fix fl all sphfrac/fluid pressure 1 1e5 ramp -1\n",
                  "ramp -1: must be >= 0"},
         BadFaces{"fluid twice", "fissures FIS", "", "fix fl all sphfrac/fluid pressure 1 1e5 pressure 1 2e5\n",
                  "fissure 1 is given twice"},
         BadFaces{"fluid keyword", "fissures FIS", "", "fix fl all sphfrac/fluid volume 1\n",
-                 "keyword 'volume': allowed pressure, ramp"}));
+                 "keyword 'volume': allowed pressure, ramp, inject"}));
 
 // ---- 1 vs 2 MPI ranks (run under mpirun -np 2) ---------------------------------------------
 
