@@ -1,15 +1,15 @@
 #!/bin/bash
 # Breakdown and KGD study of results.md: notch a0 = 0.06 m in the 0.6 m plate, l = (K_Ic/sigma_t)^2/pi
 # = 6 mm (K_Ic = 0.1373 MPa m^0.5, sigma_t = 1 MPa: a0/l = 10), four spacings, without and with an
-# in-situ stress of 1 MPa normal to the notch. Run from a scratch directory:
+# in-situ stress of 1 MPa normal to the notch (and 2 MPa along it, so that the normal stress is the
+# minimum and the crack stays in its plane). Run from a scratch directory:
 #   bash /path/to/examples/hydrofrac/hydrofrac_study.sh && python3 /path/to/examples/hydrofrac/hydrofrac_table.py
 T=$(cd "$(dirname "$0")/../.." && pwd)/tools/sphfrac
 for nx in 50 76 100 130; do
   for sn in 0 1e6; do
     d=nx${nx}_sn${sn}
     [ -f $d/summary.json ] && continue
-    [ $nx = 130 ] && [ $sn != 0 ] && continue      # the finest spacing without in-situ stress only
-    if [ $sn = 0 ]; then ins=""; else ins="--insitu 0 $sn"; fi
+    if [ $sn = 0 ]; then ins=""; else ins="--insitu 2e6 $sn"; fi
     /usr/bin/python3 $T run --test hydrofrac --nx $nx --notch 0.06 --var KIc 137300 --var sigt 1e6 $ins --out $d -q
   done
 done
