@@ -64,6 +64,17 @@ int thread_id()
   return 0;
 #endif
 }
+
+// threads of the current parallel region (the pieces do not depend on it: a smaller team, e.g.
+// with OMP_DYNAMIC, runs them all)
+int team_size()
+{
+#if defined(_OPENMP)
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -113,7 +124,7 @@ void PairSPHFracOMP::for_pieces(int n, const std::function<void(int, int, int)> 
       team_piece_range(p, n, nthreads, from, to);
       f(from, to, p);
     });
-    team.barrier(1);
+    team.barrier(1, team_size());
   }
 }
 
@@ -254,7 +265,7 @@ void PairSPHFracOMP::run_rate()
     });
     team.wait(1);
     acc_reduce_stage(2);
-    team.barrier(3);
+    team.barrier(3, team_size());
   }
 
   if (force->newton_pair) SPHFRAC_NS::reverse_comm_pair(comm, this);
@@ -280,7 +291,7 @@ void PairSPHFracOMP::accumulate_pairs(const std::function<void(int, int, double 
     });
     team.wait(0);
     acc_reduce_stage(1);
-    team.barrier(2);
+    team.barrier(2, team_size());
   }
 }
 
@@ -312,7 +323,7 @@ void PairSPHFracOMP::run_update()
         }
       }
     });
-    team.barrier(1);
+    team.barrier(1, team_size());
   }
   if (bad) blowup_error(bad - 1, lmax_bad);
   update_finish();
@@ -366,9 +377,9 @@ void PairSPHFracOMP::run_force(double **v)
     mine->timer(Timer::PAIR);
     // every thread reduces (reduce_thr: the force arrays of all threads, their virials, per-atom
     // tallies) once all are here, so that its barriers do not spin for a late thread
-    team.barrier(3);
+    team.barrier(3, team_size());
     reduce_thr(this, eflag_now, vflag_now, mine);
-    team.barrier(4);
+    team.barrier(4, team_size());
   }
   esum_valid = esum;
   if (bad) nonfinite_error(bad - 1);

@@ -13,7 +13,7 @@
               do not depend on the schedule); thread t tries piece t first,
               then takes any piece nobody has started.
    wait(st) holds a thread until every block or piece of stage st is done,
-   barrier(k) until every thread has reached it.  Waiting spins for a short
+   barrier(k, n) until the n threads of the team have reached it.  Waiting spins for a short
    time and then sleeps on a condition variable, so that a waiting thread
    gives its core to the thread it waits for, or to other work, instead of
    burning it (OMP_WAIT_POLICY=active keeps spinning, passive sleeps at once).
@@ -72,14 +72,13 @@ class TeamSchedule {
   // thread, so that on a quiet machine short waits cost no wake-up
   static constexpr std::chrono::microseconds SPIN_TIME{100};
 
-  // before the parallel region (one thread): a team of nthreads, all stages empty
-  void begin(int nthreads, TeamWait policy)
+  // before the parallel region (one thread): all stages empty, for at most max_pieces pieces a stage
+  void begin(int max_pieces, TeamWait policy)
   {
-    if (nthreads > npieces_cap) {
-      taken.reset(new std::atomic<int>[(size_t) MAX_STAGES * nthreads]);
-      npieces_cap = nthreads;
+    if (max_pieces > npieces_cap) {
+      taken.reset(new std::atomic<int>[(size_t) MAX_STAGES * max_pieces]);
+      npieces_cap = max_pieces;
     }
-    nthr = nthreads;
     wait_policy = policy;
     for (int s = 0; s < MAX_STAGES; s++) {
       stage[s].next.store(0);
@@ -89,8 +88,6 @@ class TeamSchedule {
       for (int p = 0; p < npieces_cap; p++) taken[(size_t) s * npieces_cap + p].store(0);
     }
   }
-
-  int nthreads() const { return nthr; }
 
   // stage st: items 0 .. n-1 in blocks of `block` items (the last one shorter); f(from, to) for
   // every block this thread takes.  Returns when no block is left to take (others may still be
@@ -106,8 +103,9 @@ class TeamSchedule {
     }
   }
 
-  // stage st: pieces 0 .. npieces-1, each run once, f(p), by the first thread that takes it:
-  // thread tid tries piece tid % npieces first, then the following ones
+  // stage st: pieces 0 .. npieces-1 (npieces <= max_pieces of begin()), each run once, f(p), by
+  // the first thread that takes it: thread tid tries piece tid % npieces first, then the following
+  // ones (a team smaller than npieces still runs them all)
   template <class F> void pieces(int st, int npieces, int tid, F &&f)
   {
     Stage &S = stage[st];
@@ -129,13 +127,13 @@ class TeamSchedule {
     wait_until([&] { return S.done.load() >= total; });
   }
 
-  // until every thread of the team has called barrier(k) (k: 0 .. MAX_STAGES-1, its own counter,
-  // apart from the stages' counters)
-  void barrier(int k)
+  // until all nteam threads of the team have called barrier(k) (k: 0 .. MAX_STAGES-1, a counter
+  // of its own, apart from the stages' counters)
+  void barrier(int k, int nteam)
   {
     Stage &S = stage[k];
-    if (S.arrived.fetch_add(1) + 1 == nthr) notify();
-    wait_until([&] { return S.arrived.load() >= nthr; });
+    if (S.arrived.fetch_add(1) + 1 == nteam) notify();
+    wait_until([&] { return S.arrived.load() >= nteam; });
   }
 
   // how many blocks and pieces of stage st are done so far
@@ -151,7 +149,6 @@ class TeamSchedule {
   Stage stage[MAX_STAGES];
   std::unique_ptr<std::atomic<int>[]> taken;    // pieces started, MAX_STAGES x npieces_cap
   int npieces_cap = 0;
-  int nthr = 1;
   TeamWait wait_policy = TeamWait::BRIEF_SPIN;
   std::mutex mtx;
   std::condition_variable cv;
