@@ -124,7 +124,7 @@ void PairSPHFracOMP::for_pieces(int n, const std::function<void(int, int, int)> 
       team_piece_range(p, n, nthreads, from, to);
       f(from, to, p);
     });
-    team.barrier(1, team_size());
+    end_region(1);
   }
 }
 
@@ -187,32 +187,32 @@ double *PairSPHFracOMP::acc_zero_piece(int p)
   return a;
 }
 
-// atoms with work: those outside piece 0's range and those also summed by another piece, all in
-// [0, lo0) and [wlo, ntotal), numbered 0 .. nwork-1 (after the pieces found their ranges)
-int PairSPHFracOMP::acc_reduce_work(int &wlo) const
+// the atoms with work: those outside piece 0's range and those also summed by another piece, all
+// in [0, lo0) and [wlo, ntotal) (after the pieces found their ranges); returns wlo
+int PairSPHFracOMP::acc_reduce_from() const
 {
-  const int nall = atom->nlocal + atom->nghost;
-  const int ntotal = force->newton_pair ? nall : atom->nlocal;
   const int nthreads = comm->nthreads;
   const int lo0 = acc_lo[0], hi0 = acc_hi[0];
-  wlo = hi0;
+  int wlo = hi0;
   for (int t = 1; t < nthreads; t++)
     if (acc_hi[t] > acc_lo[t]) wlo = MIN(wlo, acc_lo[t]);
-  wlo = MAX(wlo, lo0);
-  return lo0 + (ntotal - wlo);
+  return MAX(wlo, lo0);
 }
 
-// work atoms wfrom .. wto-1 (numbered as acc_reduce_work): acc[k] = piece 0's sum (acc itself,
-// where it summed) + the other pieces' sums, in piece order, the first term copied
-void PairSPHFracOMP::acc_reduce_block(int wfrom, int wto, int wlo)
+// atoms kfrom .. kto-1: acc[k] = piece 0's sum (acc itself, where it summed) + the other pieces'
+// sums, in piece order, the first term copied (the atoms with work only; wlo: acc_reduce_from())
+void PairSPHFracOMP::acc_reduce_atoms(int kfrom, int kto, int wlo)
 {
   const int nall = atom->nlocal + atom->nghost;
   const int ntotal = force->newton_pair ? nall : atom->nlocal;
   const int nthreads = comm->nthreads;
   const size_t st = acc_stride();
   const int lo0 = acc_lo[0], hi0 = acc_hi[0];
-  for (int w = wfrom; w < wto; w++) {
-    const int k = (w < lo0) ? w : wlo + (w - lo0);
+  for (int k = kfrom; k < kto; k++) {
+    if (k >= lo0 && k < wlo) {
+      k = wlo - 1;    // [lo0, wlo): piece 0's sums alone, already in acc
+      continue;
+    }
     double *_noalias dst = acc + st * k;
     bool have = (k >= lo0 && k < hi0);
     for (int t2 = 1; t2 < nthreads; t2++) {
@@ -229,24 +229,34 @@ void PairSPHFracOMP::acc_reduce_block(int wfrom, int wto, int wlo)
   }
 }
 
-// in the parallel region, after the pieces: the reduction of the piece arrays (stage st)
-void PairSPHFracOMP::acc_reduce_stage(int st)
+// end of a parallel region: the threads meet in a wait that sleeps, so that the region's own
+// join (the OpenMP runtime's barrier) does not spin for a late thread; with
+// OMP_WAIT_POLICY=passive that barrier sleeps by itself
+void PairSPHFracOMP::end_region(int k)
 {
-  int wlo;
-  const int nwork = acc_reduce_work(wlo);
-  team.blocks(st, nwork, REDUCE_BLOCK, [&](int from, int to) { acc_reduce_block(from, to, wlo); });
+  if (team_wait != SPHFRAC_NS::TeamWait::SLEEP) team.barrier(k, team_size());
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   rate loop.  Where no reverse communication follows it (newton off, or
+   one rank without ghosts), the stress update runs in the same region:
+   each block of atoms is reduced and then updated by the same thread, and
+   run_update() only finishes (the blow-up check, the non-local step).
+------------------------------------------------------------------------- */
 
 void PairSPHFracOMP::run_rate()
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
+  const int ntotal = force->newton_pair ? nall : nlocal;
   const int nthreads = comm->nthreads;
   const int inum = list->inum;
+  const bool with_update = !force->newton_pair || (comm->nprocs == 1 && atom->nghost == 0);
   rate_prepare();
   acc_prepare();
+  if (with_update) update_begin();
+  update_bad = 0;
+  update_lmax_bad = 0.0;
   team.begin(nthreads, team_wait);
 
 #if defined(_OPENMP)
@@ -264,16 +274,26 @@ void PairSPHFracOMP::run_rate()
       rate_range(iifrom, iito, a, true);
     });
     team.wait(1);
-    acc_reduce_stage(2);
-    team.barrier(3, team_size());
+    const int wlo = acc_reduce_from();
+    if (with_update)
+      team.blocks(2, ntotal, UPDATE_BLOCK, [&](int from, int to) {
+        acc_reduce_atoms(from, to, wlo);
+        update_block(from, MIN(to, nlocal));
+      });
+    else
+      team.blocks(2, ntotal, REDUCE_BLOCK, [&](int from, int to) { acc_reduce_atoms(from, to, wlo); });
+    end_region(3);
   }
 
-  if (force->newton_pair) SPHFRAC_NS::reverse_comm_pair(comm, this);
+  if (force->newton_pair && !with_update) SPHFRAC_NS::reverse_comm_pair(comm, this);
   cache_valid = 1;
+  update_done = with_update;
 }
 
 void PairSPHFracOMP::accumulate_pairs(const std::function<void(int, int, double *)> &pairs)
 {
+  const int nall = atom->nlocal + atom->nghost;
+  const int ntotal = force->newton_pair ? nall : atom->nlocal;
   const int nthreads = comm->nthreads;
   const int inum = list->inum;
   acc_prepare();
@@ -290,8 +310,27 @@ void PairSPHFracOMP::accumulate_pairs(const std::function<void(int, int, double 
       pairs(iifrom, iito, a);
     });
     team.wait(0);
-    acc_reduce_stage(1);
-    team.barrier(2, team_size());
+    const int wlo = acc_reduce_from();
+    team.blocks(1, ntotal, REDUCE_BLOCK, [&](int from, int to) { acc_reduce_atoms(from, to, wlo); });
+    end_region(2);
+  }
+}
+
+// the stress update of local atoms from .. to-1 on this thread; the first blow-up of all blocks
+// (the lowest atom index, as the serial style finds it) is kept for run_update()
+void PairSPHFracOMP::update_block(int from, int to)
+{
+  if (from >= to) return;
+  double lm = 0.0;
+  const int b = update_range(from, to, lm);
+  if (b) {
+#if defined(_OPENMP)
+#pragma omp critical(sphfrac_omp_update)
+#endif
+    if (!update_bad || b < update_bad) {
+      update_bad = b;
+      update_lmax_bad = lm;
+    }
   }
 }
 
@@ -301,31 +340,21 @@ void PairSPHFracOMP::run_update()
 {
   const int nlocal = atom->nlocal;
   const int nthreads = comm->nthreads;
-  update_begin();
-  int bad = 0;
-  double lmax_bad = 0.0;
-  team.begin(nthreads, team_wait);
-
+  if (!update_done) {
+    update_begin();
+    update_bad = 0;
+    update_lmax_bad = 0.0;
+    team.begin(nthreads, team_wait);
 #if defined(_OPENMP)
 #pragma omp parallel
 #endif
-  {
-    team.blocks(0, nlocal, UPDATE_BLOCK, [&](int from, int to) {
-      double lm = 0.0;
-      const int b = update_range(from, to, lm);
-      if (b) {
-#if defined(_OPENMP)
-#pragma omp critical(sphfrac_omp_update)
-#endif
-        if (!bad || b < bad) {
-          bad = b;
-          lmax_bad = lm;
-        }
-      }
-    });
-    team.barrier(1, team_size());
+    {
+      team.blocks(0, nlocal, UPDATE_BLOCK, [&](int from, int to) { update_block(from, to); });
+      end_region(1);
+    }
   }
-  if (bad) blowup_error(bad - 1, lmax_bad);
+  update_done = 0;
+  if (update_bad) blowup_error(update_bad - 1, update_lmax_bad);
   update_finish();
 }
 
@@ -377,9 +406,9 @@ void PairSPHFracOMP::run_force(double **v)
     mine->timer(Timer::PAIR);
     // every thread reduces (reduce_thr: the force arrays of all threads, their virials, per-atom
     // tallies) once all are here, so that its barriers do not spin for a late thread
-    team.barrier(3, team_size());
+    end_region(3);
     reduce_thr(this, eflag_now, vflag_now, mine);
-    team.barrier(4, team_size());
+    end_region(4);
   }
   esum_valid = esum;
   if (bad) nonfinite_error(bad - 1);

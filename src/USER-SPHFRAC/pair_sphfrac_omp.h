@@ -54,15 +54,20 @@ class PairSPHFracOMP : public PairSPHFrac, public ThrOMP {
   int acc_ranges_valid;
   void acc_prepare();
   double *acc_zero_piece(int p);
-  int acc_reduce_work(int &wlo) const;
-  void acc_reduce_block(int wfrom, int wto, int wlo);
-  void acc_reduce_stage(int st);
+  int acc_reduce_from() const;
+  void acc_reduce_atoms(int kfrom, int kto, int wlo);
+  // the stress update, in the rate loop's region where no reverse comm comes between (update_done)
+  int update_done = 0;
+  int update_bad = 0;
+  double update_lmax_bad = 0.0;
+  void update_block(int from, int to);
   // energy check: kinetic energy, elastic energy and mass per thread, summed in the force region
   std::vector<double> esum_thr;
   int esum_valid;
   // the work sharing of the parallel regions and how their threads wait (OMP_WAIT_POLICY)
   SPHFRAC_NS::TeamSchedule team;
   SPHFRAC_NS::TeamWait team_wait;
+  void end_region(int k);
 };
 
 }    // namespace LAMMPS_NS
