@@ -32,6 +32,10 @@ sphfrac_deck_test_program(test_styles unit/test_styles.cpp)
 add_test(NAME styles.serial COMMAND test_styles)
 add_test(NAME styles.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_styles> --gtest_filter=Mpi*:Smoke*)
 
+sphfrac_deck_test_program(test_crackface unit/test_crackface.cpp unit/pair_decks.cpp)
+add_test(NAME crackface.serial COMMAND test_crackface --gtest_filter=-Mpi*)
+add_test(NAME crackface.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_crackface> --gtest_filter=Mpi*)
+
 sphfrac_deck_test_program(test_validation unit/test_validation.cpp)
 add_test(NAME validation COMMAND test_validation)
 
@@ -60,6 +64,11 @@ set_tests_properties(python.tools python.slurm PROPERTIES
 sphfrac_deck_test_program(test_toughness unit/test_toughness.cpp)
 add_test(NAME toughness.serial COMMAND test_toughness)
 add_test(NAME toughness.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_toughness> --gtest_filter=Mpi*)
+
+# heterogeneous strength (keyword hetero): the random field, deck tests, serial and 2 MPI ranks
+sphfrac_deck_test_program(test_hetero unit/test_hetero.cpp)
+add_test(NAME hetero.serial COMMAND test_hetero)
+add_test(NAME hetero.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_hetero> --gtest_filter=Mpi*)
 
 # reliability: restarts, bad input, blow-ups
 sphfrac_deck_test_program(test_reliability unit/test_reliability.cpp)

@@ -31,6 +31,7 @@
 #include "fix_sphfrac_pull.h"
 #include "sphfrac_compat.h"
 #include "sphfrac_failure_models.h"
+#include "sphfrac_hetero.h"
 #include "sphfrac_kernels.h"
 #include "sphfrac_physics.h"
 #include "sphfrac_records.h"
@@ -60,16 +61,17 @@ using namespace SPHFRAC_NS;
 /* ---------------------------------------------------------------------- */
 
 PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
-    Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane_strain(0), alpha(1.0),
-    beta(0.0), eps_as(0.3), npow(4.0), correct(1), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), cfl(0.3),
-    dtcheck(2), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
-    fpar(nullptr), prefailed(nullptr), lam(nullptr), shear(nullptr),
+    Pair(lmp), h(0.0), kernel(KERNEL_CUBIC), planar(PLANE_STRESS), plane(PLANE_STRESS), alpha(1.0),
+    beta(0.0), eps_as(0.3), npow(4.0), correct(Correction::VELOCITY), failure_on(1), fmodel(nullptr), crackcut(0.0), contact(0.0), faces(0.0), cfl(0.3),
+    dtcheck(DtCheck::ERROR), energycheck(1), clock_t0(0.0), clock_step0(0), clock_last(-1), clock_dt(0.0), failgroup("all"), failbit(1), hetero_m(0.0), hetero_corr(0.0), hetero_seed(0.0), hfield(nullptr),
+    idx_fstr(-1), hetero_fmin(1.0), comm_fstr(0), segstride(4), rho0(nullptr), youngs(nullptr), poisson(nullptr),
+    fpar(nullptr), prefailed(nullptr), friction(nullptr), cohesion(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), wdp(nullptr), iwdp(nullptr), acbar(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
-    rstore_ok(nullptr), rstore_on(0), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
+    rstore_ok(nullptr), rstore_on(0), face_history(nullptr), fluid(nullptr), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
-    clock_restored(0), restart_check(0), spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
+    clock_restored(0), restart_check(0), restart_format(0), spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
 {
   fmodel = find_failure_model("mohr/coulomb");
   single_enable = 0;
@@ -83,7 +85,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   comm_chosen = 0;
   loops = nullptr;    // chosen at init (choose_isa)
   bonds_stale = 1;
-  rpk = fpk = nullptr;    // (rate_prepare, force_prepare)
+  rpk = fpk = corr_pk = nullptr;    // (rate_prepare, force_prepare, correction_pass)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
   for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
 }
@@ -92,6 +94,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
 
 PairSPHFrac::~PairSPHFrac()
 {
+  delete hfield;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -100,6 +103,8 @@ PairSPHFrac::~PairSPHFrac()
     memory->destroy(poisson);
     delete[] fpar;
     memory->destroy(prefailed);
+    memory->destroy(friction);
+    memory->destroy(cohesion);
     memory->destroy(lam);
     memory->destroy(shear);
     memory->destroy(cp);
@@ -113,6 +118,8 @@ PairSPHFrac::~PairSPHFrac()
   memory->destroy(vsetup);
   memory->destroy(rstore);
   memory->destroy(rstore_ok);
+  // the per-pair history of the crack faces belongs to this pair style
+  if (face_history && modify) modify->delete_fix(face_history->id);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -176,9 +183,9 @@ void PairSPHFrac::init_style()
   const int want_near = (near_want == "on");
   if (want_near != near_enabled) near_epoch = -1;
   near_enabled = want_near;
-  planar = (dim == 3) ? SOLID_3D : (plane_strain ? PLANE_STRAIN : PLANE_STRESS);
+  planar = (dim == 3) ? SOLID_3D : plane;
   sync_clock(update->ntimestep);
-  if (plane_strain && dim == 3)
+  if (plane == PLANE_STRAIN && dim == 3)
     error->all(FLERR, "pair sphfrac: plane strain applies to dimension 2 only");
   if (!comm->ghost_velocity)
     error->all(FLERR, "pair sphfrac requires ghost velocities: use 'comm_modify vel yes'");
@@ -193,6 +200,7 @@ void PairSPHFrac::init_style()
   // internal per-atom state; restored automatically from a restart file
   create_state_fix();
   find_state_fields();
+  create_hetero_fix();
   check_atoms();
   // the package's loading devices, whose work enters the blow-up check
   pulls.clear();
@@ -244,6 +252,7 @@ void PairSPHFrac::init_style()
                        "strength of cracked bodies depends on it; refine", fp.radius, t, 2.0 * h);
     }
   }
+  faces_init();
   ensure_ghost_cutoff();
   ncracked_built = -1;
   comm_forward = (crackcut > 0.0) ? 14 : 11;    // the forward comm of Bg (correct full) has 9
@@ -261,10 +270,10 @@ void PairSPHFrac::init_style()
   if (comm->me == 0)
     utils::logmesg(lmp, "pair sphfrac: h = {:.6g}, support 2h = {:.6g}, max P-wave speed = {:.6g}, "
                    "stable dt (cfl {}) = {:.6g}, dt = {:.6g}\n", h, 2.0 * h, cpmax, cfl, dt_stable, update->dt);
-  if (update->dt > dt_stable && dtcheck) {
+  if (update->dt > dt_stable && dtcheck != DtCheck::NONE) {
     const std::string msg = fmt::format("pair sphfrac: timestep {:.6g} exceeds the stable estimate {:.6g} "
                                         "= cfl*h/c_p (cfl {}); reduce the timestep", update->dt, dt_stable, cfl);
-    if (dtcheck == 2) error->all(FLERR, msg + " or use 'dtcheck warn'");
+    if (dtcheck == DtCheck::ERROR) error->all(FLERR, msg + " or use 'dtcheck warn'");
     else if (comm->me == 0) error->warning(FLERR, msg);
   }
 }
@@ -312,6 +321,61 @@ void PairSPHFrac::create_state_fix()
   state->wd_section = 0;
 }
 
+/* ----------------------------------------------------------------------
+   heterogeneous strength: the per-atom factor (fix property/atom of its
+   own, so the homogeneous material's state and restart files stay as they
+   are), restored from a restart file like the state
+------------------------------------------------------------------------- */
+
+void PairSPHFrac::create_hetero_fix()
+{
+  idx_fstr = -1;
+  if (!(hetero_m > 0.0)) return;
+  Fix *fix = SPHFRAC_NS::find_fix(modify, HETERO_FIX_ID);
+  if (!fix) fix = modify->add_fix(fmt::format("{} all property/atom d_fstrength ghost yes", HETERO_FIX_ID));
+  fix->wd_section = 0;
+  int flag, cols;
+  idx_fstr = atom->find_custom("fstrength", flag, cols);
+  if (idx_fstr < 0 || flag != 1) error->all(FLERR, "pair sphfrac: per-atom field d_fstrength is missing");
+  delete hfield;
+  hfield = new HeteroField((long long) hetero_seed, hetero_corr, domain->dimension);
+}
+
+const double *PairSPHFrac::strength_factors() const
+{
+  return (hetero_m > 0.0 && idx_fstr >= 0) ? atom->dvector[idx_fstr] : nullptr;
+}
+
+// the factors of the ghosts (drawn by their owners), the smallest factor of all atoms, and the
+// realised statistics in the log
+void PairSPHFrac::hetero_setup()
+{
+  comm_fstr = 1;
+  forward_comm_pair(comm, this);
+  comm_fstr = 0;
+  const double *f = atom->dvector[idx_fstr];
+  const int *mode = atom->ivector[idx_mode];
+  double loc[3] = {0.0, 0.0, 0.0}, all[3];
+  double fmin = HUGE_VAL, fmin_all = HUGE_VAL;
+  for (int i = 0; i < atom->nlocal; i++) {
+    fmin = MIN(fmin, f[i]);
+    if (mode[i] != MODE_INTACT) continue;
+    loc[0] += 1.0;
+    loc[1] += f[i];
+    loc[2] += f[i] * f[i];
+  }
+  MPI_Allreduce(&fmin, &fmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  hetero_fmin = (fmin_all < HUGE_VAL) ? fmin_all : 1.0;
+  if (comm->me == 0 && all[0] > 0.0) {
+    const double mean = all[1] / all[0], var = MAX(all[2] / all[0] - mean * mean, 0.0);
+    utils::logmesg(lmp, "pair sphfrac: hetero weibull m = {:.6g}, correlation length {:.6g}, seed {}: strength "
+                   "factor of the {:.0f} intact particles mean {:.6g} std {:.6g} min {:.6g} (Weibull law: mean "
+                   "{:.6g} std {:.6g})\n", hetero_m, hetero_corr, (long long) hetero_seed, all[0], mean,
+                   sqrt(var), hetero_fmin, weibull_mean(hetero_m), weibull_std(hetero_m));
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairSPHFrac::find_state_fields()
@@ -353,9 +417,13 @@ void PairSPHFrac::init_new_atoms()
   double *rho = atom->dvector[idx_rho];
   int *kappa = (idx_kappa >= 0) ? atom->ivector[idx_kappa] : nullptr;
   const int *type = atom->type;
+  // the strength factor of a particle that has none yet (a factor is > 0; the property starts at
+  // 0): the field at its position (a new particle's: the data file's)
+  double *fstr = (hetero_m > 0.0) ? atom->dvector[idx_fstr] : nullptr;
   // per atom (its own state only)
   for_pieces(atom->nlocal, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
+      if (fstr && !(fstr[i] > 0.0)) fstr[i] = weibull_from_gaussian(hfield->gaussian(atom->x[i]), hetero_m);
       if (mode[i] != MODE_UNSET) continue;
       const int t = type[i];
       rho[i] = rho0[t];
@@ -375,7 +443,7 @@ void PairSPHFrac::init_new_atoms()
 void PairSPHFrac::grow_work()
 {
   if (atom->nmax <= nmax) {
-    if (correct == 2 && !Bg && nmax > 0) {
+    if (correct == Correction::FULL && !Bg && nmax > 0) {
       memory->create(Bg, nmax, 9, "pair:Bg");
       for (int i = 0; i < nmax; i++)
         for (int k = 0; k < 9; k++) Bg[i][k] = (k % 4 == 0) ? 1.0 : 0.0;
@@ -418,6 +486,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
     if (nnew_all == 0) spacing_checked = 1;
   }
   init_new_atoms();
+  if (hetero_m > 0.0 && update->setupflag) hetero_setup();
 
   // per-pair arrays aligned with the neighbor list: offsets, fissure cuts, cached kernel values
   if (neighbor->ago == 0 || (int) pairoff.size() != list->inum + 1) {
@@ -437,6 +506,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
       build_crack_cuts();
       time_crackcut += MPI_Wtime() - t0;
     }
+    build_face_list();
   }
   update_near_list();
   cache_valid = 0;
@@ -466,6 +536,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
     const double t0 = MPI_Wtime();
     if (count_cracked() != ncracked_built) {
       build_crack_cuts();
+      build_face_list();
       recheck_cuts = 1;
     }
     time_crackcut += MPI_Wtime() - t0;
@@ -473,7 +544,7 @@ void PairSPHFrac::compute(int eflag, int vflag)
 
   // correct full: B = M^-1 of the state the forces use (positions, densities, failures and cuts of
   // this step); at setup the same from the stored state, so a restarted run continues exactly
-  if (correct == 2) {
+  if (correct == Correction::FULL) {
     if (dim == 2) correction_pass<2>();
     else correction_pass<3>();
   }
@@ -487,7 +558,9 @@ void PairSPHFrac::compute(int eflag, int vflag)
       for (int k = 0; k < 3; k++) vsetup[i][k] = atom->dvector[idx_vh[k]][i];
     vel = vsetup;
   }
+  if (faces_on()) faces_prepare(setup);
   run_force(vel);
+  faces_measure();
   if (setup) {
     memory->destroy(vsetup);
     vsetup = nullptr;
@@ -631,7 +704,12 @@ template <int DIM> void PairSPHFrac::correction_pass()
   using AR = AccRec<DIM>;
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
   ensure_kernel_cache();
+  // the records of the pair sums: position and volume m/rho of this step (after the update)
+  corr_rec.resize((size_t) CorrRec::N * (nall > 0 ? nall : 1) + 8);
+  corr_pk = align64(corr_rec.data());
+  for_pieces(nall, [&](int from, int to, int) { correction_pack(from, to); });
   accumulate_pairs([this](int iifrom, int iito, double *a) { correction_pairs<DIM>(iifrom, iito, a); });
   comm_corr = 1;
   if (force->newton_pair) reverse_comm_pair(comm, this);
@@ -651,42 +729,89 @@ template <int DIM> void PairSPHFrac::correction_pass()
   comm_corr = 0;
 }
 
-// the sums of M over list entries iifrom .. iito-1 into the M block of the accumulators a
-template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
+// the correction records of atoms from .. to-1: x, y, z and the volume m/rho of an intact atom,
+// volume 0 for the others (the pair sums leave their pairs out, as the force loop does)
+void PairSPHFrac::correction_pack(int from, int to)
 {
-  using AR = AccRec<DIM>;
   double **x = atom->x;
   const int *type = atom->type;
   const double *mass = atom->mass;
   const int *mode = atom->ivector[idx_mode];
   const double *rho = atom->dvector[idx_rho];
+  double *_noalias C = corr_pk;
+  for (int i = from; i < to; i++) {
+    double *c = C + (size_t) CorrRec::N * i;
+    for (int d = 0; d < 3; d++) c[CorrRec::X + d] = x[i][d];
+    c[CorrRec::VOL] = (mode[i] == MODE_INTACT) ? mass[type[i]] / rho[i] : 0.0;
+  }
+}
+
+// the sums of M over list entries iifrom .. iito-1 into the M block of the accumulators a:
+//   M_i -= V_j (x_i - x_j) g^T,  M_j -= V_i (x_i - x_j) g^T  (g = grad_i W_ij, symmetric part),
+// x and y on a pair of lanes, z apart, each product (V (x_i - x_j)_r) g_c as in the rate loop's
+// M block; i's sums in registers from its accumulator's value on (the order of the sums into
+// memory: i never is one of its own j)
+template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
+{
+  using AR = AccRec<DIM>;
+  const double *_noalias C = corr_pk;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const int *ilist = list->ilist;
   const bool recheck = recheck_cuts;
+  const unsigned char *cut = paircut.data();
+  const int *cj = pjx.data(), *cpos = ppos.data();
+  const double *cfr = pfr.data();
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
-    if (mode[i] != MODE_INTACT) continue;
-    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
-    const double Vi = mass[type[i]] / rho[i];
-    double *Mi = a + (size_t) AR::N * i + AR::M;
+    const double *ci = C + (size_t) CorrRec::N * i;
+    const double Vi = ci[CorrRec::VOL];
+    if (Vi == 0.0) continue;    // not intact
+    const v2d xi01 = load2(ci + CorrRec::X), Vi2 = splat2(Vi);
+    const double xi2 = ci[CorrRec::X + 2];
+    double *_noalias Mi = a + (size_t) AR::N * i + AR::M;
+    // 2D: (xx, yy), xy; 3D: (xx, yy), zz, xy, (xz, yz)
+    v2d Md = load2(Mi), Mz = (DIM == 3) ? load2(Mi + 4) : splat2(0.0);
+    double Mxy = Mi[DIM == 2 ? 2 : 3], Mzz = (DIM == 3) ? Mi[2] : 0.0;
     const int off = pairoff[ii], cs = pstart[ii];
     for (int k = cs; k < cs + pnb[ii]; k++) {
-      const int j = pjx[k];
-      if (mode[j] != MODE_INTACT) continue;
-      if (recheck && paircut[off + ppos[k]]) continue;
-      const double fr = pfr[k];
-      double xij[DIM], g[DIM];
-      for (int k = 0; k < DIM; k++) {
-        xij[k] = xi[k] - x[j][k];
-        g[k] = fr * xij[k];
+      // the records of the neighbour PREFETCH_PAIRS pairs ahead (the compacted arrays are padded)
+      prefetch_64(C + (size_t) CorrRec::N * cj[k + PREFETCH_PAIRS]);
+      prefetch_64(a + (size_t) AR::N * cj[k + PREFETCH_PAIRS] + AR::M);
+      const int j = cj[k];
+      const double *cjr = C + (size_t) CorrRec::N * j;
+      const double Vj = cjr[CorrRec::VOL];
+      if (Vj == 0.0) continue;    // j not intact
+      if (recheck && cut[off + cpos[k]]) continue;
+      const double fr = cfr[k];
+      const v2d d01 = xi01 - load2(cjr + CorrRec::X);
+      const v2d g01 = splat2(fr) * d01;
+      const v2d b01 = splat2(Vj) * d01;
+      Md -= b01 * g01;
+      Mxy -= b01[0] * g01[1];
+      double d2 = 0.0, g2 = 0.0;
+      if (DIM == 3) {
+        d2 = xi2 - cjr[CorrRec::X + 2];
+        g2 = fr * d2;
+        Mzz -= (Vj * d2) * g2;
+        Mz -= b01 * splat2(g2);
       }
-      const double Vj = mass[type[j]] / rho[j];
-      for (int k = 0; k < AR::NS; k++) Mi[k] -= Vj * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
       if (newton_pair || j < nlocal) {
-        double *Mj = a + (size_t) AR::N * j + AR::M;
-        for (int k = 0; k < AR::NS; k++) Mj[k] -= Vi * xij[SymIdx<DIM>::row(k)] * g[SymIdx<DIM>::col(k)];
+        double *_noalias Mj = a + (size_t) AR::N * j + AR::M;
+        const v2d e01 = Vi2 * d01;
+        store2(Mj, load2(Mj) - e01 * g01);
+        Mj[DIM == 2 ? 2 : 3] -= e01[0] * g01[1];
+        if (DIM == 3) {
+          Mj[2] -= (Vi * d2) * g2;
+          store2(Mj + 4, load2(Mj + 4) - e01 * splat2(g2));
+        }
       }
+    }
+    store2(Mi, Md);
+    Mi[DIM == 2 ? 2 : 3] = Mxy;
+    if (DIM == 3) {
+      Mi[2] = Mzz;
+      store2(Mi + 4, Mz);
     }
   }
 }
@@ -783,6 +908,11 @@ int PairSPHFrac::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_fla
       for (int k = 0; k < 9; k++) buf[m++] = Bg[list_[ii]][k];
     return m;
   }
+  if (comm_fstr) {
+    const double *f = atom->dvector[idx_fstr];
+    for (int ii = 0; ii < n; ii++) buf[m++] = f[list_[ii]];
+    return m;
+  }
   for (int ii = 0; ii < n; ii++) {
     const int j = list_[ii];
     buf[m++] = mode[j];
@@ -805,6 +935,11 @@ void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
   if (comm_corr) {
     for (int i = first; i < last; i++)
       for (int k = 0; k < 9; k++) Bg[i][k] = buf[m++];
+    return;
+  }
+  if (comm_fstr) {
+    double *f = atom->dvector[idx_fstr];
+    for (int i = first; i < last; i++) f[i] = buf[m++];
     return;
   }
   for (int i = first; i < last; i++) {
@@ -913,7 +1048,8 @@ double PairSPHFrac::memory_usage()
 {
   double bytes = (double) nmax * (AccRec<3>::N + (Bg ? 9 : 0) + (rstore ? 6 : 0)) * sizeof(double);
   if (rstore_ok) bytes += (double) nmax;
-  bytes += (double) (rpack.capacity() + fpack.capacity() + pw.capacity() + pfr.capacity()) * sizeof(double);
+  bytes += (double) (rpack.capacity() + fpack.capacity() + corr_rec.capacity() + pw.capacity() + pfr.capacity()) *
+           sizeof(double);
   bytes += (double) (pnb.capacity() + pstart.capacity() + pjx.capacity() + ppos.capacity()) * sizeof(int);
   bytes += (double) paircut.size() + (double) pairoff.size() * sizeof(int);
   bytes += (double) (near_off.capacity() + near_j.capacity() + near_pos.capacity()) * sizeof(int);

@@ -16,6 +16,7 @@
 #define LMP_PAIR_SPHFRAC_LOOPS_H
 
 #include "pair_sphfrac.h"
+#include "pair_sphfrac_faces.h"
 
 #include "atom.h"
 #include "force.h"
@@ -462,7 +463,9 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   const bool recheck = recheck_cuts;
   // the modes of the compacted pairs' atoms need a look only if one failed since the rate loop
   const bool checkj = recheck || bonds_stale;
-  const bool use_contact = contact > 0.0;
+  // pairs beyond the bonded ones: contact of failed particles, crack faces of cut pairs
+  const bool use_contact = contact > 0.0 || faces_on();
+  const int *face = facewho.empty() ? nullptr : facewho.data();
   const bool npow4 = (npow == 4.0);
   const double *cw = pw.data(), *cfr = pfr.data();
   const int *cj = pjx.data(), *cpos = ppos.data();
@@ -661,7 +664,8 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
       }
     } else {
       // every list entry: the bonded ones as above (found in the compacted pairs, which are in
-      // list order), compression-only contact across failed particles and fissure cuts for the rest
+      // list order), the crack faces of the cut pairs (with faces or fix sphfrac/fluid) and
+      // compression-only contact across failed particles and the other cuts for the rest
       const int *jlist = firstneigh[i];
       const int jnum = numneigh[i];
       int k = cs;
@@ -680,8 +684,11 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
         const bool bonded = listed && intact_i && mode[j] == MODE_INTACT && !(recheck && cut[off + jj]);
         if (bonded) {
           bond_force(pj, jtype, cw[kk], cfr[kk], d, r2, fp);
-        } else {
+        } else if (face && face[off + jj] != FACE_NONE) {
           if (r2 >= cut2) continue;
+          face_pair_force<DIM>(i, j, ii, jj, d, r2, mi / rhoi, pj[FR::M] / pj[FR::RHO], itype, jtype, fp);
+        } else {
+          if (r2 >= cut2 || !(contact > 0.0)) continue;
           const double d0 = 0.5 * (dp[itype] + dp[jtype]);
           if (r2 >= d0 * d0) continue;
           const double r = sqrt(r2);
@@ -715,7 +722,7 @@ template <int ISA> int PairSPHFrac::force_range_isa(int iifrom, int iito, double
 {
   const bool newton = force->newton_pair;
   const bool as = eps_as > 0.0;
-  const bool full = (correct == 2);
+  const bool full = (correct == Correction::FULL);
 #define SPHFRAC_FORCE(D, N, S)                                                                    \
   (full ? force_pass<D, N, S, 1, ISA>(iifrom, iito, f, thr) : force_pass<D, N, S, 0, ISA>(iifrom, iito, f, thr))
   if (dim == 2) {
@@ -748,7 +755,7 @@ template <int ISA> int PairSPHFrac::update_range_isa(int from, int to, double &l
 template <int ISA>
 void PairSPHFrac::force_pack_range_isa(int from, int to, double **v, double *esum, int esum_to)
 {
-  const bool full = (correct == 2);
+  const bool full = (correct == Correction::FULL);
   if (dim == 2)
     full ? force_pack<2, 1, ISA>(from, to, v, esum, esum_to) : force_pack<2, 0, ISA>(from, to, v, esum, esum_to);
   else
@@ -807,7 +814,9 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
   const bool store = (DIM == 3) && rstore_wanted() && rstore;
   // the criterion's kernels, inlined: a switch on its kind (the same for every particle)
   const int fkind = fmodel->kind;
-  const bool intact_bound = DIM == 3 && failure_on && fmodel->has_intact_bound;
+  // heterogeneous strength: per-particle factors (the shortcut's bounds are the type's)
+  const double *fstr = strength_factors();
+  const bool intact_bound = DIM == 3 && failure_on && fmodel->has_intact_bound && !fstr;
 
   for (int i = from; i < to; i++) {
     if (store) rstore_ok[i] = 0;
@@ -817,7 +826,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
     double L[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     for (int a = 0; a < DIM; a++)
       for (int b = 0; b < DIM; b++) L[a][b] = ai[AR::L + DIM * a + b];
-    if (correct) {
+    if (correct != Correction::NONE) {
       double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, Minv[3][3];
       sym_to_full<DIM>(ai + AR::M, M);
       if (correction_usable(DIM, M, CORRECTION_MIN_EIGEN) && invert(DIM, M, Minv)) {
@@ -879,6 +888,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
           principal_extremes(s, planar, in.s1, in.s3);
         }
         in.s1avg = in.s1;
+        if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
         newmode = failure_check(fkind, in, fp);
       }
     }

@@ -188,6 +188,31 @@ def test_slurm_sweep_equals_local(cluster, tmp_path):
           % (time.time() - t_all))
 
 
+def test_slurm_rock_test_sweep_equals_local(cluster, tmp_path):
+    """A rock-test sweep (brazilian, nx 12) as a job array gives the local sweep's results and
+    table; --status and analyze --test read it."""
+    env = slurm_env(cluster)
+    base = ["--test", "brazilian", "--nx", "12"]
+    local = str(tmp_path / "local")
+    p = tool("sweep", *base, "--out", local, env=env)
+    show("local brazilian sweep (reference)", p)
+    assert p.returncode == 0
+    s1 = str(tmp_path / "slurm")
+    p = tool("sweep", *base, "--scheduler", "slurm", "--follow", "--out", s1, env=env)
+    show("slurm brazilian sweep, --follow", p)
+    assert p.returncode == 0, p.stderr
+    assert "array 0-0 (brazilian_nx12)" in p.stderr
+    a, b = (read_summary(os.path.join(d, "brazilian_nx12")) for d in (local, s1))
+    assert a["status"] == b["status"] == "ok" and b["test"] == "brazilian"
+    for k in ("tensile_strength_Pa", "peak_load_N_per_m", "n_tensile", "n_shear"):
+        assert a[k] == b[k], k
+    with open(os.path.join(local, "summary_brazilian.csv")) as fa, \
+            open(os.path.join(s1, "summary_brazilian.csv")) as fb:
+        assert [r.split(",")[:7] for r in fa] == [r.split(",")[:7] for r in fb]
+    p = tool("sweep", "--status", s1, env=env)
+    assert p.returncode == 0 and "1 cases: 1 ok" in p.stdout, p.stdout
+
+
 def test_slurm_cancel_and_resubmit(cluster, tmp_path):
     env = slurm_env(cluster)
     t_all = time.time()
@@ -268,12 +293,24 @@ def test_dry_run_prints_the_script(tmp_path):
     assert not os.path.exists(os.path.join(out, "slurm")) and not os.path.exists(os.path.join(out, "sweep.json"))
 
 
+def test_dry_run_of_a_rock_test_sweep(tmp_path):
+    """A rock-test sweep goes to Slurm as a tension sweep does: its cases in the script, the
+    task configs run by --run-task name the test."""
+    out = str(tmp_path / "dry")
+    p = tool("sweep", "--test", "ucs", "--schemes", "intact,A1", "--seeds", "1,2", "--nx", "16",
+             "--lmp", "/bin/true", "--scheduler", "slurm", "--dry-run", "--out", out)
+    assert p.returncode == 0, p.stderr
+    assert "#SBATCH --array=0-2" in p.stdout and "-m sphfraclib sweep --run-task" in p.stdout
+    for name in ("ucs_intact_nx16", "ucs_A1_s1_nx16", "ucs_A1_s2_nx16"):
+        assert name in p.stdout, name
+    assert "3 cases (--test ucs, nx 16), 0 done already, 0 still queued, 3 to submit" in p.stderr
+
+
 @pytest.mark.parametrize("argv,msg", [
     (["--partition", "p"], "--partition goes with --scheduler slurm"),
     (["--dry-run"], "--dry-run goes with --scheduler slurm"),
     (["--scheduler", "slurm", "--np", "2", "--ranks-per-case", "4"], "--np 2 and --ranks-per-case 4 differ"),
     (["--scheduler", "slurm", "--ranks-per-case", "0"], "--ranks-per-case must be >= 1"),
-    (["--scheduler", "slurm", "--test", "brazilian"], "--scheduler slurm runs tension sweeps"),
 ])
 def test_scheduler_option_errors(tmp_path, argv, msg):
     p = tool("sweep", "--schemes", "A1", "--seeds", "1", "--out", str(tmp_path / "x"), *argv)
