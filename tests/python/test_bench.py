@@ -22,7 +22,7 @@ def test_only_configs_prints_the_cost_line_before_the_last_two():
     lines = p.stdout.strip().splitlines()
     # the last two lines keep their format; with --only-configs their ratios are not measured
     assert lines[-1] == "ratio_1rank=nan ratio_2rank=nan"
-    assert lines[-2] == "ratio_3d=nan omp_speedup_2t=nan floor_ratio=nan"
+    assert lines[-2] == "ratio_3d=nan omp_speedup_2t=nan floor_ratio=nan omp_busy_ratio=nan"
     m = re.match(r"^cost_3d_deck=(\S+) cost_full=(\S+) cost_tough=(\S+) cost_ucs=(\S+)$", lines[-3])
     assert m, lines[-3]
     for v in m.groups():
