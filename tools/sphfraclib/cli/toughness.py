@@ -5,22 +5,37 @@ import math
 import sys
 
 from ..errors import UsageError
+from ..mixedmode import WINDOW_POWER, brazilian_gmts, brazilian_window
 from ..toughness import COMPONENTS, WEIGHTS, predictions
 
 
 def add_parser(subparsers):
     p = subparsers.add_parser(
         "predict", prog="sphfrac predict",
-        help="strength of a centre crack: LEFM, TCD and the non-local toughness criterion",
+        help="strength of a centre crack (LEFM, TCD, non-local criterion) or of a cracked "
+             "Brazilian disc in mixed mode (GMTS)",
         description="Predicted strength of a plate with a centre crack 2a (mode I): LEFM "
                     "K_Ic/(sqrt(pi a) sqrt(sec(pi a/W))), the Theory of Critical Distances "
                     "(point and line method) and the non-local criterion of pair sphfrac's "
                     "toughness mode (the exact elastic field averaged over a disc of radius "
-                    "R = c l, l = (K_Ic/sigma_t)^2/pi, c calibrated on the crack-tip field).")
+                    "R = c l, l = (K_Ic/sigma_t)^2/pi, c calibrated on the crack-tip field).  "
+                    "--test brazilian: the centrally cracked Brazilian disc (diameter D, crack 2a "
+                    "at beta from the loading diameter) by the generalized maximum-tangential-"
+                    "stress criterion with the T-stress (GMTS, r_c = l/2; Atkinson's K factors "
+                    "to (a/R)^2), plain MTS, and the directional criterion of failure "
+                    "nonlocal/gmts on the same tip field: load ratio P(beta)/P(0) and kink angle.")
+    p.add_argument("--test", choices=("centre", "brazilian"), default="centre",
+                   help="centre: centre crack in a plate (default); brazilian: cracked disc, mixed mode")
     p.add_argument("--KIc", type=float, required=True, help="fracture toughness [Pa sqrt(m)]")
     p.add_argument("--sigt", type=float, default=1e6, help="tensile strength [Pa] (default 1e6)")
-    p.add_argument("--two-a", default="0.06,0.12,0.24",
-                   help="comma-separated crack lengths 2a [m] (default 0.06,0.12,0.24)")
+    p.add_argument("--two-a", default=None,
+                   help="comma-separated crack lengths 2a [m] (default 0.06,0.12,0.24; "
+                        "brazilian: one length, default 0.03)")
+    p.add_argument("--diameter", type=float, default=0.1,
+                   help="brazilian: disc diameter D [m] (default 0.1)")
+    p.add_argument("--beta", default="0,10,15,20,25,30",
+                   help="brazilian: comma-separated crack angles from the loading diameter [deg] "
+                        "(default 0,10,15,20,25,30)")
     p.add_argument("--width", type=float, default=0.6,
                    help="plate width W [m] for the finite-width factor (default 0.6; 0 = infinite)")
     p.add_argument("--weight", choices=WEIGHTS, default="bell",
@@ -37,7 +52,72 @@ def add_parser(subparsers):
     return p
 
 
+def _floats(text, name):
+    try:
+        vals = [float(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise UsageError("--%s must be a comma-separated list of numbers, got %r" % (name, text)) from None
+    if not vals:
+        raise UsageError("--%s: empty list" % name)
+    return vals
+
+
+def handle_brazilian(args, parser):
+    try:
+        if args.two_a is None:
+            args.two_a = "0.03"
+        lengths = _floats(args.two_a, "two-a")
+        if len(lengths) != 1:
+            raise UsageError("--two-a: the brazilian test takes one crack length, got %d" % len(lengths))
+        if not (math.isfinite(args.diameter) and args.diameter > 0):
+            raise UsageError("--diameter must be > 0, got %g" % args.diameter)
+        two_a = lengths[0]
+        if not (math.isfinite(two_a) and 0 < two_a < args.diameter):
+            raise UsageError("--two-a: crack length %g must lie between 0 and the diameter %g"
+                             % (two_a, args.diameter))
+        betas = _floats(args.beta, "beta")
+        for b in betas:
+            if not (math.isfinite(b) and 0 <= b <= 90):
+                raise UsageError("--beta: angles must lie in [0, 90] degrees, got %g" % b)
+    except UsageError as e:
+        parser.error(str(e))
+    g = brazilian_gmts(args.diameter, two_a, args.KIc, args.sigt, betas)
+    mts = brazilian_gmts(args.diameter, two_a, args.KIc, args.sigt, betas, with_t=False)
+    win = brazilian_window(args.diameter, two_a, args.KIc, args.sigt, betas)
+    out = sys.stdout
+    ell = (args.KIc / args.sigt) ** 2 / math.pi
+    if args.csv:
+        out.write("beta,N_I,N_II,T_factor,gmts_load,gmts_ratio,gmts_kink,mts_ratio,mts_kink,"
+                  "model_ratio,model_kink\n")
+        for a, b, c in zip(g, mts, win):
+            out.write(",".join("%.6g" % v for v in (a["beta"], a["N_I"], a["N_II"], a["T_factor"],
+                                                     a["load"], a["ratio"], a["kink_deg"], b["ratio"],
+                                                     b["kink_deg"], c["ratio"], c["kink_deg"])) + "\n")
+        return 0
+    out.write("Cracked Brazilian disc D = %g m, 2a = %g m (a/R = %.3f), K_Ic = %.4g Pa sqrt(m), "
+              "sigma_t = %.4g Pa: l = %.4g m, r_c = l/2 = %.4g m; point loads, t = 1 m; "
+              "K_I < 0 taken as 0 (closed crack)\n"
+              % (args.diameter, two_a, two_a / args.diameter, args.KIc, args.sigt, ell, 0.5 * ell))
+    out.write("%6s %7s %7s %6s %11s %7s %6s %7s %6s %8s %6s\n"
+              % ("beta", "N_I", "N_II", "T*", "P_GMTS", "P/P0", "kink", "MTS", "kink", "model",
+                 "kink"))
+    out.write("%6s %7s %7s %6s %11s %7s %6s %7s %6s %8s %6s\n"
+              % ("[deg]", "", "", "", "[kN/m]", "GMTS", "[deg]", "P/P0", "[deg]", "P/P0", "[deg]"))
+    for a, b, c in zip(g, mts, win):
+        out.write("%6.1f %7.4f %7.4f %6.3f %11.2f %7.3f %6.1f %7.3f %6.1f %8.3f %6.1f\n"
+                  % (a["beta"], a["N_I"], a["N_II"], a["T_factor"], a["load"] * 1e-3, a["ratio"],
+                     a["kink_deg"], b["ratio"], b["kink_deg"], c["ratio"], c["kink_deg"]))
+    out.write("T* = T / (P/(pi R t)); model: failure nonlocal/gmts's directional average (window "
+              "cos^%d, R_w = %.4f l) on the same K + T tip field\n"
+              % (WINDOW_POWER, win[0]["Rw_factor"] if win else float("nan")))
+    return 0
+
+
 def handle(args, parser):
+    if args.test == "brazilian":
+        return handle_brazilian(args, parser)
+    if args.two_a is None:
+        args.two_a = "0.06,0.12,0.24"
     try:
         for name in ("KIc", "sigt", "width"):
             v = getattr(args, name)
