@@ -224,6 +224,8 @@ void PairSPHFrac::init_style()
     if (!bad.empty()) error->all(FLERR, "pair sphfrac: failure {} {}", fmodel->name, bad);
     sigt_min = (sigt_min == 0.0) ? fp.sigt : MIN(sigt_min, fp.sigt);
     if (!fmodel->nonlocal) continue;
+    if (fmodel->kind == FAILURE_KIND_FailureNonlocalGmts && dim != 2)
+      error->all(FLERR, "pair sphfrac: failure {} is implemented in 2D only; use failure nonlocal in 3D", fmodel->name);
     const double kic = FailureNonlocal::kic(fp, mat);
     const double boxmax = MAX(domain->xprd, MAX(domain->yprd, (dim == 3) ? domain->zprd : 0.0));
     if (fp.radius > boxmax)

@@ -225,6 +225,10 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         candidate[i] = c;
       }
     });
+    // failure nonlocal/gmts: the directional window average of the normal stress instead of the
+    // principal stress of the disc average (sphfrac_failure_gmts.h)
+    const bool gmts = (fmodel->kind == FAILURE_KIND_FailureNonlocalGmts);
+    std::vector<std::vector<GmtsSample>> gmts_thr(gmts ? npieces : 0);
     savg.assign(6 * (size_t) nlocal, 0.0);
     chosen.assign(nall, 0.0);
     chosen_thr.resize(npieces);
@@ -235,6 +239,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
       std::vector<int> &chose = chosen_thr[piece];
       for (int i = from; i < to; i++) {
         if (!candidate[i]) continue;
+        if (gmts) gmts_thr[piece].clear();
         const FailureParams &fp = fpar[type[i]];
         const double R2 = fp.radius * fp.radius;
         double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
@@ -269,6 +274,8 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
                   sum[5] += wv * pj->s[5];
                 }
                 if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
+                if (gmts && r2 > 0.0)
+                  gmts_thr[piece].push_back({-dx, -dy, wv, pj->s[0], pj->s[1], pj->s[3], (int) (pj - packed.data())});
               }
             }
         double *a = &savg[6 * (size_t) i];
@@ -277,7 +284,32 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         FailureInput in;
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
-        principal_extremes(a, planar, in.s1avg, s3);
+        if (gmts) {
+          double theta;
+          const double own[3] = {sp[0][i], sp[1][i], sp[3][i]};
+          in.s1avg = gmts_window_max(own, gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
+          gmts_normal_tensor(theta, a);    // the crack normal if i fails in tension
+          // the choice: i itself or an eligible neighbour in the cone about theta, the largest
+          // stress normal to the crack plane (sphfrac_failure_gmts.h)
+          if (in.s1avg >= fp.sigt) {
+            int bidx = i;
+            tagint btag = atom->tag[i];
+            double bval = gmts_normal_stress(sp[0][i], sp[1][i], sp[3][i], theta);
+            for (const GmtsSample &g : gmts_thr[piece]) {
+              const PackedAtom &pa = packed[g.ref];
+              if (!pa.elig || !gmts_in_choice_cone(g, theta)) continue;
+              const double v = gmts_normal_stress(g.sxx, g.syy, g.sxy, theta);
+              if (nonlocal_prefers(v, pa.tag, bval, btag)) {
+                bidx = pa.idx;
+                btag = pa.tag;
+                bval = v;
+              }
+            }
+            best = nullptr;
+            chose.push_back(bidx);
+          }
+        } else
+          principal_extremes(a, planar, in.s1avg, s3);
         if (failure_check(fmodel->kind, in, fp) == MODE_TENSILE) {
           // the tension criterion is met in the disc of i: i chooses the particle that fails
           if (best) chose.push_back(best->idx);

@@ -12,6 +12,7 @@
 #define LMP_SPHFRAC_FAILURE_MODELS_H
 
 #include "sphfrac_failure.h"
+#include "sphfrac_failure_gmts.h"
 #include "sphfrac_failure_hoek_brown.h"
 #include "sphfrac_failure_mohr_coulomb.h"
 #include "sphfrac_failure_nonlocal.h"
@@ -19,7 +20,7 @@
 #include <vector>
 
 // every criterion, in the order of the 'failure' keyword's list (the first is the default)
-#define SPHFRAC_FAILURE_MODELS(X) X(FailureMohrCoulomb) X(FailureNonlocal) X(FailureHoekBrown)
+#define SPHFRAC_FAILURE_MODELS(X) X(FailureMohrCoulomb) X(FailureNonlocal) X(FailureHoekBrown) X(FailureNonlocalGmts)
 
 namespace SPHFRAC_NS {
 
