@@ -286,8 +286,8 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         in.s3 = s3loc[i];
         if (gmts) {
           double theta;
-          const double own[3] = {sp[0][i], sp[1][i], sp[3][i]};
-          in.s1avg = gmts_window_max(own, gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
+          const double amax = gmts_window_max(gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
+          in.s1avg = gmts_gated_value(amax, s1loc[i], fp.sigt);
           gmts_normal_tensor(theta, a);    // the crack normal if i fails in tension
           // the choice: i itself or an eligible neighbour in the cone about theta, the largest
           // stress normal to the crack plane (sphfrac_failure_gmts.h)

@@ -87,17 +87,11 @@ inline double gmts_normal_stress(double sxx, double syy, double sxy, double thet
   return sxx * sn * sn + syy * c * c - 2.0 * sxy * sn * c;
 }
 
-// Criterion value of a particle with stress own[3] (xx yy xy) and its neighbours s[0..n): per
-// direction theta the window average of the normal stress sigma_nn(theta), capped by the
-// particle's own sigma_nn(theta) -- a crack grows from the particle towards theta only when both
-// the particle and the material ahead of it are critical; the cap makes the particle at the tip
-// the one that fires (a particle ahead of a tip whose window looks back at it sees the tip's
-// stress in its average, not in its own) and leaves a uniform stress at its largest principal
-// value.  Returns the largest value over the GMTS_DIRECTIONS directions (a sampled value: at most
-// the particle's own largest principal stress) and its direction theta (parabolic refinement
-// between the neighbouring directions); -HUGE_VAL if no sample lies ahead in any direction.
-// Samples at the particle itself (r = 0) must not be passed.
-inline double gmts_window_max(const double own[3], const GmtsSample *s, size_t n, double &theta)
+// Largest window average of the normal stress sigma_nn(theta) over the GMTS_DIRECTIONS directions
+// (a sampled value: at most the largest local principal stress of the samples) and the direction
+// theta of the maximum (parabolic refinement between the neighbouring directions); -HUGE_VAL if no
+// sample lies ahead in any direction.  Samples at the particle itself (r = 0) must not be passed.
+inline double gmts_window_max(const GmtsSample *s, size_t n, double &theta)
 {
   const double dth = 2.0 * SPHFRAC_PI / GMTS_DIRECTIONS;
   double val[GMTS_DIRECTIONS];
@@ -113,7 +107,7 @@ inline double gmts_window_max(const double own[3], const GmtsSample *s, size_t n
       num += w * (s[j].sxx * sn * sn + s[j].syy * c * c - 2.0 * s[j].sxy * sn * c);
       den += w;
     }
-    val[k] = (den > 0.0) ? std::fmin(num / den, gmts_normal_stress(own[0], own[1], own[2], k * dth)) : -HUGE_VAL;
+    val[k] = (den > 0.0) ? num / den : -HUGE_VAL;
     if (den > 0.0 && (kbest < 0 || val[k] > val[kbest])) kbest = k;
   }
   if (kbest < 0) {
@@ -127,6 +121,17 @@ inline double gmts_window_max(const double own[3], const GmtsSample *s, size_t n
   if (std::isfinite(vm) && std::isfinite(vp) && curv < 0.0) off = std::fmax(-0.5, std::fmin(0.5, 0.5 * (vm - vp) / curv));
   theta = (kbest + off) * dth;
   return v0;
+}
+
+// The criterion value of a particle whose own largest principal stress is s1 and whose window
+// maximum is amax: amax where the particle itself has reached sigma_t, else at most s1 (below
+// sigma_t).  A crack grows from a particle only when both the particle and the material ahead of it
+// are critical: a particle ahead of a tip whose window looks back at the tip sees the tip's stress
+// in its average, not in its own, and does not fire; a uniform stress gives its largest principal
+// value, as the local criterion.
+inline double gmts_gated_value(double amax, double s1, double sigt)
+{
+  return (s1 >= sigt) ? amax : std::fmin(amax, s1);
 }
 
 // a stress tensor (xx yy zz xy xz yz) whose largest principal direction is the crack normal of a

@@ -1,6 +1,6 @@
 // Unit tests of failure nonlocal/gmts (sphfrac_failure_gmts.h): the calibration of the window
-// radius, the directional window maximum on a particle lattice (uniform stress, the cap by the
-// particle's own stress, a mode-I and a mode-II tip field), the choice cone and the registry entry.
+// radius, the directional window maximum on a particle lattice (uniform stress, a mode-I and a
+// mode-II tip field), the gate by the particle's own stress, the choice cone and the registry entry.
 #include "sphfrac_failure_models.h"
 
 #include <gtest/gtest.h>
@@ -48,9 +48,8 @@ TEST(FailureGmts, UniformStressGivesPrincipalStress)
       st[1] = -1e6;
       st[2] = 0.0;
     });
-    const double own[3] = {2e6, -1e6, 0.0};
     double th;
-    const double v = gmts_window_max(own, s.data(), s.size(), th);
+    const double v = gmts_window_max(s.data(), s.size(), th);
     EXPECT_NEAR(v, 2e6, 1e-6);
     EXPECT_NEAR(std::fabs(std::sin(th)), 1.0, 1e-9);
     double t[6];
@@ -59,18 +58,15 @@ TEST(FailureGmts, UniformStressGivesPrincipalStress)
   }
 }
 
-TEST(FailureGmts, CappedByOwnStress)
+TEST(FailureGmts, GatedByOwnStress)
 {
-  auto s = lattice(1.0, 4.0, 0.0, [](double, double, double *st) {
-    st[0] = 0.0;
-    st[1] = 3e6;
-    st[2] = 0.0;
-  });
-  const double own[3] = {0.0, 1e6, 0.0};
+  // a particle below sigma_t does not fire whatever its window says; at sigma_t the window decides
+  EXPECT_EQ(gmts_gated_value(3e6, 0.9e6, 1e6), 0.9e6);
+  EXPECT_EQ(gmts_gated_value(0.5e6, 0.9e6, 1e6), 0.5e6);
+  EXPECT_EQ(gmts_gated_value(0.8e6, 1.2e6, 1e6), 0.8e6);
+  EXPECT_EQ(gmts_gated_value(1.1e6, 1.0e6, 1e6), 1.1e6);
   double th;
-  EXPECT_NEAR(gmts_window_max(own, s.data(), s.size(), th), 1e6, 1e-6);
-  // nothing ahead in any direction
-  EXPECT_EQ(gmts_window_max(own, s.data(), 0, th), -HUGE_VAL);
+  EXPECT_EQ(gmts_window_max(nullptr, 0, th), -HUGE_VAL);    // nothing ahead in any direction
 }
 
 TEST(FailureGmts, TipFieldsOnALattice)
@@ -97,9 +93,7 @@ TEST(FailureGmts, TipFieldsOnALattice)
         }
       };
       auto s = lattice(dx, Rw, 0.0, field);
-      double own[3];
-      field(0.0, 0.0, own);
-      vals[q] = gmts_window_max(own, s.data(), s.size(), ths[q]);
+      vals[q] = gmts_window_max(s.data(), s.size(), ths[q]);
       q++;
     }
     if (mode == 1) {

@@ -280,6 +280,51 @@ TEST(HoekBrown, PlateFailsAndRestartResumesExactly)
   EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
 }
 
+// failure nonlocal/gmts on the weak plate (sigma_t 20 kPa, K_Ic such that R_w = 3 spacings):
+// it fails during the pull, a split run through a restart file (which records the criterion)
+// resumes it exactly, and a resume with another criterion is refused by the settings check
+TEST(NonlocalGmts, PlateFailsAndRestartResumesExactly)
+{
+  const std::string plate =
+      plate_commands(12, 16, 0.005, "failgroup body failure nonlocal/gmts", "2600 17e9 0.2 2e4 3e6 30 KIc 3456") + PULL;
+  const std::string file = tmp_path("gmts.restart");
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, plate + "run 400\n");
+  const State ref = snapshot(lmp);
+  close_lammps(lmp);
+  lmp = open_lammps();
+  run_commands(lmp, plate + "run 200\nwrite_restart " + file + "\n");
+  close_lammps(lmp);
+  lmp = open_lammps();
+  run_commands(lmp, "read_restart " + file + "\n" + "comm_modify vel yes\nneighbor 0.0015 bin\n" + PULL + "run 200\n");
+  const State got = snapshot(lmp);
+  close_lammps(lmp);
+  lmp = open_lammps();
+  const std::string msg = error_of(lmp, "read_restart " + file + "\npair_style sphfrac h 0.006 failgroup body failure nonlocal\n"
+                                        "comm_modify vel yes\nneighbor 0.0015 bin\n" + PULL + "run 10\n");
+  close_lammps(lmp);
+  std::remove(file.c_str());
+  int nfailed = 0;
+  for (double m : ref.mode) nfailed += (m >= 3);
+  EXPECT_GT(nfailed, 0) << "the reference run should contain failures";
+  EXPECT_EQ(ref.mode, got.mode);
+  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
+  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
+  EXPECT_NE(msg.find("nonlocal/gmts"), std::string::npos) << msg;
+}
+
+TEST(Rejected3D, GmtsIn3D)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, "units si\ndimension 3\nboundary f f f\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
+                                        "region b block 0 0.1 0 0.1 0 0.1\ncreate_box 1 b\n"
+                                        "create_atoms 1 single 0.05 0.05 0.05\nmass 1 1.0\n"
+                                        "pair_style sphfrac h 0.01 failure nonlocal/gmts\n"
+                                        "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 KIc 1e4\nrun 0\n");
+  EXPECT_NE(msg.find("2D only"), std::string::npos) << msg;
+  close_lammps(lmp);
+}
+
 TEST(HoekBrown, StrongerRockFailsLater)
 {
   // the same pull, sigma_ci ten times larger: fewer failures (the criterion's coefficients are
