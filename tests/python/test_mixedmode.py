@@ -123,3 +123,46 @@ def test_disc_lattice_rotation():
     assert np.max(np.abs(qx - np.round(qx))) < 1e-9
     with pytest.raises(Exception):
         rk.disc(0.1, 40, 10.0, float("nan"))
+
+
+def test_cracked_disc_mixed_mode_reduced(tmp_path):
+    """Reduced validation of failure nonlocal/gmts (examples/brazilian/mixedmode/results.md has the
+    full table): the cracked disc of the issue at nx 60 (l/dx = 1.9), faces free (contact no, the
+    stress-free crack of GMTS), beta = 0 and 30 deg: the load ratio within 15 % of GMTS (0.74) and
+    the kink within 10 deg of 55 deg; the wing at beta = 0 runs along the crack."""
+    from test_rocktests import need_lmp
+    need_lmp()
+    loads, kinks = {}, {}
+    for beta in (0, 30):
+        fl = tmp_path / ("F%d.csv" % beta)
+        fl.write_text("xc,yc,length,angle_deg\n0,0,0.03,%d\n" % (90 - beta))
+        out = tmp_path / ("b%d" % beta)
+        r = run_tool("run", "--test", "brazilian", "--diameter", "0.1", "--nx", "60", "--fissure-list",
+                     str(fl), "--var", "KIc", "0.1e6", "--var", "contact", "no", "--var", "pairextra",
+                     "failure nonlocal/gmts", "--out", str(out), "-q")
+        assert r.returncode == 0, r.stdout + r.stderr
+        import json
+        loads[beta] = json.loads((out / "summary.json").read_text())["peak_load_N_per_m"]
+        kinks[beta] = mm.wing_kinks(str(out))
+    ratio = loads[30] / loads[0]
+    ref = {r["beta"]: r for r in mm.brazilian_gmts(D, TWO_A, KIC, SIGT, [30.0])}[30.0]
+    print("gmts nx 60: P(30)/P(0) = %.3f (GMTS %.3f), kinks %s / %s"
+          % (ratio, ref["ratio"], kinks[0], kinks[30]))
+    assert abs(ratio / ref["ratio"] - 1.0) < 0.15
+    for k in kinks[30]:
+        assert abs(k - ref["kink_deg"]) < 10.0
+    for k in kinks[0]:
+        assert abs(k) < 10.0
+
+
+def test_centre_crack_mode_i_of_the_window():
+    """Mode I of failure nonlocal/gmts on the centre crack: LEFM for a >> l, and within 5 % of the
+    non-local prediction of the 0.6 m plate (K_Ic 0.3 MPa sqrt(m)), between it and the TCD point
+    method (GMTS with r_c = l/2 is the point method)."""
+    from sphfraclib import toughness as tg
+    a = 5.0
+    assert mm.centre_crack_window_strength(0.3e6, 1e6, a) == pytest.approx(tg.lefm_strength(0.3e6, a), rel=0.01)
+    for two_a in (0.06, 0.12, 0.24):
+        g = mm.centre_crack_window_strength(0.3e6, 1e6, 0.5 * two_a, 0.6)
+        n = tg.nonlocal_strength(0.3e6, 1e6, 0.5 * two_a, 0.6)["strength"]
+        assert 0.95 < g / n < 1.0

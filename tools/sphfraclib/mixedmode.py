@@ -219,3 +219,69 @@ def brazilian_window(diameter, two_a, KIc, sigt, betas, m=WINDOW_POWER, correcti
     for r in rows:
         r["ratio"] = r["load"] / p0
     return rows
+
+
+# ---------------------------------------------------------------- measured kink of a run
+
+def _read_final_dump(path):
+    import gzip
+    with gzip.open(path, "rt") as fh:
+        lines = fh.read().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.startswith("ITEM: ATOMS"))
+    cols = lines[k].split()[2:]
+    data = np.array([[float(v) for v in ln.split()] for ln in lines[k + 1:] if ln.strip()])
+    return {c: data[:, j] for j, c in enumerate(cols)}
+
+
+def wing_kinks(case_dir):
+    """Kink angles [deg] of the wings of a cracked-disc run (sphfrac run --test brazilian with one
+    fissure): per crack tip, the failed particles (type 1, tfail >= 0) within a (the half crack
+    length) of the tip, the earliest round(a/dx) of them by time of failure (the wing before later
+    damage); the kink is the angle between the outward crack direction and the direction from the
+    tip to their centroid, positive when the wing turns towards the loading (y) axis.  Returns
+    (kink of the tip at the segment's end, kink at its start), nan where no particle failed."""
+    import json
+    import os
+    summ = json.load(open(os.path.join(case_dir, "summary.json")))
+    spec = summ["specimen"]
+    x1, y1, x2, y2 = spec["segments"][0]
+    a = 0.5 * math.hypot(x2 - x1, y2 - y1)
+    d = _read_final_dump(os.path.join(case_dir, "dump.brazilian.final.gz"))
+    failed = (d["type"] == 1) & (d["d_tfail"] >= 0)
+    out = []
+    for tx, ty, sx, sy in ((x2, y2, x2 - x1, y2 - y1), (x1, y1, x1 - x2, y1 - y2)):
+        t = np.array([sx, sy]) / math.hypot(sx, sy)
+        px, py = d["x"] - tx, d["y"] - ty
+        idx = np.nonzero(failed & (np.hypot(px, py) <= a))[0]
+        if idx.size == 0:
+            out.append(float("nan"))
+            continue
+        idx = idx[np.argsort(d["d_tfail"][idx], kind="stable")][:max(1, int(round(a / spec["dx"])))]
+        c = np.array([px[idx].mean(), py[idx].mean()])
+        ang = math.degrees(math.atan2(t[0] * c[1] - t[1] * c[0], float(t @ c)))
+        towards = math.copysign(1.0, t[0] * t[1]) if t[0] * t[1] != 0 else 1.0
+        out.append(ang * towards)
+    return tuple(out)
+
+
+# ---------------------------------------------------------------- mode I: centre crack
+
+def centre_crack_window_strength(KIc, sigt, a, W=None, m=WINDOW_POWER, n_phi=200, n_r=60):
+    """Applied stress at which the window average of failure nonlocal/gmts, vertex at the tip of a
+    centre crack 2a (Westergaard field, infinite plate, divided by the finite-width factor as in
+    toughness.nonlocal_strength), direction along the crack line, reaches sigma_t: the mode-I
+    prediction of the mixed-mode criterion, to compare with the non-local one."""
+    from .toughness import westergaard_stress, width_factor
+    ell = (KIc / sigt) ** 2 / math.pi
+    Rw = window_radius_factor(m) * ell
+    gp, wp = np.polynomial.legendre.leggauss(n_phi)
+    gu, wu = np.polynomial.legendre.leggauss(n_r)
+    phi = 0.5 * math.pi * gp
+    u = 0.5 * (gu + 1.0)
+    P, U = np.meshgrid(phi, u, indexing="ij")
+    r = Rw * U ** 2                                   # r = R u^2: r dr = 2 R^2 u^3 du
+    w = (0.5 * math.pi * wp)[:, None] * (0.5 * wu)[None, :] * 2.0 * Rw * U * r
+    w = w * (1.0 - (r / Rw) ** 2) ** 2 * np.cos(P) ** m
+    _, syy, _ = westergaard_stress(a + r * np.cos(P), r * np.sin(P), a, 1.0)
+    avg = float(np.sum(w * syy) / np.sum(w))
+    return sigt / (avg * width_factor(a, W))
