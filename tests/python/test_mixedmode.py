@@ -105,26 +105,6 @@ def test_predict_brazilian_bad_input(args, msg):
     assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
 
 
-def test_disc_lattice_rotation():
-    """--lattice-angle: the same lattice (spacing dx) rotated about the disc centre; 0 (and any
-    multiple of 90 degrees) is the aligned lattice of before."""
-    from sphfraclib.specimen import rocktest as rk
-    x0, y0, i0 = rk.disc(0.1, 40, 10.0)
-    x1, y1, i1 = rk.disc(0.1, 40, 10.0, 0.0)
-    assert np.array_equal(x0, x1) and np.array_equal(y0, y1) and "lattice_angle_deg" not in i1
-    x, y, info = rk.disc(0.1, 40, 10.0, 30.0)
-    dx = info["dx"]
-    assert info["lattice_angle_deg"] == 30.0
-    assert np.all(x * x + y * y <= 0.05 ** 2 + 1e-15)
-    assert abs(x.size / x0.size - 1.0) < 0.02          # the same number of particles, within 2 %
-    # rotated back, the positions lie on the cells -R + (i + 1/2) dx
-    c, s = math.cos(math.radians(-30.0)), math.sin(math.radians(-30.0))
-    qx = (c * x - s * y + 0.05) / dx - 0.5
-    assert np.max(np.abs(qx - np.round(qx))) < 1e-9
-    with pytest.raises(Exception):
-        rk.disc(0.1, 40, 10.0, float("nan"))
-
-
 def test_cracked_disc_mixed_mode_reduced(tmp_path):
     """Reduced validation of failure nonlocal/gmts (examples/brazilian/mixedmode/results.md has the
     full table): the cracked disc of the issue at nx 60 (l/dx = 1.9), faces free (contact no, the

@@ -139,7 +139,6 @@ def test_specimen_command(tmp_path):
 @pytest.mark.parametrize("args,text", [
     (["--test", "brazilian", "--flaw", "0.01", "45"], "--flaw applies to --test ucs only"),
     (["--test", "ucs", "--diameter", "0.05"], "--diameter applies to --test brazilian only"),
-    (["--test", "ucs", "--lattice-angle", "30"], "--lattice-angle applies to --test brazilian only"),
     (["--test", "brazilian", "--span", "0.04"], "--span applies to --test scb only"),
     (["--test", "scb", "--width", "0.1"], "--width applies to --test ucs only"),
     (["--test", "brazilian", "--scheme", "A2"], "--scheme A2 applies to --test ucs"),

@@ -121,9 +121,6 @@ def rock_settings(test, args, base=None):
     for k in ROCK_GEOMETRY:
         v = getattr(args, k, None)
         geometry[k] = list(v) if isinstance(v, (list, tuple)) else v
-    # a rotated lattice is recorded only when given (the settings of other cases stay as they were)
-    if getattr(args, "lattice_angle", None):
-        geometry["lattice_angle"] = args.lattice_angle
     # the defaults as the specimen uses them, so that giving a default value changes nothing
     d = caseparams.DEFAULTS[test]
     if test == "brazilian":

@@ -148,7 +148,7 @@ def build_specimen(test, args, path):
         if test == "brazilian":
             D = args.diameter or d["diameter"]
             fa = d["flat_angle"] if args.flat_angle is None else args.flat_angle
-            x, y, info = sp.disc(D, nx, fa, getattr(args, "lattice_angle", None) or 0.0)
+            x, y, info = sp.disc(D, nx, fa)
             segs = _fissure_segments(args, D, D, nx, info) if args.fissure_list else []
         elif test == "ucs":
             W = args.width or d["width"]
@@ -201,7 +201,7 @@ def check_scb_rollers(R, s, r):
 
 def check_args(test, args):
     """Reject options that do not apply to the test (clear messages)."""
-    own = {"brazilian": ("diameter", "flat_angle", "lattice_angle"), "ucs": ("width", "height", "flaw"),
+    own = {"brazilian": ("diameter", "flat_angle"), "ucs": ("width", "height", "flaw"),
            "scb": ("radius", "notch", "span", "roller")}
     for t, names in own.items():
         if t == test:
@@ -231,9 +231,6 @@ def check_args(test, args):
             raise UsageError("--span s = %g m gives s/R = %.3g outside the ISRM range [0.5, 0.8]" % (s, s / R))
         check_scb_rollers(R, s, args.roller if args.roller is not None
                           else DEFAULTS["scb"]["roller_ratio"] * R)
-    la = getattr(args, "lattice_angle", None)
-    if test == "brazilian" and la is not None and not math.isfinite(la):
-        raise UsageError("--lattice-angle must be a finite angle in degrees, got %s" % la)
     if test == "brazilian" and args.flat_angle is not None and not (0 <= args.flat_angle < 60):
         raise UsageError("--flat-angle must lie in [0, 60) degrees, got %s" % args.flat_angle)
     if getattr(args, "flaw", None) is not None and not (args.flaw[0] > 0):

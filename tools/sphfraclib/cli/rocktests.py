@@ -19,9 +19,6 @@ def add_test_options(p):
     g.add_argument("--diameter", type=float, help="brazilian: disc diameter D [m] (default 0.05)")
     g.add_argument("--flat-angle", type=float, help="brazilian: loading angle 2 alpha of the two flats "
                                                     "[deg] (default 10; 0 = round disc)")
-    g.add_argument("--lattice-angle", type=float, metavar="DEG",
-                   help="brazilian: rotate the particle lattice by DEG degrees against the loading "
-                        "axis (default 0: lattice rows along the platens)")
     g.add_argument("--width", type=float, help="ucs: specimen width [m] (default 0.6)")
     g.add_argument("--height", type=float, help="ucs: specimen height [m] (default 0.6)")
     g.add_argument("--flaw", type=float, nargs=2, metavar=("LENGTH", "ANGLE"),

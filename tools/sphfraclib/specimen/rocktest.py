@@ -40,27 +40,16 @@ def _grid(x0, x1, y0, y1, dx):
     return X.ravel(), Y.ravel()
 
 
-def disc(diameter, nx, flat_angle=0.0, lattice_angle=0.0):
+def disc(diameter, nx, flat_angle=0.0):
     """Brazilian disc centred at the origin.  flat_angle: loading angle 2*alpha in degrees of two
-    flats at y = +-R cos(alpha) (0 = round disc).  lattice_angle: the particle lattice rotated by
-    this angle [deg] about the centre against the loading axis y (0: aligned, as before).
-    Returns (x, y, info)."""
+    flats at y = +-R cos(alpha) (0 = round disc).  Returns (x, y, info)."""
     _check(diameter > 0, "disc diameter must be > 0, got %s" % fmt(diameter))
     _check(nx >= 8, "nx must be >= 8 across the disc, got %d" % nx)
     _check(0.0 <= flat_angle < 60.0, "flat loading angle 2 alpha must lie in [0, 60) degrees, got %s"
            % fmt(flat_angle))
     R = 0.5 * diameter
     dx = diameter / nx
-    _check(math.isfinite(lattice_angle), "lattice angle must be a finite number of degrees")
-    if lattice_angle % 90.0 == 0.0:
-        x, y = _grid(-R, R, -R, R, dx)
-    else:
-        # the same lattice (cell centres -R + (i + 1/2) dx), extended so that it covers the disc
-        # in any orientation, rotated about the centre
-        k = math.ceil(0.5 * R / dx)
-        qx, qy = _grid(-R - k * dx, R + k * dx, -R - k * dx, R + k * dx, dx)
-        c, sn = math.cos(math.radians(lattice_angle)), math.sin(math.radians(lattice_angle))
-        x, y = c * qx - sn * qy, sn * qx + c * qy
+    x, y = _grid(-R, R, -R, R, dx)
     keep = x * x + y * y <= R * R
     alpha = math.radians(0.5 * flat_angle)
     yflat = R * math.cos(alpha)
@@ -70,8 +59,6 @@ def disc(diameter, nx, flat_angle=0.0, lattice_angle=0.0):
     info = {"shape": "disc", "diameter": diameter, "radius": R, "dx": dx, "nx": nx,
             "flat_angle_deg": flat_angle, "contact_width": 2 * R * math.sin(alpha),
             "y_top": float(y.max()), "y_bottom": float(y.min()), "thickness": 1.0}
-    if lattice_angle:
-        info["lattice_angle_deg"] = lattice_angle
     return x, y, info
 
 
