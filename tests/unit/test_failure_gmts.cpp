@@ -110,6 +110,31 @@ TEST(FailureGmts, TipFieldsOnALattice)
   }
 }
 
+TEST(FailureGmts, TipFieldOnRotatedLattices)
+{
+  // mode II tip at the origin's left (crack along -x), lattices rotated by 0 ... 40 degrees about
+  // the particle: the window maximum and its direction do not depend on the orientation
+  const double ell = 1.0, Rw = GMTS_RADIUS_FACTOR * ell, K = std::sqrt(SPHFRAC_PI * ell), dx = 0.05;
+  double v0 = 0.0, t0 = 0.0;
+  for (double deg : {0.0, 10.0, 25.0, 40.0}) {
+    auto s = lattice(dx, Rw, deg * SPHFRAC_PI / 180.0, [&](double x, double y, double *st) {
+      const double X = x + 0.5 * dx, r = std::hypot(X, y), p = std::atan2(y, X);
+      const double f = K / std::sqrt(2.0 * SPHFRAC_PI * r), c = std::cos(0.5 * p), sn = std::sin(0.5 * p);
+      st[0] = -f * sn * (2 + c * std::cos(1.5 * p));
+      st[1] = f * sn * c * std::cos(1.5 * p);
+      st[2] = f * c * (1 - sn * std::sin(1.5 * p));
+    });
+    double th;
+    const double v = gmts_window_max(s.data(), s.size(), th);
+    if (deg == 0.0) {
+      v0 = v;
+      t0 = th;
+    }
+    EXPECT_NEAR(v / v0, 1.0, 0.02) << deg;
+    EXPECT_NEAR(th, t0, 2.0 * SPHFRAC_PI / 180.0) << deg;
+  }
+}
+
 TEST(FailureGmts, ChoiceConeAndRegistry)
 {
   const GmtsSample ahead{1.0, 0.5, 1.0, 0, 0, 0, 0}, side{0.2, 1.0, 1.0, 0, 0, 0, 0}, behind{-1.0, 0.0, 1.0, 0, 0, 0, 0};

@@ -10,7 +10,7 @@ initiation load (the load at the first failure) and the kink angle of the wings
 brazilian).
 
     study.py --runs DIR [--crit gmts,nonlocal] [--nx 60,80,100] [--beta 0,10,15,20,25,30]
-             [--contact no|FACTOR] [--lattice-angle DEG] [--table-only]
+             [--contact no|FACTOR] [--table-only]
 """
 import argparse
 import json
@@ -28,13 +28,12 @@ from sphfraclib import mixedmode as mm  # noqa: E402
 D, TWO_A, KIC, SIGT = 0.1, 0.03, 0.1e6, 1e6
 
 
-def case_dir(runs, crit, beta, nx, lattice):
-    tail = "_lat%g" % lattice if lattice else ""
-    return os.path.join(runs, "%s_b%g_nx%d%s" % (crit, beta, nx, tail))
+def case_dir(runs, crit, beta, nx):
+    return os.path.join(runs, "%s_b%g_nx%d" % (crit, beta, nx))
 
 
-def run_case(runs, crit, beta, nx, contact, lattice):
-    out = case_dir(runs, crit, beta, nx, lattice)
+def run_case(runs, crit, beta, nx, contact):
+    out = case_dir(runs, crit, beta, nx)
     if os.path.exists(os.path.join(out, "summary.json")):
         return out
     os.makedirs(runs, exist_ok=True)
@@ -48,8 +47,6 @@ def run_case(runs, crit, beta, nx, contact, lattice):
         cmd += ["--var", "pairextra", "failure nonlocal/gmts"]
     if contact is not None:
         cmd += ["--var", "contact", contact]
-    if lattice:
-        cmd += ["--lattice-angle", str(lattice)]
     subprocess.run(cmd, check=True)
     return out
 
@@ -70,7 +67,6 @@ def main():
     ap.add_argument("--nx", default="60,80,100")
     ap.add_argument("--beta", default="0,10,15,20,25,30")
     ap.add_argument("--contact", default=None, help="contact of the deck (default: the deck's 0.5)")
-    ap.add_argument("--lattice-angle", type=float, default=0.0)
     ap.add_argument("--table-only", action="store_true")
     args = ap.parse_args()
     betas = [float(b) for b in args.beta.split(",")]
@@ -82,9 +78,9 @@ def main():
         for nx in (int(n) for n in args.nx.split(",")):
             p0 = None
             for b in betas:
-                out = case_dir(args.runs, crit, b, nx, args.lattice_angle)
+                out = case_dir(args.runs, crit, b, nx)
                 if not args.table_only:
-                    run_case(args.runs, crit, b, nx, args.contact, args.lattice_angle)
+                    run_case(args.runs, crit, b, nx, args.contact)
                 if not os.path.exists(os.path.join(out, "summary.json")):
                     continue
                 m = measure(out)
