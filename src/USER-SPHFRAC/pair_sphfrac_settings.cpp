@@ -38,22 +38,42 @@ using namespace SPHFRAC_NS;
 // 45-degree staircase cracks of a square lattice (0.707) and of {111} planes of a cubic one (0.816)
 static constexpr double CRACKCUT_DEFAULT_EXTENT = 0.85;
 // the words of the pair_style keywords with integer values, indexed by the value stored (settings()
-// reads them, restart_settings() shows them)
-static const char *const KERNEL_WORDS[] = {"cubic", "wendland"};    // KERNEL_CUBIC, KERNEL_WENDLAND
-static const char *const PLANE_WORDS[] = {"stress", "strain"};
-static const char *const CORRECT_WORDS[] = {"no", "yes", "full"};
-static const char *const DTCHECK_WORDS[] = {"no", "warn", "error"};
+// reads them, restart_settings() shows them, read_restart_settings() checks the stored range)
+static const char *const KERNEL_WORDS[] = {"cubic", "wendland"};       // KernelType
+static const char *const PLANE_WORDS[] = {"stress", "strain"};         // Planar, 2D
+static const char *const CORRECT_WORDS[] = {"no", "yes", "full"};      // PairSPHFrac::Correction
+static const char *const DTCHECK_WORDS[] = {"no", "warn", "error"};    // PairSPHFrac::DtCheck
 static const char *const YESNO_WORDS[] = {"no", "yes"};
 template <int N> static constexpr int word_count(const char *const (&)[N])
 {
   return N;
 }
+// one word per value of each enum
+static_assert(word_count(KERNEL_WORDS) == KERNEL_WENDLAND + 1, "a word for each KernelType");
+static_assert(word_count(PLANE_WORDS) == PLANE_STRAIN + 1, "a word for each 2D Planar");
+static_assert(word_count(CORRECT_WORDS) == static_cast<int>(PairSPHFrac::Correction::FULL) + 1,
+              "a word for each Correction");
+static_assert(word_count(DTCHECK_WORDS) == static_cast<int>(PairSPHFrac::DtCheck::ERROR) + 1,
+              "a word for each DtCheck");
 // index of val in words, -1 if it is none of them
 template <int N> static int word_index(const char *const (&words)[N], const char *val)
 {
   for (int k = 0; k < N; k++)
     if (strcmp(words[k], val) == 0) return k;
   return -1;
+}
+// the value of the word val in out; false (out unchanged) if val is none of the words
+template <typename E, int N> static bool word_value(const char *const (&words)[N], const char *val, E &out)
+{
+  const int k = word_index(words, val);
+  if (k >= 0) out = static_cast<E>(k);
+  return k >= 0;
+}
+// a stored value v in out; false (out unchanged) if it has no word
+template <typename E, int N> static bool stored_value(const char *const (&)[N], int v, E &out)
+{
+  if (v >= 0 && v < N) out = static_cast<E>(v);
+  return v >= 0 && v < N;
 }
 // restart format of the pair style settings (version 1 = first release, without marker)
 static constexpr int RESTART_MAGIC = 0x46485053;    // "SPHF"
@@ -94,20 +114,21 @@ void PairSPHFrac::settings(int narg, char **arg)
 
   h = 0.0;
   kernel = KERNEL_CUBIC;
-  plane_strain = 0;
+  plane = PLANE_STRESS;
   alpha = 1.0;
   beta = 0.0;
   eps_as = 0.3;
   npow = 4.0;
-  correct = 1;
+  correct = Correction::VELOCITY;
   failure_on = 1;
   fmodel = find_failure_model("mohr/coulomb");
   crackcut = 0.0;
   contact = 0.0;
   cfl = 0.3;
-  dtcheck = 2;
+  dtcheck = DtCheck::ERROR;
   energycheck = 1;
   failgroup = "all";
+  hetero_m = hetero_corr = hetero_seed = 0.0;
   seg.clear();
   // the clock starts at LAMMPS' time of now; a pair style from a restart file keeps its own
   // (LAMMPS 29Sep2021 starts its time at 0 again after read_restart)
@@ -140,15 +161,13 @@ void PairSPHFrac::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(kw, "kernel") == 0) {
       need(1, kw);
-      const int k = word_index(KERNEL_WORDS, arg[iarg + 1]);
-      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac kernel '{}': expected cubic or wendland", arg[iarg + 1]);
-      kernel = k;
+      if (!word_value(KERNEL_WORDS, arg[iarg + 1], kernel))
+        error->all(FLERR, "Illegal pair_style sphfrac kernel '{}': expected cubic or wendland", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "plane") == 0) {
       need(1, kw);
-      const int k = word_index(PLANE_WORDS, arg[iarg + 1]);
-      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac plane '{}': expected stress or strain", arg[iarg + 1]);
-      plane_strain = k;
+      if (!word_value(PLANE_WORDS, arg[iarg + 1], plane))
+        error->all(FLERR, "Illegal pair_style sphfrac plane '{}': expected stress or strain", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "visc") == 0) {
       need(2, kw);
@@ -169,11 +188,9 @@ void PairSPHFrac::settings(int narg, char **arg)
     } else if (strcmp(kw, "correct") == 0) {
       // no | yes (velocity gradient) | full (velocity gradient and momentum equation)
       need(1, kw);
-      const int k = word_index(CORRECT_WORDS, arg[iarg + 1]);
-      if (k < 0)
+      if (!word_value(CORRECT_WORDS, arg[iarg + 1], correct))
         error->all(FLERR, "Illegal pair_style sphfrac correct value '{}': expected yes, no or full",
                    arg[iarg + 1]);
-      correct = k;
       iarg += 2;
     } else if (strcmp(kw, "failure") == 0) {
       // no | yes (= the default criterion mohr/coulomb) | a criterion of the registry
@@ -227,27 +244,54 @@ void PairSPHFrac::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(kw, "dtcheck") == 0) {
       need(1, kw);
-      const int k = word_index(DTCHECK_WORDS, arg[iarg + 1]);
-      if (k < 0) error->all(FLERR, "Illegal pair_style sphfrac dtcheck '{}': expected error, warn or no", arg[iarg + 1]);
-      dtcheck = k;
+      if (!word_value(DTCHECK_WORDS, arg[iarg + 1], dtcheck))
+        error->all(FLERR, "Illegal pair_style sphfrac dtcheck '{}': expected error, warn or no", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "energycheck") == 0) {
       need(1, kw);
       energycheck = yesno(kw, arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(kw, "hetero") == 0) {
+      // hetero no | hetero weibull M corr L seed S
+      need(1, kw);
+      if (strcmp(arg[iarg + 1], "no") == 0) {
+        hetero_m = hetero_corr = hetero_seed = 0.0;
+        iarg += 2;
+        continue;
+      }
+      if (strcmp(arg[iarg + 1], "weibull") != 0)
+        error->all(FLERR, "Illegal pair_style sphfrac hetero '{}': expected no or 'weibull M corr L seed S'",
+                   arg[iarg + 1]);
+      need(6, kw);
+      if (strcmp(arg[iarg + 3], "corr") != 0 || strcmp(arg[iarg + 5], "seed") != 0)
+        error->all(FLERR, "Illegal pair_style sphfrac hetero weibull: expected 'hetero weibull M corr L seed S', "
+                   "got '{} {} {} {} {}'", arg[iarg + 2], arg[iarg + 3], arg[iarg + 4], arg[iarg + 5], arg[iarg + 6]);
+      hetero_m = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (!(hetero_m > 0.0 && hetero_m <= 1000.0))
+        error->all(FLERR, "Illegal pair_style sphfrac hetero weibull m {}: the homogeneity index must lie in "
+                   "(0, 1000]", hetero_m);
+      hetero_corr = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+      if (!(hetero_corr > 0.0))
+        error->all(FLERR, "Illegal pair_style sphfrac hetero corr {}: the correlation length must be > 0 "
+                   "(length units)", hetero_corr);
+      const int seed = utils::inumeric(FLERR, arg[iarg + 6], false, lmp);
+      if (seed < 1) error->all(FLERR, "Illegal pair_style sphfrac hetero seed {}: expected an integer >= 1", seed);
+      hetero_seed = seed;
+      iarg += 7;
     } else if (strcmp(kw, "fissures") == 0) {
       need(1, kw);
       read_fissure_file(arg[iarg + 1]);
       iarg += 2;
     } else {
       error->all(FLERR, "Illegal pair_style sphfrac keyword '{}': allowed h, kernel, plane, visc, astress, "
-                 "correct, failure, crackcut, failgroup, contact, cfl, dtcheck, energycheck, fissures", kw);
+                 "correct, failure, crackcut, failgroup, contact, hetero, cfl, dtcheck, energycheck, fissures", kw);
     }
   }
   if (!have_h) error->all(FLERR, "Illegal pair_style sphfrac command: the smoothing length 'h <value>' is required");
-  if (plane_strain && domain->dimension == 3)
+  if (plane == PLANE_STRAIN && domain->dimension == 3)
     error->all(FLERR, "Illegal pair_style sphfrac plane strain: plane stress/strain apply to dimension 2 only");
   create_state_fix();
+  create_hetero_fix();
 }
 
 /* ----------------------------------------------------------------------
@@ -392,10 +436,12 @@ void PairSPHFrac::read_restart(FILE *fp)
 namespace {
 // the real and integer settings of restart format 2 in file order (restart_values()), by name;
 // nullptr: the clock base, which is state, not a setting
-constexpr int RESTART_NREAL = 10, RESTART_NINT = 5;
+// (files with the first RESTART_NREAL_NOHETERO reals were written before the keyword hetero and
+// are read with the homogeneous material)
+constexpr int RESTART_NREAL = 13, RESTART_NREAL_NOHETERO = 10, RESTART_NINT = 5;
 const char *const RESTART_REAL_NAMES[RESTART_NREAL] = {"h", "visc alpha", "visc beta", "astress epsilon",
                                                         "astress n", "contact", "cfl", nullptr, nullptr,
-                                                        "crackcut"};
+                                                        "crackcut", "hetero m", "hetero corr", "hetero seed"};
 const char *const RESTART_INT_NAMES[RESTART_NINT] = {"kernel", "plane", "correct", "failure", "dtcheck"};
 // settings a resumed run may change: numerical controls of the time step check
 bool changeable_on_resume(const std::string &name)
@@ -413,9 +459,10 @@ void write_string(FILE *fp, const std::string &str)
 
 void PairSPHFrac::restart_values(double *dvals, int *ivals) const
 {
-  const double d[RESTART_NREAL] = {h, alpha, beta, eps_as, npow, contact, cfl, clock_t0, (double) clock_step0,
-                                   crackcut};
-  const int iv[RESTART_NINT] = {kernel, plane_strain, correct, failure_on, dtcheck};
+  const double d[RESTART_NREAL] = {h,        alpha,    beta,        eps_as,      npow,
+                                   contact,  cfl,      clock_t0,    (double) clock_step0,
+                                   crackcut, hetero_m, hetero_corr, hetero_seed};
+  const int iv[RESTART_NINT] = {kernel, plane, static_cast<int>(correct), failure_on, static_cast<int>(dtcheck)};
   for (int k = 0; k < RESTART_NREAL; k++) dvals[k] = d[k];
   for (int k = 0; k < RESTART_NINT; k++) ivals[k] = iv[k];
 }
@@ -455,9 +502,10 @@ std::vector<PairSPHFrac::NamedSetting> PairSPHFrac::restart_settings() const
   for (int k = 0; k < RESTART_NREAL; k++) {
     if (!RESTART_REAL_NAMES[k]) continue;
     const std::string name = RESTART_REAL_NAMES[k];
-    add(name, exact(dvals[k]), (name == "contact" || name == "crackcut") ? num_or_no(dvals[k]) : num(dvals[k]));
+    const bool or_no = name == "contact" || name == "crackcut" || name.compare(0, 6, "hetero") == 0;
+    add(name, exact(dvals[k]), or_no ? num_or_no(dvals[k]) : num(dvals[k]));
   }
-  // in restart_values() order: kernel, plane_strain, correct, failure_on, dtcheck
+  // in restart_values() order: kernel, plane, correct, failure_on, dtcheck
   const char *const *words[RESTART_NINT] = {KERNEL_WORDS, PLANE_WORDS, CORRECT_WORDS, YESNO_WORDS, DTCHECK_WORDS};
   const int nwords[RESTART_NINT] = {word_count(KERNEL_WORDS), word_count(PLANE_WORDS), word_count(CORRECT_WORDS),
                                     word_count(YESNO_WORDS), word_count(DTCHECK_WORDS)};
@@ -584,13 +632,14 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   const int nd = RESTART_NREAL, ni = RESTART_NINT;
   if (me == 0) utils::sfread(FLERR, head + 2, sizeof(int), 2, fp, nullptr, error);
   MPI_Bcast(head + 2, 2, MPI_INT, 0, world);
-  if (head[2] != nd || head[3] != ni)
-    error->all(FLERR, "pair sphfrac: the restart file has {} real and {} integer settings, format {} has {} and {}: "
-               "the file is damaged", head[2], head[3], RESTART_VERSION, nd, ni);
+  if ((head[2] != nd && head[2] != RESTART_NREAL_NOHETERO) || head[3] != ni)
+    error->all(FLERR, "pair sphfrac: the restart file has {} real and {} integer settings, format {} has {} (or {}) "
+               "and {}: the file is damaged", head[2], head[3], RESTART_VERSION, nd, RESTART_NREAL_NOHETERO, ni);
   double dvals[nd];
   int ivals[ni];
+  for (int k = 0; k < nd; k++) dvals[k] = 0.0;
   if (me == 0) {
-    utils::sfread(FLERR, dvals, sizeof(double), nd, fp, nullptr, error);
+    utils::sfread(FLERR, dvals, sizeof(double), head[2], fp, nullptr, error);
     utils::sfread(FLERR, ivals, sizeof(int), ni, fp, nullptr, error);
   }
   MPI_Bcast(dvals, nd, MPI_DOUBLE, 0, world);
@@ -639,9 +688,14 @@ void PairSPHFrac::read_restart_settings(FILE *fp)
   clock_last = update->ntimestep;
   clock_restored = 1;
   crackcut = dvals[9];
-  kernel = ivals[0];
-  plane_strain = ivals[1];
-  correct = ivals[2];
-  failure_on = ivals[3];
-  dtcheck = ivals[4];
+  hetero_m = dvals[10];
+  hetero_corr = dvals[11];
+  hetero_seed = dvals[12];
+  const bool known = stored_value(KERNEL_WORDS, ivals[0], kernel) && stored_value(PLANE_WORDS, ivals[1], plane) &&
+      stored_value(CORRECT_WORDS, ivals[2], correct) && stored_value(YESNO_WORDS, ivals[3], failure_on) &&
+      stored_value(DTCHECK_WORDS, ivals[4], dtcheck);
+  if (!known)
+    error->all(FLERR, "pair sphfrac: the restart file is damaged: its integer settings kernel {}, plane {}, "
+               "correct {}, failure {}, dtcheck {} are not all in range", ivals[0], ivals[1], ivals[2], ivals[3],
+               ivals[4]);
 }
