@@ -99,6 +99,7 @@ def test_predict_brazilian_cli():
     (["--two-a", "0.2"], "between 0 and the diameter"),
     (["--two-a", "0.02,0.03"], "takes one crack length"),
     (["--diameter", "-1"], "--diameter must be > 0"),
+    (["--closed-flaw"], "does not apply to --test brazilian"),
 ])
 def test_predict_brazilian_bad_input(args, msg):
     r = run_tool("predict", "--test", "brazilian", "--KIc", "1e5", *args)

@@ -20,8 +20,10 @@ def add_arguments(p):
         "--component do not apply.")
     g.add_argument("--closed-flaw", action="store_true",
                    help="predict the closed inclined flaw in compression")
-    g.add_argument("--beta", default="30,45,60",
-                   help="comma-separated flaw angles from the horizontal [deg] (default 30,45,60)")
+    g.add_argument("--beta", default=None,
+                   help="comma-separated angles [deg]: --closed-flaw: of the flaw from the horizontal "
+                        "(default 30,45,60); --test brazilian: of the crack from the loading "
+                        "diameter (default 0,10,15,20,25,30)")
     g.add_argument("--mu", default="0,0.5",
                    help="comma-separated friction coefficients of the flaw faces (default 0,0.5)")
 
@@ -43,7 +45,7 @@ def _floats(text, option):
 def handle(args, parser, lengths):
     """Rows for every (2a, beta, mu); lengths: the validated --two-a values."""
     try:
-        betas = _floats(args.beta, "--beta")
+        betas = _floats(args.beta or "30,45,60", "--beta")
         mus = _floats(args.mu, "--mu")
         for b in betas:
             if not 0.0 < b < 90.0:

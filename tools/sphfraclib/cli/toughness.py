@@ -34,9 +34,6 @@ def add_parser(subparsers):
                         "brazilian: one length, default 0.03)")
     p.add_argument("--diameter", type=float, default=0.1,
                    help="brazilian: disc diameter D [m] (default 0.1)")
-    p.add_argument("--beta", default="0,10,15,20,25,30",
-                   help="brazilian: comma-separated crack angles from the loading diameter [deg] "
-                        "(default 0,10,15,20,25,30)")
     p.add_argument("--width", type=float, default=0.6,
                    help="plate width W [m] for the finite-width factor (default 0.6; 0 = infinite)")
     p.add_argument("--weight", choices=WEIGHTS, default="bell",
@@ -66,6 +63,9 @@ def _floats(text, name):
 
 def handle_brazilian(args, parser):
     try:
+        if args.closed_flaw:
+            raise UsageError("--closed-flaw is a flaw in a plate in compression; it does not apply "
+                             "to --test brazilian")
         if args.two_a is None:
             args.two_a = "0.03"
         lengths = _floats(args.two_a, "two-a")
@@ -77,7 +77,7 @@ def handle_brazilian(args, parser):
         if not (math.isfinite(two_a) and 0 < two_a < args.diameter):
             raise UsageError("--two-a: crack length %g must lie between 0 and the diameter %g"
                              % (two_a, args.diameter))
-        betas = _floats(args.beta, "beta")
+        betas = _floats(args.beta or "0,10,15,20,25,30", "beta")
         for b in betas:
             if not (math.isfinite(b) and 0 <= b <= 90):
                 raise UsageError("--beta: angles must lie in [0, 90] degrees, got %g" % b)
