@@ -235,6 +235,10 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         candidate[i] = c;
       }
     });
+    // failure nonlocal/gmts: the directional window average of the normal stress instead of the
+    // principal stress of the disc average (sphfrac_failure_gmts.h)
+    const bool gmts = (fmodel->kind == FAILURE_KIND_FailureNonlocalGmts);
+    std::vector<std::vector<GmtsSample>> gmts_thr(gmts ? npieces : 0);
     savg.assign(6 * (size_t) nlocal, 0.0);
     chosen.assign(nall, 0.0);
     chosen_thr.resize(npieces);
@@ -245,6 +249,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
       std::vector<int> &chose = chosen_thr[piece];
       for (int i = from; i < to; i++) {
         if (!candidate[i]) continue;
+        if (gmts) gmts_thr[piece].clear();
         const FailureParams &fp = fpar[type[i]];
         const double R2 = fp.radius * fp.radius;
         double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
@@ -281,6 +286,8 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
                 }
                 if (pj->pf > pore) pore = pj->pf;
                 if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
+                if (gmts && r2 > 0.0)
+                  gmts_thr[piece].push_back({-dx, -dy, wv, pj->s[0], pj->s[1], pj->s[3], (int) (pj - packed.data())});
               }
             }
         double *a = &savg[6 * (size_t) i];
@@ -293,8 +300,38 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         FailureInput in;
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
-        principal_extremes(a, planar, in.s1avg, s3);
-        if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
+        if (gmts) {
+          double theta;
+          const double amax = gmts_window_max(gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
+          // the gate at the particle's own strength (sigma_t times its heterogeneity factor)
+          in.s1avg = gmts_gated_value(amax, s1loc[i], fstr ? fp.sigt * fstr[i] : fp.sigt);
+          gmts_normal_tensor(theta, a);    // the crack normal if i fails in tension
+          if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
+          // the choice: i itself or an eligible neighbour in the cone about theta, the largest
+          // stress normal to the crack plane relative to its strength (sphfrac_failure_gmts.h)
+          if (in.s1avg >= fp.sigt) {
+            int bidx = i;
+            tagint btag = atom->tag[i];
+            double bval = gmts_normal_stress(sp[0][i], sp[1][i], sp[3][i], theta);
+            if (fstr) bval *= 1.0 / fstr[i];
+            for (const GmtsSample &g : gmts_thr[piece]) {
+              const PackedAtom &pa = packed[g.ref];
+              if (!pa.elig || !gmts_in_choice_cone(g, theta)) continue;
+              double v = gmts_normal_stress(g.sxx, g.syy, g.sxy, theta);
+              if (fstr) v *= 1.0 / fstr[pa.idx];
+              if (nonlocal_prefers(v, pa.tag, bval, btag)) {
+                bidx = pa.idx;
+                btag = pa.tag;
+                bval = v;
+              }
+            }
+            best = nullptr;
+            chose.push_back(bidx);
+          }
+        } else {
+          principal_extremes(a, planar, in.s1avg, s3);
+          if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
+        }
         if (failure_check(fmodel->kind, in, fp) == MODE_TENSILE) {
           // the tension criterion is met in the disc of i: i chooses the particle that fails
           if (best) chose.push_back(best->idx);
