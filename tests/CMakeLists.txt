@@ -22,12 +22,6 @@ add_executable(test_physics unit/test_physics.cpp unit/test_failure.cpp unit/tes
 target_link_libraries(test_physics PRIVATE sphfrac_core GTest::gtest_main)
 add_test(NAME unit.physics COMMAND test_physics)
 
-# the work sharing of sphfrac/omp's parallel regions, on std::threads (with or without OpenMP)
-find_package(Threads REQUIRED)
-add_executable(test_team_schedule unit/test_team_schedule.cpp)
-target_link_libraries(test_team_schedule PRIVATE sphfrac_core GTest::gtest_main Threads::Threads)
-add_test(NAME unit.team_schedule COMMAND test_team_schedule)
-
 sphfrac_deck_test_program(test_styles unit/test_styles.cpp)
 add_test(NAME styles.serial COMMAND test_styles)
 add_test(NAME styles.mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:test_styles> --gtest_filter=Mpi*:Smoke*)

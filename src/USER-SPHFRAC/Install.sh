@@ -28,9 +28,8 @@ action () {
 
 for f in $files; do action $f; done
 
-# pair_style sphfrac/omp (and its work sharing, sphfrac_team_schedule.h) only with the OPENMP
-# package installed (it uses its thr_omp.h)
-for f in pair_sphfrac_omp.cpp pair_sphfrac_omp.h sphfrac_team_schedule.h; do
+# pair_style sphfrac/omp only with the OPENMP package installed (it uses its thr_omp.h)
+for f in pair_sphfrac_omp.cpp pair_sphfrac_omp.h; do
   if [ "$mode" = "0" ] || [ ! -e ../thr_omp.h ]; then
     rm -f ../$f
   else

@@ -166,6 +166,9 @@ class PairSPHFrac : public Pair {
   void build_face_list();
   void faces_prepare(int setup);
   void faces_measure();
+  // the unnormalised normal of the cut of a face pair: fissure segment/disc who >= 0, else the crack
+  // normal of failed particle -(who + 2)
+  void face_cut_normal(int who, double *nraw) const;
   void fluid_cluster(int setup);    // the cluster of fix sphfrac/fluid inject (pair_sphfrac_cluster.cpp)
   template <int DIM> void face_pair_force(int i, int j, int ii, int jj, const double *d, double r2, double Vi,
                                           double Vj, int itype, int jtype, double *fp);

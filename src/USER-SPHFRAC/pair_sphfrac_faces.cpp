@@ -117,6 +117,19 @@ void PairSPHFrac::faces_prepare(int setup)
   }
 }
 
+void PairSPHFrac::face_cut_normal(int who, double *nraw) const
+{
+  nraw[0] = nraw[1] = nraw[2] = 0.0;
+  if (who >= 0) {
+    const double *s = &seg[segstride * who];
+    if (segstride == 4) SPHFRAC_NS::segment_normal(s, nraw);
+    else
+      for (int k = 0; k < 3; k++) nraw[k] = s[3 + k];
+  } else {
+    for (int k = 0; k < 3; k++) nraw[k] = atom->dvector[idx_cn[k]][-(who + 2)];
+  }
+}
+
 void PairSPHFrac::faces_measure()
 {
   if (!fluid) return;
@@ -147,15 +160,8 @@ void PairSPHFrac::faces_measure()
     if (r2 >= 4.0 * h * h) continue;
     const double *hv = face_history ? face_history->firstvalue[i] + FACE_HISTORY * jj : nullptr;
     if (!hv) continue;
-    double nraw[3] = {0.0, 0.0, 0.0}, n[3];
-    if (who >= 0) {
-      const double *s = &seg[segstride * who];
-      if (segstride == 4) segment_normal(s, nraw);
-      else
-        for (int k = 0; k < 3; k++) nraw[k] = s[3 + k];
-    } else {
-      for (int k = 0; k < 3; k++) nraw[k] = atom->dvector[idx_cn[k]][-(who + 2)];
-    }
+    double nraw[3], n[3];
+    face_cut_normal(who, nraw);
     if (!face_orient(dim, nraw, hv, n)) continue;
     const double r = sqrt(r2);
     double w, dwdr;

@@ -34,16 +34,8 @@ void PairSPHFrac::face_pair_force(int i, int j, int ii, int jj, const double *d,
   (void) j;
   double *hv = face_history->firstvalue[i] + FACE_HISTORY * jj;
   const int who = facewho[pairoff[ii] + jj];
-  double nraw[3] = {0.0, 0.0, 0.0};
-  if (who >= 0) {
-    const double *s = &seg[segstride * who];
-    if (segstride == 4) segment_normal(s, nraw);
-    else
-      for (int k = 0; k < 3; k++) nraw[k] = s[3 + k];
-  } else {
-    const int c = -(who + 2);
-    for (int k = 0; k < 3; k++) nraw[k] = atom->dvector[idx_cn[k]][c];
-  }
+  double nraw[3];
+  face_cut_normal(who, nraw);
   double n[3];
   if (!face_orient(DIM, nraw, hv, n)) return;
   const double r = sqrt(r2);

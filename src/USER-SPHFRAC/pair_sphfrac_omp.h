@@ -18,7 +18,6 @@ PairStyle(sphfrac/omp,PairSPHFracOMP);
 #define LMP_PAIR_SPHFRAC_OMP_H
 
 #include "pair_sphfrac.h"
-#include "sphfrac_team_schedule.h"
 #include "thr_omp.h"
 
 #include <vector>
@@ -44,30 +43,20 @@ class PairSPHFracOMP : public PairSPHFrac, public ThrOMP {
 
  private:
   int eflag_now, vflag_now;
-  // pair-sum accumulators of the pieces 1 .. n-1 of the pair loops (piece 0 uses the serial array
-  // acc); each sized for the atoms of this step, reduced into acc after the loop.  Piece p's list
-  // entries (a fixed chunk) touch only the atoms [acc_lo[p], acc_hi[p]) (its i and their
-  // neighbours j; found once per neighbor list): only that range is zeroed and reduced
+  // pair-sum accumulators of threads 1 .. n-1 (thread 0 uses the serial array acc); each sized for
+  // the atoms of this step, reduced into acc after the loop.  Thread t's list entries (a fixed
+  // chunk) touch only the atoms [acc_lo[t], acc_hi[t]) (its i and their neighbours j; found once
+  // per neighbor list): only that range is zeroed and reduced
   std::vector<double> acc_thr;
   std::vector<int> acc_lo, acc_hi;
   int acc_epoch, acc_nthreads, acc_inum, acc_ntotal;
   int acc_ranges_valid;
   void acc_prepare();
-  double *acc_zero_piece(int p);
-  int acc_reduce_from() const;
-  void acc_reduce_atoms(int kfrom, int kto, int wlo);
-  // the stress update, in the rate loop's region where no reverse comm comes between (update_done)
-  int update_done = 0;
-  int update_bad = 0;
-  double update_lmax_bad = 0.0;
-  void update_block(int from, int to);
+  double *acc_zero_thr(int tid);
+  void acc_reduce_thr(int tid);
   // energy check: kinetic energy, elastic energy and mass per thread, summed in the force region
   std::vector<double> esum_thr;
   int esum_valid;
-  // the work sharing of the parallel regions and how their threads wait (OMP_WAIT_POLICY)
-  SPHFRAC_NS::TeamSchedule team;
-  SPHFRAC_NS::TeamWait team_wait;
-  void end_region(int k);
 };
 
 }    // namespace LAMMPS_NS
