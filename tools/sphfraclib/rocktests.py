@@ -25,6 +25,7 @@ import numpy as np
 
 from . import __version__
 from . import analysis as an
+from .faces import summary_keys as face_summary_keys
 from .hetero import summary_keys as hetero_summary_keys
 from .specimen import rocktest as sp
 from . import casesettings
@@ -588,6 +589,7 @@ def run_case(test, args, out, progress=True, command=None):
             "specimen": spec, "data_file": SPECIMEN}
     summ.update(res)
     summ.update(hetero_summary_keys(out, allvars))
+    summ.update(face_summary_keys(allvars, spec.get("flaw")))
     summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran), as 'sphfrac run' records them
     summ["lammps"] = lammps.lammps_record(cmd, lmp, deck, prefix, out, args.lmp, args.mpirun,

@@ -29,6 +29,7 @@ from . import analysis as an
 from . import check as checkmod
 from .specimen import discs3d as dfn3d
 from .specimen import fissures2d as fissures
+from .faces import summary_keys as face_summary_keys
 from .hetero import summary_keys as hetero_summary_keys
 from .runoptions import (  # noqa: F401
     EXIT_NO_PEAK, add_common_run_options, add_test_argument, check_fissure_width_args,
@@ -272,6 +273,7 @@ def run_case(cfg, progress=True, stream=None):
     summ["n_fissure_particles"] = res.get("n_fissure")
     summ["stages"] = res["stages"]
     summ.update(hetero_summary_keys(out, allvars))
+    summ.update(face_summary_keys(allvars))
     summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran): no absolute paths in the record
     summ["lammps"] = lammps_record(cmd, lmp, deck, prefix, out, cfg.get("lmp"), cfg.get("mpirun"),

@@ -8,6 +8,7 @@ import sys
 
 from .caseparams import TESTS, default_nx, fissure_width_rule
 from .errors import UsageError
+from .faces import add_face_options, apply_face_options
 from .hetero import add_hetero_options, apply_hetero_options
 from .lammps import DECK, DEFAULT_LMP, check_var_names
 
@@ -41,6 +42,7 @@ def add_common_run_options(p):
                         "0 in the toughness mode --var KIc VALUE, so that the flaws do not "
                         "change with dx; see doc/toughness.rst)")
     add_hetero_options(p)
+    add_face_options(p)
 
 
 def add_test_argument(p):
@@ -71,6 +73,7 @@ def validate_common(args):
         raise UsageError("--dumpevery must be >= 0, got %d" % args.dumpevery)
     check_fissure_width_args(args)
     apply_hetero_options(args)
+    apply_face_options(args)
     for name, _ in args.var:
         if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
             raise UsageError("--var: bad variable name %r" % name)
