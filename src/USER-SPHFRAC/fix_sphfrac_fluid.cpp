@@ -24,6 +24,7 @@
 #include "memory.h"
 
 #include "comm.h"
+#include "sphfrac_compat.h"
 #include "error.h"
 #include "utils.h"
 
@@ -198,13 +199,13 @@ void FixSPHFracFluid::cluster_work(int nall)
 void FixSPHFracFluid::forward_marks(int which)
 {
   comm_which = which;
-  comm->forward_comm_fix(this);
+  SPHFRAC_NS::forward_comm_fix(comm, this);
 }
 
 void FixSPHFracFluid::reverse_marks(int which)
 {
   comm_which = which;
-  comm->reverse_comm_fix(this);
+  SPHFRAC_NS::reverse_comm_fix(comm, this);
 }
 
 int FixSPHFracFluid::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)

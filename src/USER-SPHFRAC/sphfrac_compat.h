@@ -58,6 +58,24 @@ template <class PairT> inline void reverse_comm_pair(LAMMPS_NS::Comm *comm, Pair
 #endif
 }
 
+template <class FixT> inline void forward_comm_fix(LAMMPS_NS::Comm *comm, FixT *fix)
+{
+#if LAMMPS_VERSION_NUMBER >= 20220324
+  comm->forward_comm(fix);
+#else
+  comm->forward_comm_fix(fix);
+#endif
+}
+
+template <class FixT> inline void reverse_comm_fix(LAMMPS_NS::Comm *comm, FixT *fix)
+{
+#if LAMMPS_VERSION_NUMBER >= 20220324
+  comm->reverse_comm(fix);
+#else
+  comm->reverse_comm_fix(fix);
+#endif
+}
+
 // minimum image convention (FLERR argument required since 12Jun2025)
 #if LAMMPS_VERSION_NUMBER >= 20250612
 #define SPHFRAC_MINIMUM_IMAGE(domain, dx, dy, dz) (domain)->minimum_image(FLERR, dx, dy, dz)
