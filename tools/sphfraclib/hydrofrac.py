@@ -16,7 +16,6 @@ compression positive), pure functions below (tests/python/test_hydrofrac_tool.py
   p(V) = sigma_n + (2 K_Ic^4 / (pi E' V))^(1/3), from V_c = 2 sqrt(pi) K_Ic a0^(3/2) / E' on.
 """
 
-import datetime
 import math
 import os
 import sys
@@ -373,12 +372,8 @@ def run_case(args, out, progress=True, command=None):
             "insitu_Pa": {"sxx": d["sxx"], "syy": d["syy"]}, "material": d["material"],
             "plane_strain_modulus_Pa": d["Ep"]}
     summ.update(res)
-    summ["lammps_done"] = done
-    summ["lammps"] = lammps.lammps_record(cmd, lmp, deck, prefix, out, args.lmp, args.mpirun,
-                                          args.var, allvars, lmp_wall)
-    summ["command"] = lammps.portable_argv(command, out)
-    summ["machine"] = lammps.machine_info()
-    summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
+    summ.update(lammps.run_keys(done, cmd, lmp, deck, prefix, out, args.lmp, args.mpirun, args.var, allvars,
+                                lmp_wall, command))
     title = "hydrofrac, nx %d, a0 %g m:\n%s" % (d["nx"], d["a0"], headline(summ))
     files = [plot_pressure(out, ts, d, res, title), plot_fracture(out, dump, d, title)]
     summ["images"] = [os.path.basename(p) for p in files]

@@ -472,6 +472,19 @@ def rel_path(path, base, keep_bare=False):
     return os.path.relpath(os.path.abspath(path), os.path.abspath(base))
 
 
+def run_keys(done, cmd, lmp, deck, prefix, out, lmp_given, mpirun_given, var_overrides, variables, wall,
+             command):
+    """The keys of summary.json that record how a case ran, in their order: whether LAMMPS finished
+    ("lammps_done"), its record (lammps_record: paths relative to the case directory out), the tool's
+    command line (portable_argv), the machine and the date."""
+    return {"lammps_done": done,
+            "lammps": lammps_record(cmd, lmp, deck, prefix, out, lmp_given, mpirun_given, var_overrides,
+                                    variables, wall),
+            "command": portable_argv(command, out),
+            "machine": machine_info(),
+            "date": datetime.datetime.now().isoformat(timespec="seconds")}
+
+
 def portable_argv(argv, base):
     """Command line (list) with the values of PATH_OPTIONS relative to the directory base."""
     if not argv:

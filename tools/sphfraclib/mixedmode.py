@@ -114,12 +114,17 @@ def brazilian_gmts(diameter, two_a, KIc, sigt, betas, rc=None, with_t=True, corr
         load = (KIc / math.sqrt(2.0 * math.pi * rc)) / smax
         rows.append({"beta": beta, "N_I": n1, "N_II": n2, "T_factor": tf, "load": load,
                      "kink_deg": abs(math.degrees(th)), "theta0_deg": math.degrees(th)})
+    return _relative_to_beta0(rows)
+
+
+
+def _relative_to_beta0(rows):
+    """The rows after the first (beta = 0), each with its load over the first row's as "ratio"."""
     p0 = rows[0]["load"]
     rows = rows[1:]
     for r in rows:
         r["ratio"] = r["load"] / p0
     return rows
-
 
 # ---------------------------------------------------------------- the model's window criterion
 
@@ -214,11 +219,7 @@ def brazilian_window(diameter, two_a, KIc, sigt, betas, m=WINDOW_POWER, correcti
         th, smax = window_max(n1 * unit, n2 * unit, tf * sref, ell, m, closed)
         rows.append({"beta": beta, "load": sigt / smax, "kink_deg": abs(math.degrees(th)),
                      "theta0_deg": math.degrees(th), "Rw_factor": window_radius_factor(m)})
-    p0 = rows[0]["load"]
-    rows = rows[1:]
-    for r in rows:
-        r["ratio"] = r["load"] / p0
-    return rows
+    return _relative_to_beta0(rows)
 
 
 # ---------------------------------------------------------------- measured kink of a run

@@ -14,7 +14,6 @@ specimen(.fissures), load.csv, dump.<test>.final.gz, load.png, pattern.png, summ
 The formulas are pure functions below (unit tested in tests/python/test_rocktests.py).
 """
 
-import datetime
 import math
 import os
 import sys
@@ -590,13 +589,9 @@ def run_case(test, args, out, progress=True, command=None):
     summ.update(res)
     summ.update(hetero_summary_keys(out, allvars))
     summ.update(face_summary_keys(allvars, spec.get("flaw")))
-    summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran), as 'sphfrac run' records them
-    summ["lammps"] = lammps.lammps_record(cmd, lmp, deck, prefix, out, args.lmp, args.mpirun,
-                                          args.var, allvars, lmp_wall)
-    summ["command"] = lammps.portable_argv(command, out)
-    summ["machine"] = lammps.machine_info()
-    summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
+    summ.update(lammps.run_keys(done, cmd, lmp, deck, prefix, out, args.lmp, args.mpirun, args.var, allvars,
+                                lmp_wall, command))
     title = "%s, nx %d: %s" % (test, spec["nx"], headline(summ))
     files = plot_case(test, out, ss, dump, spec, res, title)
     files.append(plot_stages(out, dump, extra["pos"], spec, res["stages"], title))

@@ -17,7 +17,6 @@ The data file is called ``specimen`` and LAMMPS runs in the case directory, so
 that every case directory has the same layout.
 """
 
-import datetime
 import math
 import os
 import shutil
@@ -47,7 +46,7 @@ from .lammps import (  # noqa: F401
     unregister_child, stop_child, stop_all_children, MPI_JOB_PREFIXES, MPI_JOB_NAMES,
     child_environment, lammps_command, lammps_warning, report_lammps_warnings, launch_lammps,
     lammps_failure, mark_interrupted, install_signal_handlers, exit_code_of, PATH_OPTIONS,
-    rel_path, portable_argv, quote, check_var_names, run_deck, lammps_record)
+    rel_path, portable_argv, quote, check_var_names, run_deck, lammps_record, run_keys)
 
 
 # ---------------------------------------------------------------- helpers
@@ -274,13 +273,9 @@ def run_case(cfg, progress=True, stream=None):
     summ["stages"] = res["stages"]
     summ.update(hetero_summary_keys(out, allvars))
     summ.update(face_summary_keys(allvars))
-    summ["lammps_done"] = done
     # paths as seen from the case directory (where LAMMPS ran): no absolute paths in the record
-    summ["lammps"] = lammps_record(cmd, lmp, deck, prefix, out, cfg.get("lmp"), cfg.get("mpirun"),
-                                   user_vars, allvars, lmp_wall)
-    summ["command"] = portable_argv(cfg.get("command"), out)
-    summ["machine"] = machine_info()
-    summ["date"] = datetime.datetime.now().isoformat(timespec="seconds")
+    summ.update(run_keys(done, cmd, lmp, deck, prefix, out, cfg.get("lmp"), cfg.get("mpirun"), user_vars,
+                         allvars, lmp_wall, cfg.get("command")))
     summ["images"] = [os.path.basename(p) for p in plot_case_any(out, res, summ)]
     if no_peak:
         withhold_strength(summ, TENSION_STRENGTH_KEYS, res["peak_stress_Pa"])
