@@ -17,6 +17,7 @@
 
 #include "sphfrac_compat.h"
 #include "sphfrac_failure_models.h"
+#include "sphfrac_nonlocal_bound.h"
 #include "sphfrac_physics.h"
 
 #include "atom.h"
@@ -243,63 +244,128 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     chosen.assign(nall, 0.0);
     chosen_thr.resize(npieces);
     for (auto &c : chosen_thr) c.clear();
-    // per candidate i: its average (own record, same summation order for any split) and the
-    // particle it chooses (kept in its piece's list)
+    // exact rejection (sphfrac_nonlocal_bound.h): failure nonlocal rejects a candidate whose disc
+    // average is bounded below its strength by summaries of the bin cells, nonlocal/gmts one whose own
+    // s1 is below its strength (the gate); the averages of the others are evaluated as always.  Only
+    // these two criteria: any other non-local criterion evaluates every candidate.
+    const bool plain = (fmodel->kind == FAILURE_KIND_FailureNonlocal);
+    const int ntot = nbin[0] * nbin[1] * nbin[2];
+    std::vector<NonlocalCellRecord> cellrec(plain ? ntot : 0);
+    if (plain) {
+      for_pieces(ntot, [&](int from, int to, int) {
+        for (int b = from; b < to; b++) {
+          NonlocalCellRecord &r = cellrec[b];
+          nonlocal_record_clear(r);
+          for (int q = binstart[b]; q < binstart[b + 1]; q++) {
+            const PackedAtom &p = packed[q];
+            // the raw s1 (packed s1 is relative to the strength factor; the rounding is inside the
+            // bound's margin)
+            nonlocal_record_add(r, p.x, p.m / p.rho, fstr ? p.s1 * fstr[p.idx] : p.s1, p.pf, p.s);
+          }
+        }
+      });
+    }
+    std::vector<unsigned char> rejected(nlocal, 0);
+    std::vector<std::vector<int>> cells_thr(npieces);
+    // the disc average of candidate i into savg (same summation order for any split; the pore
+    // pressure of a wet face of the disc added to the normal stresses: the effective stress of a
+    // pressurised crack), the disc's eligible particle with the largest local s1 (localisation) and,
+    // for nonlocal/gmts, the window samples of the piece
+    auto disc_average = [&](int i, int piece) -> const PackedAtom * {
+      if (gmts) gmts_thr[piece].clear();
+      const FailureParams &fp = fpar[type[i]];
+      const double R2 = fp.radius * fp.radius;
+      double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
+      double pore = 0.0;    // the largest fluid pressure on a cut face in the disc
+      const PackedAtom *best = nullptr;
+      const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+      int c[3];
+      cell(i, c);
+      const int sp_i = (int) ceil(fp.radius / binsize);
+      for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
+        for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
+          for (int cx = MAX(0, c[0] - sp_i); cx <= MIN(nbin[0] - 1, c[0] + sp_i); cx++) {
+            if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2) continue;
+            // intact atoms only: failed and fissure particles are no material (see the doc)
+            const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
+            const PackedAtom *pj = packed.data() + binstart[b], *pend = packed.data() + binstart[b + 1];
+            for (; pj < pend; pj++) {
+              const double dx = xi0 - pj->x[0], dy = xi1 - pj->x[1];
+              const double dz = (DIM == 3) ? xi2 - pj->x[2] : 0.0;
+              const double r2 = dx * dx + dy * dy + dz * dz;
+              if (r2 >= R2) continue;
+              const double w = nonlocal_weight(r2, R2);
+              const double wv = w * pj->m / pj->rho;
+              wsum += wv;
+              // 2D: xx yy zz xy only (xz yz stay 0)
+              sum[0] += wv * pj->s[0];
+              sum[1] += wv * pj->s[1];
+              sum[2] += wv * pj->s[2];
+              sum[3] += wv * pj->s[3];
+              if (DIM == 3) {
+                sum[4] += wv * pj->s[4];
+                sum[5] += wv * pj->s[5];
+              }
+              if (pj->pf > pore) pore = pj->pf;
+              if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
+              if (gmts && r2 > 0.0)
+                gmts_thr[piece].push_back({-dx, -dy, wv, pj->s[0], pj->s[1], pj->s[3], (int) (pj - packed.data())});
+            }
+          }
+      double *a = &savg[6 * (size_t) i];
+      for (int q = 0; q < 6; q++) a[q] = sum[q] / wsum;
+      if (pore > 0.0)
+        for (int q = 0; q < 3; q++) a[q] += pore;
+      return best;
+    };
+    // whether candidate i is certainly not triggered (see above)
+    auto reject = [&](int i, int piece) -> bool {
+      const FailureParams &fp = fpar[type[i]];
+      if (gmts) return gmts_gate_below(s1loc[i], fstr ? fp.sigt * fstr[i] : fp.sigt, fstr ? 1.0 / fstr[i] : 1.0, fstr != nullptr, fp.sigt);
+      if (!plain) return false;
+      std::vector<int> &cells = cells_thr[piece];
+      cells.clear();
+      const double R2 = fp.radius * fp.radius;
+      int c[3];
+      cell(i, c);
+      const int sp_i = (int) ceil(fp.radius / binsize);
+      for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
+        for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
+          for (int cx = MAX(0, c[0] - sp_i); cx <= MIN(nbin[0] - 1, c[0] + sp_i); cx++)
+            if (celld2(cx - c[0], cy - c[1], cz - c[2]) < R2) cells.push_back((cz * nbin[1] + cy) * nbin[0] + cx);
+      return nonlocal_average_below(cellrec.data(), cells.data(), (int) cells.size(), x[i], R2,
+                                    fstr ? fp.sigt * fstr[i] : fp.sigt, DIM);
+    };
+    // the stress whose largest principal direction is the crack normal of candidate i (into savg):
+    // its disc average, for nonlocal/gmts the normal tensor of the window maximum's direction
+    auto crack_stress = [&](int i, int piece) {
+      disc_average(i, piece);
+      if (gmts) {
+        double theta;
+        gmts_window_max(gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
+        gmts_normal_tensor(theta, &savg[6 * (size_t) i]);
+      }
+    };
+    // per candidate i: its average (own record) and the particle it chooses (kept in its piece's list)
     for_pieces(nlocal, [&](int from, int to, int piece) {
       std::vector<int> &chose = chosen_thr[piece];
       for (int i = from; i < to; i++) {
         if (!candidate[i]) continue;
-        if (gmts) gmts_thr[piece].clear();
         const FailureParams &fp = fpar[type[i]];
-        const double R2 = fp.radius * fp.radius;
-        double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
-        double pore = 0.0;    // the largest fluid pressure on a cut face in the disc
-        // localisation: the intact particle of the disc that may fail with the largest local s1
-        const PackedAtom *best = nullptr;
-        const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
-        int c[3];
-        cell(i, c);
-        const int sp_i = (int) ceil(fp.radius / binsize);
-        for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
-          for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
-            for (int cx = MAX(0, c[0] - sp_i); cx <= MIN(nbin[0] - 1, c[0] + sp_i); cx++) {
-              if (celld2(cx - c[0], cy - c[1], cz - c[2]) >= R2) continue;
-              // intact atoms only: failed and fissure particles are no material (see the doc)
-              const int b = (cz * nbin[1] + cy) * nbin[0] + cx;
-              const PackedAtom *pj = packed.data() + binstart[b], *pend = packed.data() + binstart[b + 1];
-              for (; pj < pend; pj++) {
-                const double dx = xi0 - pj->x[0], dy = xi1 - pj->x[1];
-                const double dz = (DIM == 3) ? xi2 - pj->x[2] : 0.0;
-                const double r2 = dx * dx + dy * dy + dz * dz;
-                if (r2 >= R2) continue;
-                const double w = nonlocal_weight(r2, R2);
-                const double wv = w * pj->m / pj->rho;
-                wsum += wv;
-                // 2D: xx yy zz xy only (xz yz stay 0)
-                sum[0] += wv * pj->s[0];
-                sum[1] += wv * pj->s[1];
-                sum[2] += wv * pj->s[2];
-                sum[3] += wv * pj->s[3];
-                if (DIM == 3) {
-                  sum[4] += wv * pj->s[4];
-                  sum[5] += wv * pj->s[5];
-                }
-                if (pj->pf > pore) pore = pj->pf;
-                if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
-                if (gmts && r2 > 0.0)
-                  gmts_thr[piece].push_back({-dx, -dy, wv, pj->s[0], pj->s[1], pj->s[3], (int) (pj - packed.data())});
-              }
-            }
-        double *a = &savg[6 * (size_t) i];
-        for (int q = 0; q < 6; q++) a[q] = sum[q] / wsum;
-        // effective stress: a fluid-filled crack in the disc adds its pressure to the normal stresses
-        // (doc: the fluid in the process zone; the superposition of a pressurised crack)
-        if (pore > 0.0)
-          for (int q = 0; q < 3; q++) a[q] += pore;
-        double s3;
         FailureInput in;
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
+        if (reject(i, piece)) {
+          // not triggered: the local (shear) check only, as for an average below the strength
+          rejected[i] = 1;
+          in.s1avg = -HUGE_VAL;
+          if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
+          newmode[i] = failure_check(fmodel->kind, in, fp);
+          continue;
+        }
+        const PackedAtom *best = disc_average(i, piece);
+        double *a = &savg[6 * (size_t) i];
+        double s3;
         if (gmts) {
           double theta;
           const double amax = gmts_window_max(gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
@@ -350,6 +416,12 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     reverse_comm_pair(comm, this);
     comm_reverse = save;
     comm_chosen = 0;
+    // a rejected candidate that was chosen may fail in tension: its crack stress now, from the same
+    // sums as for an evaluated candidate
+    for_pieces(nlocal, [&](int from, int to, int piece) {
+      for (int i = from; i < to; i++)
+        if (rejected[i] && (chosen[i] > 0.0 || newmode[i] == MODE_TENSILE)) crack_stress(i, piece);
+    });
   }
   // per atom: the chosen candidates fail in tension if their own stress is above the strength
   // (always so when all particles of the disc may fail: the largest principal value of an average
