@@ -230,6 +230,47 @@ TEST(NonlocalBound, OneHotParticleFarOffIsRejectedNearOneIsNot)
   if (b.average_s1(b.p[hot].x, R) >= 1e6) EXPECT_FALSE(b.below(b.p[hot].x, R, 1e6));
 }
 
+TEST(NonlocalBound, TightBoxesUseTheNearWeightForTensionAndTheFarWeightForCompression)
+{
+  // isotropic stresses (the largest principal value of the average is the mean of the particles'
+  // own) and cells whose volume sits at one corner of their box: a tensile cell A holding the
+  // candidate (its volume at the box's nearest point, weight 1), a compressed cell B (its volume at
+  // the box's farthest point), a compressed cell D reaching beyond R (at most 0).  The bound is
+  // then tight: not rejected at the exact average, rejected 1e-5 of the stress scale above it.
+  for (int dim = 2; dim <= 3; dim++) {
+    Binned b;
+    b.dim = dim;
+    b.h = 0.5;
+    const double R = 1.0, v = 1e-2, tiny = 1e-12;
+    auto add = [&](double x, double y, double vol, double sig) {
+      Particle q;
+      q.x[0] = x;
+      q.x[1] = y;
+      q.x[2] = (dim == 3) ? 1.01 : 0.0;
+      q.rho = 2700.0;
+      q.m = vol * q.rho;
+      for (int k = 0; k < 3; k++) q.s[k] = sig;
+      q.s[3] = q.s[4] = q.s[5] = 0.0;
+      q.s1 = sig;
+      q.pf = 0.0;
+      b.p.push_back(q);
+    };
+    add(1.01, 1.01, v, 2e6);           // A: the candidate
+    add(1.49, 1.49, tiny * v, 2e6);    // A: spans the box
+    add(1.51, 1.01, tiny * v, -1e6);   // B: near corner
+    add(1.70, 1.05, 3.0 * v, -1e6);    // B: the volume, far corner
+    add(1.01, 1.51, 2.0 * v, -1e6);    // D: inside R
+    add(1.01, 2.40, v, -1e6);          // D: beyond R
+    b.build(3.0);
+    const double *xc = b.p[0].x;
+    const double s1avg = b.average_s1(xc, R);
+    EXPECT_GT(s1avg, 0.0);
+    EXPECT_FALSE(b.below(xc, R, s1avg)) << "dim " << dim;
+    EXPECT_FALSE(b.below(xc, R, s1avg - 1e-6 * std::fabs(s1avg)));
+    EXPECT_TRUE(b.below(xc, R, s1avg + 1e-5 * 2e6)) << "dim " << dim;
+  }
+}
+
 TEST(NonlocalBound, NaNIsNotRejected)
 {
   const double base[6] = {1e5, 1e5, 0, 0, 0, 0};
