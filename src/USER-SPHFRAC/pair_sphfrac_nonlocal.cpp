@@ -250,23 +250,43 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     // these two criteria: any other non-local criterion evaluates every candidate.
     const bool plain = (fmodel->kind == FAILURE_KIND_FailureNonlocal);
     const int ntot = nbin[0] * nbin[1] * nbin[2];
+    // records of the cells within reach of a candidate only (the rest are never read); the stress
+    // scale of the bound's margin: the largest |s_ab| of these records
     std::vector<NonlocalCellRecord> cellrec(plain ? ntot : 0);
+    double rec_scale = 0.0;
     if (plain) {
-      for_pieces(ntot, [&](int from, int to, int) {
+      std::vector<unsigned char> needed(ntot, 0);
+      const int spn = (int) ceil(radius_max / binsize);
+      for (int i = 0; i < nlocal; i++) {
+        if (!candidate[i]) continue;
+        int c[3];
+        cell(i, c);
+        for (int cz = (DIM == 3 ? MAX(0, c[2] - spn) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + spn) : 0); cz++)
+          for (int cy = MAX(0, c[1] - spn); cy <= MIN(nbin[1] - 1, c[1] + spn); cy++)
+            for (int cx = MAX(0, c[0] - spn); cx <= MIN(nbin[0] - 1, c[0] + spn); cx++)
+              needed[(cz * nbin[1] + cy) * nbin[0] + cx] = 1;
+      }
+      std::vector<double> scale_piece(npieces, 0.0);
+      for_pieces(ntot, [&](int from, int to, int piece) {
+        double sc = 0.0;
         for (int b = from; b < to; b++) {
           NonlocalCellRecord &r = cellrec[b];
           nonlocal_record_clear(r);
+          if (!needed[b]) continue;
           for (int q = binstart[b]; q < binstart[b + 1]; q++) {
             const PackedAtom &p = packed[q];
             // the raw s1 (packed s1 is relative to the strength factor; the rounding is inside the
             // bound's margin)
             nonlocal_record_add(r, p.x, p.m / p.rho, fstr ? p.s1 * fstr[p.idx] : p.s1, p.pf, p.s);
           }
+          if (r.n > 0 && !(r.sabs <= sc)) sc = r.sabs;
         }
+        scale_piece[piece] = sc;
       });
+      for (double sc : scale_piece)
+        if (!(sc <= rec_scale)) rec_scale = sc;
     }
     std::vector<unsigned char> rejected(nlocal, 0);
-    std::vector<std::vector<int>> cells_thr(npieces);
     // the disc average of candidate i into savg (same summation order for any split; the pore
     // pressure of a wet face of the disc added to the normal stresses: the effective stress of a
     // pressurised crack), the disc's eligible particle with the largest local s1 (localisation) and,
@@ -319,22 +339,58 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
       return best;
     };
     // whether candidate i is certainly not triggered (see above)
+    // per cell, whether every point of its box is rejected at the smallest strength of any particle
+    // (then so are all candidates of the cell); per piece, for the radius it was computed with
+    std::vector<std::vector<double>> cell_rejected_r2(plain ? npieces : 0);
+    std::vector<std::vector<unsigned char>> cell_rejected(plain ? npieces : 0);
     auto reject = [&](int i, int piece) -> bool {
       const FailureParams &fp = fpar[type[i]];
       if (gmts) return gmts_gate_below(s1loc[i], fstr ? fp.sigt * fstr[i] : fp.sigt, fstr ? 1.0 / fstr[i] : 1.0, fstr != nullptr, fp.sigt);
       if (!plain) return false;
-      std::vector<int> &cells = cells_thr[piece];
-      cells.clear();
-      const double R2 = fp.radius * fp.radius;
       int c[3];
       cell(i, c);
       const int sp_i = (int) ceil(fp.radius / binsize);
-      for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
-        for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
-          for (int cx = MAX(0, c[0] - sp_i); cx <= MIN(nbin[0] - 1, c[0] + sp_i); cx++)
-            if (celld2(cx - c[0], cy - c[1], cz - c[2]) < R2) cells.push_back((cz * nbin[1] + cy) * nbin[0] + cx);
-      return nonlocal_average_below(cellrec.data(), cells.data(), (int) cells.size(), x[i], R2,
-                                    fstr ? fp.sigt * fstr[i] : fp.sigt, DIM);
+      const int cx0 = MAX(0, c[0] - sp_i), cx1 = MIN(nbin[0] - 1, c[0] + sp_i);
+      // the stencil's rows of cells (consecutive records); cells beyond R add nothing
+      auto rows = [&](auto f) {
+        for (int cz = (DIM == 3 ? MAX(0, c[2] - sp_i) : 0); cz <= (DIM == 3 ? MIN(nbin[2] - 1, c[2] + sp_i) : 0); cz++)
+          for (int cy = MAX(0, c[1] - sp_i); cy <= MIN(nbin[1] - 1, c[1] + sp_i); cy++)
+            f(cellrec.data() + (cz * nbin[1] + cy) * nbin[0] + cx0, cx1 - cx0 + 1);
+      };
+      const double R2 = fp.radius * fp.radius;
+      const int b = (c[2] * nbin[1] + c[1]) * nbin[0] + c[0];
+      std::vector<unsigned char> &cr = cell_rejected[piece];
+      std::vector<double> &cr2 = cell_rejected_r2[piece];
+      if (cr.empty()) {
+        cr.assign(ntot, 0);
+        cr2.assign(ntot, 0.0);
+      }
+      if (cr[b] == 0 || cr2[b] != R2) {
+        const NonlocalCellRecord &own = cellrec[b];
+        cr[b] = nonlocal_average_below(rows, own.lo, own.hi, R2, sigt_hot, rec_scale, DIM) ? 1 : 2;
+        cr2[b] = R2;
+      }
+      if (cr[b] == 1) return true;
+      const double thr = fstr ? fp.sigt * fstr[i] : fp.sigt;
+      if (nonlocal_average_below(rows, x[i], x[i], R2, thr, rec_scale, DIM)) return true;
+      // the cells that reach the level summed over their particles, with the weights of the average
+      const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+      auto exact = [&](const NonlocalCellRecord &r, double level, double &sum, double &mag) {
+        const int rb = (int) (&r - cellrec.data());
+        for (int q = binstart[rb]; q < binstart[rb + 1]; q++) {
+          const PackedAtom &pj = packed[q];
+          const double dx = xi0 - pj.x[0], dy = xi1 - pj.x[1];
+          const double dz = (DIM == 3) ? xi2 - pj.x[2] : 0.0;
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          if (r2 >= R2) continue;
+          const double wv = nonlocal_weight(r2, R2) * pj.m / pj.rho;
+          const double t = wv * ((fstr ? pj.s1 * fstr[pj.idx] : pj.s1) - level);
+          sum += t;
+          mag += std::fabs(t);
+        }
+        return true;
+      };
+      return nonlocal_average_below(rows, x[i], x[i], R2, thr, rec_scale, DIM, exact);
     };
     // the stress whose largest principal direction is the crack normal of candidate i (into savg):
     // its disc average, for nonlocal/gmts the normal tensor of the window maximum's direction

@@ -25,7 +25,7 @@
    rounded; the bound widens every rounded quantity by far more than its
    error: q = 1 - r^2/R^2 of the box by 1e-9 (the rounding of q is a few
    1e-16), the volume sums by 1e-10 relative, the level by 1e-7 of the
-   stress scale (largest |s_ab| of the disc + |threshold| + pore pressure;
+   stress scale (largest |s_ab| of the particles + |threshold| + pore pressure;
    the errors of the sums and of the principal values are below 1e-12 of
    it), and the sum of the cell terms must stay negative by 1e-10 of the
    sum of their magnitudes.  A rejected candidate is one the exact average
@@ -83,63 +83,115 @@ inline void nonlocal_record_add(NonlocalCellRecord &r, const double x[3], double
   r.n++;
 }
 
-// squared distances from xi to the nearest and the farthest point of the record's box
-inline void nonlocal_record_dist2(const NonlocalCellRecord &r, const double xi[3], int dim, double &near2,
-                                  double &far2)
+// squared distances from the box [plo, phi] (a point: plo = phi) to the nearest and the farthest
+// point of the record's box: over all pairs of points of the two boxes, the smallest and the largest
+inline void nonlocal_record_dist2(const NonlocalCellRecord &r, const double plo[3], const double phi[3], int dim,
+                                  double &near2, double &far2)
 {
   near2 = far2 = 0.0;
   for (int d = 0; d < dim; d++) {
-    const double a = r.lo[d] - xi[d], b = xi[d] - r.hi[d];
-    const double g = (a > 0.0) ? a : ((b > 0.0) ? b : 0.0);
-    const double f = std::fmax(std::fabs(a), std::fabs(b));
-    near2 += g * g;
+    const double a = r.lo[d] - phi[d], b = plo[d] - r.hi[d];
+    const double g = (a > b) ? a : b;
+    const double fa = r.hi[d] - plo[d], fb = phi[d] - r.lo[d];
+    const double f = (fa > fb) ? fa : fb;
+    if (g > 0.0) near2 += g * g;
     far2 += f * f;
   }
 }
 
-// True if the largest principal value of the disc average about xi (radius^2 R2, bell weight,
-// the particles of the records rec[cells[0..n-1]], which must include every cell that holds a
-// particle within R of xi) plus the largest pore pressure of the disc is certainly below
-// threshold (see the head of this file); false if it may reach it.
-inline bool nonlocal_average_below(const NonlocalCellRecord *rec, const int *cells, int n, const double xi[3],
-                                   double R2, double threshold, int dim)
+// The sum of the cell terms (see the head of this file) at the level over n consecutive records,
+// and the largest pore pressure of those that reach into the disc; ok false for a NaN.
+struct NonlocalCellSum {
+  double sum = 0.0, mag = 0.0, pore = 0.0;
+  bool ok = true;
+};
+
+// A cell whose term is positive (its largest s1 reaches the level) may instead be summed over its
+// particles: exact(r, level, sum, mag) adds W_j (s1_j - level) of each of its particles in the disc
+// (W_j the weight the average uses, computed as there) to sum and |W_j (s1_j - level)| to mag, and
+// returns true; false leaves the cell term.
+struct NonlocalNoExact {
+  bool operator()(const NonlocalCellRecord &, double, double &, double &) const { return false; }
+};
+
+template <class Exact = NonlocalNoExact>
+inline void nonlocal_cell_sum_add(NonlocalCellSum &acc, const NonlocalCellRecord *rec, int n, const double plo[3],
+                                  const double phi[3], double invR2, double level, int dim,
+                                  const Exact &exact = Exact())
 {
-  static constexpr double Q_MARGIN = 1e-9, VOL_MARGIN = 1e-10, LEVEL_MARGIN = 1e-7, SUM_MARGIN = 1e-10;
-  // pore pressure and stress scale of the cells that can hold a particle of the disc
-  double pore = 0.0, scale = std::fabs(threshold);
+  static constexpr double Q_MARGIN = 1e-9, VOL_MARGIN = 1e-10;
   for (int k = 0; k < n; k++) {
-    const NonlocalCellRecord &r = rec[cells[k]];
+    const NonlocalCellRecord &r = rec[k];
     if (r.n == 0) continue;
     double near2, far2;
-    nonlocal_record_dist2(r, xi, dim, near2, far2);
-    if (1.0 - near2 / R2 + Q_MARGIN <= 0.0) continue;
-    if (!(r.pfmax <= pore)) pore = r.pfmax;
-    if (!(r.sabs <= scale)) scale = r.sabs;
-  }
-  const double level = threshold - pore - LEVEL_MARGIN * (scale + pore);
-  double sum = 0.0, mag = 0.0;
-  for (int k = 0; k < n; k++) {
-    const NonlocalCellRecord &r = rec[cells[k]];
-    if (r.n == 0) continue;
-    double near2, far2;
-    nonlocal_record_dist2(r, xi, dim, near2, far2);
-    if (!(near2 <= far2)) return false;    // NaN position
+    nonlocal_record_dist2(r, plo, phi, dim, near2, far2);
+    const double qnear = 1.0 - near2 * invR2 + Q_MARGIN;
+    if (!(qnear > 0.0)) {
+      if (qnear != qnear) acc.ok = false;    // NaN position
+      continue;                              // no particle of the cell in the disc
+    }
+    if (!(r.pfmax <= acc.pore)) acc.pore = r.pfmax;
     const double excess = r.s1max - level;
     double term;
     if (excess >= 0.0) {
-      const double q = std::fmin(1.0, 1.0 - near2 / R2 + Q_MARGIN);
-      if (q <= 0.0) continue;    // no particle of the cell in the disc
+      if (exact(r, level, acc.sum, acc.mag)) continue;
+      const double q = std::fmin(1.0, qnear);
       term = q * q * (r.vol * (1.0 + VOL_MARGIN)) * excess;
     } else if (excess < 0.0) {
-      const double q = 1.0 - far2 / R2 - Q_MARGIN;
-      if (q <= 0.0) continue;    // some of the cell may lie outside the disc: at most 0
+      const double q = 1.0 - far2 * invR2 - Q_MARGIN;
+      if (!(q > 0.0)) {
+        if (q != q) acc.ok = false;
+        continue;    // some of the cell may lie outside the disc: at most 0
+      }
       term = q * q * (r.vol * (1.0 - VOL_MARGIN)) * excess;
-    } else
-      return false;    // NaN
-    sum += term;
-    mag += std::fabs(term);
+    } else {
+      acc.ok = false;    // NaN
+      continue;
+    }
+    acc.sum += term;
+    acc.mag += std::fabs(term);
   }
-  return sum + SUM_MARGIN * mag < 0.0;
+}
+
+// True if the largest principal value of the disc average about xi (radius^2 R2, bell weight)
+// plus the largest pore pressure of the disc is certainly below threshold (see the head of this
+// file), for every xi of the box [plo, phi] (a candidate: plo = phi = its position); false if it
+// may reach it.  for_runs(f) calls f(first, n) for runs of n consecutive records that together
+// include every cell holding a particle within R of the box.  scale: at least the largest |s_ab|
+// of the records' particles (the stress scale of the round-off margin).  One pass over the cells
+// without pore pressure, a second one at the level lowered by the pore pressure found.  For a box,
+// near and far are over all pairs of points, so the bound holds for each point of it.
+template <class ForRuns, class Exact = NonlocalNoExact>
+inline bool nonlocal_average_below(ForRuns for_runs, const double plo[3], const double phi[3], double R2,
+                                   double threshold, double scale, int dim, const Exact &exact = Exact())
+{
+  static constexpr double LEVEL_MARGIN = 1e-7, SUM_MARGIN = 1e-10;
+  if (!(scale >= 0.0)) return false;
+  const double invR2 = 1.0 / R2, margin = LEVEL_MARGIN * (scale + std::fabs(threshold));
+  NonlocalCellSum acc;
+  double level = threshold - margin;
+  for_runs([&](const NonlocalCellRecord *first, int n) {
+    nonlocal_cell_sum_add(acc, first, n, plo, phi, invR2, level, dim, exact);
+  });
+  if (acc.ok && acc.pore > 0.0) {
+    level = threshold - acc.pore - margin - LEVEL_MARGIN * acc.pore;
+    acc = NonlocalCellSum();
+    for_runs([&](const NonlocalCellRecord *first, int n) {
+      nonlocal_cell_sum_add(acc, first, n, plo, phi, invR2, level, dim, exact);
+    });
+  }
+  return acc.ok && acc.pore == acc.pore && acc.sum + SUM_MARGIN * acc.mag < 0.0;
+}
+
+// the same over the records rec[cells[0..n-1]]
+inline bool nonlocal_average_below(const NonlocalCellRecord *rec, const int *cells, int n, const double xi[3],
+                                   double R2, double threshold, double scale, int dim)
+{
+  return nonlocal_average_below(
+      [&](auto f) {
+        for (int k = 0; k < n; k++) f(rec + cells[k], 1);
+      },
+      xi, xi, R2, threshold, scale, dim);
 }
 
 // failure nonlocal/gmts: the criterion value is gmts_gated_value(amax, s1, sigt_f) (times inv_f

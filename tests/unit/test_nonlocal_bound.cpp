@@ -92,7 +92,10 @@ struct Binned {
   bool below(const double xi[3], double R, double threshold) const
   {
     const std::vector<int> cells = stencil(xi, R);
-    return nonlocal_average_below(rec.data(), cells.data(), (int) cells.size(), xi, R * R, threshold, dim);
+    double scale = 0.0;
+    for (const NonlocalCellRecord &r : rec)
+      if (r.n > 0 && !(r.sabs <= scale)) scale = r.sabs;
+    return nonlocal_average_below(rec.data(), cells.data(), (int) cells.size(), xi, R * R, threshold, scale, dim);
   }
 };
 
