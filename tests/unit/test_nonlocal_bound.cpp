@@ -2,7 +2,8 @@
 // particle sets binned like the pair style's cells, the bound never rejects a candidate whose disc
 // average (computed as pair_sphfrac_nonlocal.cpp computes it) reaches the threshold, also at the
 // threshold itself and for a uniform stress (where only the round-off margin keeps it exact); it
-// rejects most candidates well below the threshold; and the nonlocal/gmts gate.
+// rejects most candidates well below the threshold; the same for the bound over the box of a cell
+// and the bound with the tensile cells summed over their particles; and the nonlocal/gmts gate.
 #include "sphfrac_failure_models.h"
 #include "sphfrac_nonlocal_bound.h"
 
@@ -89,13 +90,53 @@ struct Binned {
     return s1;
   }
 
+  double scale() const
+  {
+    double sc = 0.0;
+    for (const NonlocalCellRecord &r : rec)
+      if (r.n > 0 && !(r.sabs <= sc)) sc = r.sabs;
+    return sc;
+  }
+
+  // the bound with the cells that reach the level summed over their particles (as the pair style's
+  // second stage); box: the bound for every point of the cell box of xi instead
+  bool below_refined(const double xi[3], double R, double threshold) const
+  {
+    const std::vector<int> cells = stencil(xi, R);
+    const double R2 = R * R;
+    auto runs = [&](auto f) {
+      for (int b : cells) f(rec.data() + b, 1);
+    };
+    auto exact = [&](const NonlocalCellRecord &r, double level, double &sum, double &mag) {
+      for (int j : members[&r - rec.data()]) {
+        const Particle &q = p[j];
+        const double dx = xi[0] - q.x[0], dy = xi[1] - q.x[1], dz = (dim == 3) ? xi[2] - q.x[2] : 0.0;
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 >= R2) continue;
+        const double t = nonlocal_weight(r2, R2) * q.m / q.rho * (q.s1 - level);
+        sum += t;
+        mag += std::fabs(t);
+      }
+      return true;
+    };
+    return nonlocal_average_below(runs, xi, xi, R2, threshold, scale(), dim, exact);
+  }
+
+  bool below_box(const double xi[3], double R, double threshold) const
+  {
+    int b = 0;
+    for (int d = dim - 1; d >= 0; d--) b = b * nb[d] + cell_of(xi, d);
+    const std::vector<int> cells = stencil(xi, R);
+    auto runs = [&](auto f) {
+      for (int c : cells) f(rec.data() + c, 1);
+    };
+    return nonlocal_average_below(runs, rec[b].lo, rec[b].hi, R * R, threshold, scale(), dim);
+  }
+
   bool below(const double xi[3], double R, double threshold) const
   {
     const std::vector<int> cells = stencil(xi, R);
-    double scale = 0.0;
-    for (const NonlocalCellRecord &r : rec)
-      if (r.n > 0 && !(r.sabs <= scale)) scale = r.sabs;
-    return nonlocal_average_below(rec.data(), cells.data(), (int) cells.size(), xi, R * R, threshold, scale, dim);
+    return nonlocal_average_below(rec.data(), cells.data(), (int) cells.size(), xi, R * R, threshold, scale(), dim);
   }
 };
 
@@ -138,12 +179,13 @@ Binned make_set(std::mt19937_64 &rng, int dim, double L, double dx, double R, do
 
 // over random sets and candidates: never a rejection at or above the exact average; the share
 // of candidates rejected at a threshold 'gap' above the average
-void check_random(int dim, int nsets, int ncand, bool wet, double gap, double &rejected_share)
+void check_random(int dim, int nsets, int ncand, bool wet, double gap, double &rejected_share,
+                  double &refined_gain)
 {
   std::mt19937_64 rng(12345 + dim + (wet ? 7 : 0));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double dx = 0.01, R = (dim == 3 ? 4.2 : 7.3) * dx, L = (dim == 3 ? 16 : 30) * dx;
-  long tried = 0, rejected = 0;
+  long tried = 0, rejected = 0, near_rejected = 0, refined_rejected = 0;
   for (int set = 0; set < nsets; set++) {
     const double base[6] = {8e5 * (u01(rng) - 0.3), 8e5 * (u01(rng) - 0.3), 3e5 * (u01(rng) - 0.5),
                             3e5 * (u01(rng) - 0.5), 2e5 * (u01(rng) - 0.5), 2e5 * (u01(rng) - 0.5)};
@@ -157,39 +199,57 @@ void check_random(int dim, int nsets, int ncand, bool wet, double gap, double &r
       EXPECT_FALSE(b.below(q.x, R, s1avg)) << "dim " << dim << " set " << set << " s1avg " << s1avg;
       EXPECT_FALSE(b.below(q.x, R, std::nextafter(s1avg, -HUGE_VAL)));
       EXPECT_FALSE(b.below(q.x, R, s1avg - 1e-6 * std::fabs(s1avg)));
-      // any threshold the bound rejects is above the average
+      EXPECT_FALSE(b.below_refined(q.x, R, s1avg));
+      EXPECT_FALSE(b.below_refined(q.x, R, std::nextafter(s1avg, -HUGE_VAL)));
+      // the box of the candidate's cell: a bound for all its points, so at most as many rejections
+      EXPECT_FALSE(b.below_box(q.x, R, s1avg));
+      // any threshold the bound rejects is above the average; the refined and the box bound
+      // are tighter and looser
       for (double t : {s1avg + 1.0, s1avg * 1.05 + 1e3, s1avg + gap}) {
-        if (b.below(q.x, R, t)) EXPECT_LT(s1avg, t);
+        if (b.below(q.x, R, t)) {
+          EXPECT_LT(s1avg, t);
+          EXPECT_TRUE(b.below_refined(q.x, R, t));
+        }
+        if (b.below_box(q.x, R, t)) EXPECT_TRUE(b.below(q.x, R, t));
+        if (b.below_refined(q.x, R, t)) EXPECT_LT(s1avg, t);
       }
       tried++;
       if (b.below(q.x, R, s1avg + gap)) rejected++;
+      // closer to the threshold, where the two differ
+      if (b.below(q.x, R, s1avg + 0.1 * gap)) near_rejected++;
+      if (b.below_refined(q.x, R, s1avg + 0.1 * gap)) refined_rejected++;
     }
   }
   rejected_share = (double) rejected / tried;
+  // the refined bound's gain at a tenth of the gap: its share over the plain bound's
+  refined_gain = (double) refined_rejected / (near_rejected > 0 ? near_rejected : 1);
 }
 
 }    // namespace
 
 TEST(NonlocalBound, NeverRejectsAnAverageAtTheThreshold2D)
 {
-  double share;
-  check_random(2, 30, 40, false, 5e5, share);
+  double share, refined;
+  check_random(2, 30, 40, false, 5e5, share, refined);
   // and it does reject: most candidates half a MPa below the threshold
   EXPECT_GT(share, 0.5);
+  EXPECT_GT(refined, 1.2);
 }
 
 TEST(NonlocalBound, NeverRejectsAnAverageAtTheThreshold3D)
 {
-  double share;
-  check_random(3, 12, 30, false, 5e5, share);
+  double share, refined;
+  check_random(3, 12, 30, false, 5e5, share, refined);
   EXPECT_GT(share, 0.3);
+  EXPECT_GT(refined, 1.2);
 }
 
 TEST(NonlocalBound, PorePressureIsBounded)
 {
-  double share;
-  check_random(2, 15, 40, true, 6e5, share);
+  double share, refined;
+  check_random(2, 15, 40, true, 6e5, share, refined);
   EXPECT_GT(share, 0.3);
+  EXPECT_GE(refined, 1.0);
 }
 
 TEST(NonlocalBound, UniformStressIsDecidedByTheMargin)
@@ -209,6 +269,8 @@ TEST(NonlocalBound, UniformStressIsDecidedByTheMargin)
         EXPECT_FALSE(b.below(q.x, R, s1avg));
         EXPECT_FALSE(b.below(q.x, R, q.s1));
         EXPECT_FALSE(b.below(q.x, R, std::nextafter(std::fmax(s1avg, q.s1), HUGE_VAL)));
+        EXPECT_FALSE(b.below_refined(q.x, R, s1avg));
+        EXPECT_FALSE(b.below_refined(q.x, R, q.s1));
         // far above: rejected
         EXPECT_TRUE(b.below(q.x, R, s1avg + 1e3));
       }
@@ -271,6 +333,8 @@ TEST(NonlocalBound, TightBoxesUseTheNearWeightForTensionAndTheFarWeightForCompre
     EXPECT_FALSE(b.below(xc, R, s1avg)) << "dim " << dim;
     EXPECT_FALSE(b.below(xc, R, s1avg - 1e-6 * std::fabs(s1avg)));
     EXPECT_TRUE(b.below(xc, R, s1avg + 1e-5 * 2e6)) << "dim " << dim;
+    EXPECT_FALSE(b.below_refined(xc, R, s1avg));
+    EXPECT_TRUE(b.below_refined(xc, R, s1avg + 1e-5 * 2e6));
   }
 }
 
