@@ -367,7 +367,19 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
       }
       if (cr[b] == 0 || cr2[b] != R2) {
         const NonlocalCellRecord &own = cellrec[b];
-        cr[b] = nonlocal_average_below(rows, own.lo, own.hi, R2, sigt_hot, rec_scale, DIM) ? 1 : 2;
+        // the cells that reach the level bounded particle by particle, for every point of the box
+        auto exact_box = [&](const NonlocalCellRecord &r, double level, double &sum, double &mag) {
+          const int rb = (int) (&r - cellrec.data());
+          bool ok = true;
+          for (int q = binstart[rb]; q < binstart[rb + 1]; q++) {
+            const PackedAtom &pj = packed[q];
+            ok &= nonlocal_particle_term(pj.x, pj.m / pj.rho, fstr ? pj.s1 * fstr[pj.idx] : pj.s1, own.lo, own.hi,
+                                         1.0 / R2, level, DIM, sum, mag);
+          }
+          if (!ok) sum = NAN;    // no rejection
+          return true;
+        };
+        cr[b] = nonlocal_average_below(rows, own.lo, own.hi, R2, sigt_hot, rec_scale, DIM, exact_box) ? 1 : 2;
         cr2[b] = R2;
       }
       if (cr[b] == 1) return true;

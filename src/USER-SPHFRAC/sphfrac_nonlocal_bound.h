@@ -107,9 +107,10 @@ struct NonlocalCellSum {
 };
 
 // A cell whose term is positive (its largest s1 reaches the level) may instead be summed over its
-// particles: exact(r, level, sum, mag) adds W_j (s1_j - level) of each of its particles in the disc
-// (W_j the weight the average uses, computed as there) to sum and |W_j (s1_j - level)| to mag, and
-// returns true; false leaves the cell term.
+// particles: exact(r, level, sum, mag) adds the terms of its particles (nonlocal_particle_term,
+// or W_j (s1_j - level) with the weights W_j of the average, computed as there, for a point) to
+// sum and mag (a NaN sum: no rejection) and returns true; false (NonlocalNoExact) adds nothing and
+// keeps the cell term.
 struct NonlocalNoExact {
   bool operator()(const NonlocalCellRecord &, double, double &, double &) const { return false; }
 };
@@ -151,6 +152,24 @@ inline void nonlocal_cell_sum_add(NonlocalCellSum &acc, const NonlocalCellRecord
     acc.sum += term;
     acc.mag += std::fabs(term);
   }
+}
+
+// The bound's term of one particle (position x, volume m / rho, largest principal stress s1) for
+// every point of the box [plo, phi]: as a cell of one particle (the same margins); added to sum
+// and its magnitude to mag; false for a NaN.
+inline bool nonlocal_particle_term(const double x[3], double vol, double s1, const double plo[3],
+                                   const double phi[3], double invR2, double level, int dim, double &sum,
+                                   double &mag)
+{
+  NonlocalCellRecord r;
+  nonlocal_record_clear(r);
+  const double zero[6] = {0, 0, 0, 0, 0, 0};
+  nonlocal_record_add(r, x, vol, s1, 0.0, zero);
+  NonlocalCellSum acc;
+  nonlocal_cell_sum_add(acc, &r, 1, plo, phi, invR2, level, dim);
+  sum += acc.sum;
+  mag += acc.mag;
+  return acc.ok;
 }
 
 // True if the largest principal value of the disc average about xi (radius^2 R2, bell weight)

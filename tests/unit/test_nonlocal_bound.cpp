@@ -3,7 +3,8 @@
 // average (computed as pair_sphfrac_nonlocal.cpp computes it) reaches the threshold, also at the
 // threshold itself and for a uniform stress (where only the round-off margin keeps it exact); it
 // rejects most candidates well below the threshold; the same for the bound over the box of a cell
-// and the bound with the tensile cells summed over their particles; and the nonlocal/gmts gate.
+// and the bounds with the tensile cells summed over their particles (for a point and for a box);
+// and the nonlocal/gmts gate.
 #include "sphfrac_failure_models.h"
 #include "sphfrac_nonlocal_bound.h"
 
@@ -122,7 +123,7 @@ struct Binned {
     return nonlocal_average_below(runs, xi, xi, R2, threshold, scale(), dim, exact);
   }
 
-  bool below_box(const double xi[3], double R, double threshold) const
+  bool below_box(const double xi[3], double R, double threshold, bool refined = false) const
   {
     int b = 0;
     for (int d = dim - 1; d >= 0; d--) b = b * nb[d] + cell_of(xi, d);
@@ -130,7 +131,17 @@ struct Binned {
     auto runs = [&](auto f) {
       for (int c : cells) f(rec.data() + c, 1);
     };
-    return nonlocal_average_below(runs, rec[b].lo, rec[b].hi, R * R, threshold, scale(), dim);
+    const NonlocalCellRecord &own = rec[b];
+    if (!refined) return nonlocal_average_below(runs, own.lo, own.hi, R * R, threshold, scale(), dim);
+    auto exact = [&](const NonlocalCellRecord &r, double level, double &sum, double &mag) {
+      bool ok = true;
+      for (int j : members[&r - rec.data()])
+        ok &= nonlocal_particle_term(p[j].x, p[j].m / p[j].rho, p[j].s1, own.lo, own.hi, 1.0 / (R * R), level, dim,
+                                     sum, mag);
+      if (!ok) sum = NAN;
+      return true;
+    };
+    return nonlocal_average_below(runs, own.lo, own.hi, R * R, threshold, scale(), dim, exact);
   }
 
   bool below(const double xi[3], double R, double threshold) const
@@ -185,7 +196,7 @@ void check_random(int dim, int nsets, int ncand, bool wet, double gap, double &r
   std::mt19937_64 rng(12345 + dim + (wet ? 7 : 0));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double dx = 0.01, R = (dim == 3 ? 4.2 : 7.3) * dx, L = (dim == 3 ? 16 : 30) * dx;
-  long tried = 0, rejected = 0, near_rejected = 0, refined_rejected = 0;
+  long tried = 0, rejected = 0, near_rejected = 0, refined_rejected = 0, box_rejected = 0, box_refined_rejected = 0;
   for (int set = 0; set < nsets; set++) {
     const double base[6] = {8e5 * (u01(rng) - 0.3), 8e5 * (u01(rng) - 0.3), 3e5 * (u01(rng) - 0.5),
                             3e5 * (u01(rng) - 0.5), 2e5 * (u01(rng) - 0.5), 2e5 * (u01(rng) - 0.5)};
@@ -203,6 +214,7 @@ void check_random(int dim, int nsets, int ncand, bool wet, double gap, double &r
       EXPECT_FALSE(b.below_refined(q.x, R, std::nextafter(s1avg, -HUGE_VAL)));
       // the box of the candidate's cell: a bound for all its points, so at most as many rejections
       EXPECT_FALSE(b.below_box(q.x, R, s1avg));
+      EXPECT_FALSE(b.below_box(q.x, R, s1avg, true));
       // any threshold the bound rejects is above the average; the refined and the box bound
       // are tighter and looser
       for (double t : {s1avg + 1.0, s1avg * 1.05 + 1e3, s1avg + gap}) {
@@ -210,19 +222,28 @@ void check_random(int dim, int nsets, int ncand, bool wet, double gap, double &r
           EXPECT_LT(s1avg, t);
           EXPECT_TRUE(b.below_refined(q.x, R, t));
         }
-        if (b.below_box(q.x, R, t)) EXPECT_TRUE(b.below(q.x, R, t));
+        if (b.below_box(q.x, R, t)) {
+          EXPECT_TRUE(b.below(q.x, R, t));
+          EXPECT_TRUE(b.below_box(q.x, R, t, true));
+        }
+        if (b.below_box(q.x, R, t, true)) EXPECT_LT(s1avg, t);
         if (b.below_refined(q.x, R, t)) EXPECT_LT(s1avg, t);
       }
       tried++;
       if (b.below(q.x, R, s1avg + gap)) rejected++;
       // closer to the threshold, where the two differ
       if (b.below(q.x, R, s1avg + 0.1 * gap)) near_rejected++;
+      if (b.below_box(q.x, R, s1avg + 0.3 * gap)) box_rejected++;
+      if (b.below_box(q.x, R, s1avg + 0.3 * gap, true)) box_refined_rejected++;
       if (b.below_refined(q.x, R, s1avg + 0.1 * gap)) refined_rejected++;
     }
   }
   rejected_share = (double) rejected / tried;
   // the refined bound's gain at a tenth of the gap: its share over the plain bound's
   refined_gain = (double) refined_rejected / (near_rejected > 0 ? near_rejected : 1);
+  // the box bound rejects some, its refined form more
+  EXPECT_GT(box_refined_rejected, box_rejected);
+  EXPECT_GT(box_refined_rejected, 0);
 }
 
 }    // namespace
