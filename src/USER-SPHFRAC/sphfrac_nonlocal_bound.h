@@ -21,6 +21,12 @@
    the sum of these cell terms is negative, no particle set of those cells
    gives an average at or above T: the candidate is rejected.
 
+   Refinements.  A box instead of a point (near and far over all pairs of
+   points of the two boxes) gives one bound for every candidate of a cell.  A
+   cell whose term is positive may be replaced by the terms of its particles:
+   each a cell of one particle (for a box), or W_j (s1_j - T) with the very
+   weights of the average (for a point), which is the mean itself.
+
    Round-off.  The code's weights, distances and principal values are
    rounded; the bound widens every rounded quantity by far more than its
    error: q = 1 - r^2/R^2 of the box by 1e-9 (the rounding of q is a few
