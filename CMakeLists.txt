@@ -109,7 +109,7 @@ add_library(sphfrac_core STATIC
   ${PKG_DIR}/fix_sphfrac_pull.cpp ${PKG_DIR}/fix_sphfrac_print.cpp
   ${PKG_DIR}/fix_sphfrac_platen.cpp ${PKG_DIR}/pair_sphfrac_checks.cpp
   ${PKG_DIR}/compute_sphfrac_status.cpp ${PKG_DIR}/pair_sphfrac_faces.cpp ${PKG_DIR}/fix_sphfrac_fluid.cpp
-  ${PKG_DIR}/fix_sphfrac_insitu.cpp ${PKG_DIR}/pair_sphfrac_cluster.cpp
+  ${PKG_DIR}/fix_sphfrac_insitu.cpp ${PKG_DIR}/fix_sphfrac_viscous.cpp ${PKG_DIR}/pair_sphfrac_cluster.cpp
   ${PKG_DIR}/sphfrac_register.cpp ${PKG_DIR}/pair_sphfrac_avx2.cpp
   ${PKG_DIR}/pair_sphfrac_fma.cpp ${PKG_DIR}/pair_sphfrac_avx512.cpp)
 target_include_directories(sphfrac_core PUBLIC "${PKG_DIR}")

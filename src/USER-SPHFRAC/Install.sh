@@ -8,7 +8,7 @@ files="pair_sphfrac.cpp pair_sphfrac.h pair_sphfrac_settings.cpp pair_sphfrac_cu
        pair_sphfrac_nonlocal.cpp pair_sphfrac_avx2.cpp pair_sphfrac_fma.cpp pair_sphfrac_avx512.cpp sphfrac_isa_unit.h pair_sphfrac_loops.h fix_sphfrac_pull.cpp fix_sphfrac_pull.h
        fix_sphfrac_print.cpp fix_sphfrac_print.h pair_sphfrac_checks.cpp sphfrac_checks.h
        fix_sphfrac_platen.cpp fix_sphfrac_platen.h fix_sphfrac_fluid.cpp fix_sphfrac_fluid.h
-       fix_sphfrac_insitu.cpp fix_sphfrac_insitu.h pair_sphfrac_cluster.cpp sphfrac_fluid_balance.h
+       fix_sphfrac_insitu.cpp fix_sphfrac_insitu.h fix_sphfrac_viscous.cpp fix_sphfrac_viscous.h pair_sphfrac_cluster.cpp sphfrac_fluid_balance.h
        pair_sphfrac_faces.cpp pair_sphfrac_faces.h sphfrac_crackface.h
        compute_sphfrac_status.cpp compute_sphfrac_status.h
        sphfrac_compat.h sphfrac_kernels.h sphfrac_physics.h sphfrac_loading.h

@@ -10,6 +10,7 @@
 #include "fix_sphfrac_print.h"
 #include "fix_sphfrac_platen.h"
 #include "fix_sphfrac_pull.h"
+#include "fix_sphfrac_viscous.h"
 #include "pair_sphfrac.h"
 #if defined(SPHFRAC_HAVE_OMP)
 #include "pair_sphfrac_omp.h"
@@ -55,6 +56,11 @@ static Fix *fix_sphfrac_fluid_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *fix_sphfrac_insitu_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixSPHFracInsitu(lmp, argc, argv);
+}
+
+static Fix *fix_sphfrac_viscous_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHFracViscous(lmp, argc, argv);
 }
 
 static Compute *compute_sphfrac_status_creator(LAMMPS *lmp, int argc, char **argv)
@@ -111,6 +117,12 @@ void SPHFRAC_NS::register_styles(void *lmp, void *handle, lammpsplugin_regfunc r
   plugin.name = "sphfrac/insitu";
   plugin.info = "USER-SPHFRAC fix style sphfrac/insitu v0.1.0";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sphfrac_insitu_creator;
+  (*regfunc)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sphfrac/viscous";
+  plugin.info = "USER-SPHFRAC fix style sphfrac/viscous v0.1.0";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sphfrac_viscous_creator;
   (*regfunc)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -221,26 +221,76 @@ TEST(Inject, BadInputIsRejected)
   close_lammps(lmp);
 }
 
+// a split run (write_restart / read_restart) against the unbroken one, damped by fix sphfrac/viscous:
+// the pressure, the opening, the positions and the velocities are the same up to the order of the
+// sums (a restart renumbers the local atoms)
+static void expect_split_run_continues(const std::string &deck, const std::string &resume, int total, int split,
+                                       const std::string &name)
+{
+  std::vector<double> p(3), V(3), y0, y2, v0, v2;
+  run_split_at_restart(deck, total, split, resume, tmp_path(name), [&](LAMMPS *lmp, int part) {
+    p[part] = evaluate(lmp, "f_fluid[1]");
+    V[part] = evaluate(lmp, "f_fluid[2]");
+    if (part == 0) y0 = gather(lmp, "x1"), v0 = gather(lmp, "v1");
+    if (part == 2) y2 = gather(lmp, "x1"), v2 = gather(lmp, "v1");
+  });
+  ASSERT_GT(V[0], 0.0);
+  EXPECT_NEAR(p[0], p[2], 1e-12 * p[0]) << name;
+  EXPECT_NEAR(V[0], V[2], 1e-12 * V[0]) << name;
+  EXPECT_LT(max_abs_diff(y0, y2), 1e-15) << name;
+  EXPECT_LT(max_abs_diff(v0, v2), 1e-12 * max_abs(v0)) << name;
+  printf("[ measured ] %s: split run vs unbroken: p %.3g, V %.3g (relative)\n", name.c_str(),
+         std::fabs(p[2] - p[0]) / p[0], std::fabs(V[2] - V[0]) / V[0]);
+}
+
 TEST(Inject, SplitRunAtARestartMatchesUnsplitRun)
 {
-  std::vector<double> p(3), V(3), y0, y2;
-  run_split_at_restart(injection(0).substr(0, injection(0).rfind("run")), 900, 450,
-                       "comm_modify vel yes\nneighbor 0.0015 bin\n"
-                       "fix fluid all sphfrac/fluid inject 1 4e-3 modulus 2.2e9 storage 2e-3\nfix nve all nve\n"
-                       "fix damp all viscous 5614\n",
-                       tmp_path("inject.restart"), [&](LAMMPS *lmp, int part) {
-                         p[part] = evaluate(lmp, "f_fluid[1]");
-                         V[part] = evaluate(lmp, "f_fluid[2]");
-                         if (part == 0) y0 = gather(lmp, "x1");
-                         if (part == 2) y2 = gather(lmp, "x1");
-                       });
-  // the crack-face mechanism underneath (a prescribed pressure as well) resumes close to, not bit
-  // for bit with, the unbroken run (a deviation of ~1e-4 after 450 steps, also with failure no):
-  // the fluid's own state (pressure, opening, injected volume, wet marks) is what this checks
-  ASSERT_GT(V[0], 0.0);
-  EXPECT_NEAR(p[0], p[2], 1e-3 * p[0]);
-  EXPECT_NEAR(V[0], V[2], 1e-3 * V[0]);
-  EXPECT_LT(max_abs_diff(y0, y2), 1e-7);
+  const std::string fixes = "fix fluid all sphfrac/fluid inject 1 4e-3 modulus 2.2e9 storage 2e-3\nfix nve all nve\n"
+                            "fix damp all sphfrac/viscous 5614\n";
+  expect_split_run_continues(plate("failure nonlocal crackcut yes", true) + fixes,
+                             "comm_modify vel yes\nneighbor 0.0015 bin\n" + fixes, 900, 450, "inject.restart");
+}
+
+TEST(Pressure, SplitRunInTheRampMatchesUnsplitRun)
+{
+  // a prescribed pressure ramped in over 300 steps, split in the ramp
+  const std::string fixes = "fix fluid all sphfrac/fluid pressure 1 1e6 ramp 1.62e-4\nfix nve all nve\n"
+                            "fix damp all sphfrac/viscous 5614\n";
+  expect_split_run_continues(plate("failure no", true) + fixes, "comm_modify vel yes\nneighbor 0.0015 bin\n" + fixes,
+                             400, 150, "pressure.restart");
+}
+
+TEST(Viscous, SameAsFixViscousFromRestAndRejectsBadInput)
+{
+  // an unbroken run from rest: the same bits as LAMMPS' fix viscous
+  std::vector<double> y[2];
+  for (int k = 0; k < 2; k++) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate("failure no", true) + "fix fluid all sphfrac/fluid pressure 1 1e6 ramp 1e-4\n"
+                          "fix nve all nve\nfix damp all " + std::string(k ? "sphfrac/viscous" : "viscous") +
+                          " 5614\nrun 200\n");
+    y[k] = gather(lmp, "x1");
+    close_lammps(lmp);
+  }
+  EXPECT_EQ(max_abs_diff(y[0], y[1]), 0.0);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"fix d all sphfrac/viscous 0\n", "must be finite and > 0"},
+      {"fix d all sphfrac/viscous -1\n", "must be finite and > 0"},
+      {"fix d all sphfrac/viscous 1 2\n", "expected 'fix ID group sphfrac/viscous gamma'"}};
+  for (const auto &b : bad) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate("failure no", false));
+    const std::string err = error_of(lmp, b.first);
+    EXPECT_NE(err.find(b.second), std::string::npos) << b.first << ": " << err;
+    close_lammps(lmp);
+  }
+  // without pair sphfrac there are no half-step velocities to start from
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, "units si\ndimension 2\nboundary f f p\nlattice sq 0.005 origin 0.5 0.5 0\n"
+                    "region box block 0 4 0 4 -0.5 0.5\ncreate_box 1 box\ncreate_atoms 1 box\nmass 1 1\n"
+                    "pair_style zero 0.01\npair_coeff * *\nfix nve all nve\nfix d all sphfrac/viscous 1\n");
+  EXPECT_NE(error_of(lmp, "run 1\n").find("needs pair_style sphfrac"), std::string::npos);
+  close_lammps(lmp);
 }
 
 TEST(Mpi, InjectionOneAndTwoRanksAgree)
