@@ -338,12 +338,13 @@ class PairSPHFrac : public Pair {
   // Instruction sets of the pair loops: the template argument of the loops in
   // pair_sphfrac_loops.h (which test it where an ISA has a body of its own)
   enum IsaId : int { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
-  // the lanes of the rate sums per instruction set (RateLanes, sphfrac_pair_terms.h): one in the
-  // default loops (any processor), four with AVX2 (a rate record as two quadruples), eight in 3D
+  // the lanes of the rate sums per instruction set (RateLanes, sphfrac_pair_terms.h): two in the
+  // default loops (any processor: SSE2 on x86-64, NEON on ARM64; one lane computes the same bits
+  // but about 1.1x slower), four with AVX2 (a rate record as two quadruples), eight in 3D
   // with AVX-512 (a 3D record as one octuple; the 2D record of 6 values stays on four)
   template <int DIM, int ISA> static constexpr int rate_lanes()
   {
-    return (ISA == ISA_GENERIC) ? 1 : ((ISA == ISA_AVX512 && DIM == 3) ? 8 : 4);
+    return (ISA == ISA_GENERIC) ? 2 : ((ISA == ISA_AVX512 && DIM == 3) ? 8 : 4);
   }
   // One set of pair loops: the range functions of pair_sphfrac_loops.h instantiated for one
   // instruction set, in a unit of its own (sphfrac_isa_unit.h) or, for the build's default

@@ -197,7 +197,7 @@ template <int DIM, int W, int C> struct RateChunk {
   static constexpr int rhs(int t) { return RT::right(k(t)) == RT::VDOTG ? W : RT::right(k(t)); }
 };
 
-// one lane: the scalar loops (any DIM, any instruction set)
+// one lane (any DIM, any instruction set)
 template <int DIM> struct RateLanes<DIM, 1> {
   using RR = RateRec<DIM>;
   using V = double;
@@ -241,6 +241,74 @@ template <int DIM> struct RateLanes<DIM, 1> {
   static SPHFRAC_SIMD_INLINE V load(const double *p) { return *p; }
   static SPHFRAC_SIMD_INLINE void store(double *p, V v) { *p = v; }
   static SPHFRAC_SIMD_INLINE V zero() { return 0.0; }
+};
+
+// two lanes: the default loops (one SSE2 register on x86-64, NEON on ARM64).  A rate record as
+// pairs, its value r lane r % 2 of pair r / 2; the right operands (g, -(v_i - v_j) . g) likewise;
+// the two fields of a chunk take their operands from one pair or from two (one shuffle)
+template <int DIM> struct RateLanes<DIM, 2> {
+  using RR = RateRec<DIM>;
+  using V = v2d;
+  static_assert(RR::N % 2 == 0 && RR::M == RR::N - 1, "a rate record is whole pairs, the mass last");
+  static constexpr int NP = RR::N / 2;
+  struct Rec {
+    v2d e[NP];
+  };
+  struct Rhs {
+    v2d e[(DIM + 2) / 2];
+  };
+  // (lane S0, lane S1) of the values of e
+  template <int S0, int S1> static SPHFRAC_SIMD_INLINE v2d pick(const v2d *e)
+  {
+    return shuf2<S0 % 2, 2 + S1 % 2>(e[S0 / 2], e[S1 / 2]);
+  }
+  static SPHFRAC_SIMD_INLINE Rec load_rec(const double *p)
+  {
+    Rec r;
+    for (int k = 0; k < NP; k++) r.e[k] = load2(p + 2 * k);
+    return r;
+  }
+  static SPHFRAC_SIMD_INLINE Rec sub(const Rec &a, const Rec &b)
+  {
+    Rec r;
+    for (int k = 0; k < NP; k++) r.e[k] = a.e[k] - b.e[k];
+    return r;
+  }
+  static SPHFRAC_SIMD_INLINE V vol(const Rec &r) { return pick<RR::VOL, RR::VOL>(r.e); }
+  static SPHFRAC_SIMD_INLINE Rhs rhs(double fr, const Rec &sd)
+  {
+    // the operations of the one-lane rhs, lane by lane
+    static_assert(RR::X == 0, "x_i - x_j: the first values of the record");
+    Rhs q;
+    const v2d gxy = splat2(fr) * sd.e[0];
+    const v2d vxy = pick<RR::V, RR::V + 1>(sd.e) * gxy;
+    double vg = vxy[0] + vxy[1];
+    if (DIM == 3) {
+      const double gz = fr * sd.e[1][0];
+      vg = vg + sd.e[(RR::V + DIM - 1) / 2][(RR::V + DIM - 1) % 2] * gz;
+      q.e[0] = gxy;
+      q.e[(DIM + 2) / 2 - 1] = make2(gz, -vg);
+    } else {
+      q.e[0] = gxy;
+      q.e[(DIM + 2) / 2 - 1] = splat2(-vg);
+    }
+    return q;
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V left(const Rec &sd, V volume, const Rec &other)
+  {
+    using CH = RateChunk<DIM, 2, C>;
+    const V l = volume * pick<CH::src(0), CH::src(1)>(sd.e);
+    if (!CH::has_mass(0) && !CH::has_mass(1)) return l;
+    // the mass: lane 1 of the record's last pair
+    return shuf2<CH::has_mass(0) ? 3 : 0, CH::has_mass(1) ? 3 : 1>(l, other.e[NP - 1]);
+  }
+  template <int C> static SPHFRAC_SIMD_INLINE V right(const Rhs &q)
+  {
+    return pick<RateTerms<DIM>::right(2 * C), RateTerms<DIM>::right(2 * C + 1)>(q.e);
+  }
+  static SPHFRAC_SIMD_INLINE V load(const double *p) { return load2(p); }
+  static SPHFRAC_SIMD_INLINE void store(double *p, V v) { store2(p, v); }
+  static SPHFRAC_SIMD_INLINE V zero() { return splat2(0.0); }
 };
 
 #if defined(__GNUC__) || defined(__clang__)

@@ -47,6 +47,17 @@ SPHFRAC_SIMD_INLINE v2d make2(double a, double b)
   return v2d{a, b};
 }
 
+// (c[I0], c[I1]) of the four lanes c = (a0 a1 b0 b1)
+typedef long long v2i_sphfrac __attribute__((vector_size(16)));
+template <int I0, int I1> SPHFRAC_SIMD_INLINE v2d shuf2(v2d a, v2d b)
+{
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, I0, I1);
+#else
+  return __builtin_shuffle(a, b, v2i_sphfrac{I0, I1});
+#endif
+}
+
 typedef double v4d __attribute__((vector_size(32)));
 typedef double v4d_u __attribute__((vector_size(32), aligned(8), may_alias));
 
@@ -168,6 +179,12 @@ inline v2d &operator-=(v2d &a, v2d b)
 {
   a = a - b;
   return a;
+}
+
+template <int I0, int I1> inline v2d shuf2(v2d a, v2d b)
+{
+  const double c[4] = {a.e[0], a.e[1], b.e[0], b.e[1]};
+  return make2(c[I0], c[I1]);
 }
 
 struct v4d {

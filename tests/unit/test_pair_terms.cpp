@@ -104,6 +104,7 @@ template <int DIM, int W> void check_rate_sums_agree()
 TEST(PairTerms, RateSumsFollowTheFormulas2D)
 {
   check_rate_sums_agree<2, 1>();
+  check_rate_sums_agree<2, 2>();
 #if defined(__GNUC__) || defined(__clang__)
   check_rate_sums_agree<2, 4>();
 #endif
@@ -112,6 +113,7 @@ TEST(PairTerms, RateSumsFollowTheFormulas2D)
 TEST(PairTerms, RateSumsFollowTheFormulas3D)
 {
   check_rate_sums_agree<3, 1>();
+  check_rate_sums_agree<3, 2>();
 #if defined(__GNUC__) || defined(__clang__)
   check_rate_sums_agree<3, 4>();
   check_rate_sums_agree<3, 8>();
