@@ -1,18 +1,18 @@
 // simd_eval: the rate sums of pair sphfrac on a jittered lattice with each SIMD layer; checks that
-// they agree with the package's one-lane sums and prints ns per pair (best of the repeats).
+// they agree with the package's one-lane sums and prints ns per pair (thread CPU time, best and median of the repeats).
 //   simd_eval [--n2d N] [--n3d N] [--repeats R] [--sweeps S]
 #include "simd_eval.h"
 
 #include "sphfrac_records.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
+#include <time.h>
 
 using namespace SPHFRAC_NS;
 
@@ -84,6 +84,14 @@ Problem make_problem(int dim, int side)
   return pb;
 }
 
+// CPU time of this thread
+double cpu_ns()
+{
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * ts.tv_sec + ts.tv_nsec;
+}
+
 bool runs_here(const char *target)
 {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -123,14 +131,19 @@ int main(int argc, char **argv)
     std::printf("%dD: %d particles, %d pairs (half list, %.1f neighbours each)\n", dim, pb.n, pb.pairs(),
                 2.0 * pb.pairs() / pb.n);
     std::printf("  %-8s %-9s %-28s %9s %9s  %s\n", "layer", "target", "lanes", "ns/pair", "median", "max rel. diff");
-    std::vector<double> ref;
+    // the check, then the timing: every implementation once per round, round after round (a drift
+    // in the load of a shared machine hits all alike); thread CPU time, best and median of the rounds
+    std::vector<const Impl *> here;
+    std::vector<std::vector<double>> t;
+    std::vector<double> rel;
+    std::vector<double> ref, a(na, 0.0);
     for (const Impl &im : impls) {
       if (im.dim != dim) continue;
       if (!runs_here(im.target)) {
         std::printf("  %-8s %-9s %-28s  (this processor lacks the target)\n", im.layer, im.target, im.detail);
         continue;
       }
-      std::vector<double> a(na, 0.0);
+      std::fill(a.begin(), a.end(), 0.0);
       im.fn(pb, a.data());
       if (ref.empty()) ref = a;    // the first: the package's one-lane sums
       double scale = 0.0, diff = 0.0;
@@ -138,21 +151,25 @@ int main(int argc, char **argv)
         scale = std::max(scale, std::fabs(ref[k]));
         diff = std::max(diff, std::fabs(a[k] - ref[k]));
       }
-      const double rel = diff / scale;
-      const bool ok = rel < 1e-11;
-      if (!ok) failures++;
-      std::vector<double> t;
-      for (int r = 0; r < repeats; r++) {
+      here.push_back(&im);
+      rel.push_back(diff / scale);
+      t.emplace_back();
+    }
+    for (int r = 0; r < repeats; r++)
+      for (size_t m = 0; m < here.size(); m++) {
         std::fill(a.begin(), a.end(), 0.0);
-        const auto t0 = std::chrono::steady_clock::now();
-        for (int s = 0; s < sweeps; s++) im.fn(pb, a.data());
-        const auto t1 = std::chrono::steady_clock::now();
-        t.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / ((double) sweeps * pb.pairs()));
+        const double t0 = cpu_ns();
+        for (int s = 0; s < sweeps; s++) here[m]->fn(pb, a.data());
+        t[m].push_back((cpu_ns() - t0) / ((double) sweeps * pb.pairs()));
       }
-      std::sort(t.begin(), t.end());
+    for (size_t m = 0; m < here.size(); m++) {
+      const Impl &im = *here[m];
+      std::sort(t[m].begin(), t[m].end());
+      const bool ok = rel[m] < 1e-11;
+      if (!ok) failures++;
       const std::string lanes = std::string(im.detail) + (*im.libtarget ? " " : "") + im.libtarget;
-      std::printf("  %-8s %-9s %-28s %9.3f %9.3f  %.1e%s\n", im.layer, im.target, lanes.c_str(), t.front(),
-                  t[t.size() / 2], rel, ok ? (rel == 0.0 ? " (same bits)" : "") : "  DISAGREES");
+      std::printf("  %-8s %-9s %-28s %9.3f %9.3f  %.1e%s\n", im.layer, im.target, lanes.c_str(), t[m].front(),
+                  t[m][t[m].size() / 2], rel[m], ok ? (rel[m] == 0.0 ? " (same bits)" : "") : "  DISAGREES");
     }
   }
   if (failures) std::printf("simd_eval: %d implementation(s) disagree with the package's sums\n", failures);

@@ -340,7 +340,7 @@ class PairSPHFrac : public Pair {
   enum IsaId : int { ISA_GENERIC = 0, ISA_AVX2 = 1, ISA_AVX2FMA = 2, ISA_AVX512 = 3 };
   // the lanes of the rate sums per instruction set (RateLanes, sphfrac_pair_terms.h): two in the
   // default loops (any processor: SSE2 on x86-64, NEON on ARM64; one lane computes the same bits
-  // but about 1.1x slower), four with AVX2 (a rate record as two quadruples), eight in 3D
+  // in 1.14x the time), four with AVX2 (a rate record as two quadruples), eight in 3D
   // with AVX-512 (a 3D record as one octuple; the 2D record of 6 values stays on four)
   template <int DIM, int ISA> static constexpr int rate_lanes()
   {

@@ -10,7 +10,7 @@
      SymLanes              a symmetric tensor in lanes (xx yy | zz | xy | xz yz)
      RateTerms             the velocity-gradient, correction-matrix and
                            density-rate sums, as a table of products, and
-                           rate_sums_of, their loop on 1, 4 or 8 lanes
+                           rate_sums_of, their loop on 1, 2, 4 or 8 lanes
      viscous_term / pair_viscosity   Monaghan's artificial viscosity Pi_ij
      artificial_stress_weight        f(w) = (W / W(dp))^n
      pair_force            the momentum pair term F_ij
