@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-set(PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../src/USER-SPHFRAC)
+get_filename_component(PKG_DIR "../../src/USER-SPHFRAC" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 option(SIMD_EVAL_WITH_HWY "measure Highway where it is found" ON)
 option(SIMD_EVAL_WITH_XSIMD "measure xsimd where it is found" ON)
 if(SIMD_EVAL_WITH_HWY)
