@@ -588,6 +588,8 @@ void PairSPHFrac::compute(int eflag, int vflag)
 
 int PairSPHFrac::acc_stride() const
 {
+  // the correction pass of correct full sums only M, at its own stride in the same array
+  if (comm_corr) return (dim == 2) ? CorrAcc<2>::N : CorrAcc<3>::N;
   return (dim == 2) ? AccRec<2>::N : AccRec<3>::N;
 }
 
@@ -713,7 +715,7 @@ void PairSPHFrac::fail_atom(int i, int newmode, const double s[6], double time)
 
 template <int DIM> void PairSPHFrac::correction_pass()
 {
-  using AR = AccRec<DIM>;
+  using CA = CorrAcc<DIM>;
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
@@ -722,15 +724,16 @@ template <int DIM> void PairSPHFrac::correction_pass()
   corr_rec.resize((size_t) CorrRec::N * (nall > 0 ? nall : 1) + 8);
   corr_pk = align64(corr_rec.data());
   for_pieces(nall, [&](int from, int to, int) { correction_pack(from, to); });
-  accumulate_pairs([this](int iifrom, int iito, double *a) { correction_pairs<DIM>(iifrom, iito, a); });
+  // (the accumulators at the stride of CorrAcc while comm_corr is set)
   comm_corr = 1;
+  accumulate_pairs([this](int iifrom, int iito, double *a) { (this->*loops->correction_range)(iifrom, iito, a); });
   if (force->newton_pair) reverse_comm_pair(comm, this);
 
   // per atom
   for_pieces(nlocal, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
       double M[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, B[3][3];
-      const double *Mi = acc + (size_t) AR::N * i + AR::M;
+      const double *Mi = acc + (size_t) CA::N * i + CA::M;
       if (mode[i] == MODE_INTACT) sym_to_full<DIM>(Mi, M);
       correction_inverse(DIM, M, CORRECTION_MIN_EIGEN, B);
       for (int a = 0; a < 3; a++)
@@ -755,76 +758,6 @@ void PairSPHFrac::correction_pack(int from, int to)
     double *c = C + (size_t) CorrRec::N * i;
     for (int d = 0; d < 3; d++) c[CorrRec::X + d] = x[i][d];
     c[CorrRec::VOL] = (mode[i] == MODE_INTACT) ? mass[type[i]] / rho[i] : 0.0;
-  }
-}
-
-// the sums of M over list entries iifrom .. iito-1 into the M block of the accumulators a:
-//   M_i -= V_j (x_i - x_j) g^T,  M_j -= V_i (x_i - x_j) g^T  (g = grad_i W_ij, symmetric part),
-// x and y on a pair of lanes, z apart, each product (V (x_i - x_j)_r) g_c as in the rate loop's
-// M block; i's sums in registers from its accumulator's value on (the order of the sums into
-// memory: i never is one of its own j)
-template <int DIM> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
-{
-  using AR = AccRec<DIM>;
-  const double *_noalias C = corr_pk;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-  const int *ilist = list->ilist;
-  const bool recheck = recheck_cuts;
-  const unsigned char *cut = paircut.data();
-  const int *cj = pair_j.data(), *cpos = pair_list_pos.data();
-  const double *cfr = pair_dw_over_r.data();
-  for (int ii = iifrom; ii < iito; ii++) {
-    const int i = ilist[ii];
-    const double *ci = C + (size_t) CorrRec::N * i;
-    const double Vi = ci[CorrRec::VOL];
-    if (Vi == 0.0) continue;    // not intact
-    const v2d xi01 = load2(ci + CorrRec::X), Vi2 = splat2(Vi);
-    const double xi2 = ci[CorrRec::X + 2];
-    double *_noalias Mi = a + (size_t) AR::N * i + AR::M;
-    // 2D: (xx, yy), xy; 3D: (xx, yy), zz, xy, (xz, yz)
-    v2d Md = load2(Mi), Mz = (DIM == 3) ? load2(Mi + 4) : splat2(0.0);
-    double Mxy = Mi[DIM == 2 ? 2 : 3], Mzz = (DIM == 3) ? Mi[2] : 0.0;
-    const int off = pairoff[ii], cs = pair_start[ii];
-    for (int k = cs; k < cs + pair_count[ii]; k++) {
-      // the records of the neighbour PREFETCH_PAIRS pairs ahead (the compacted arrays are padded)
-      prefetch_64(C + (size_t) CorrRec::N * cj[k + PREFETCH_PAIRS]);
-      prefetch_64(a + (size_t) AR::N * cj[k + PREFETCH_PAIRS] + AR::M);
-      const int j = cj[k];
-      const double *cjr = C + (size_t) CorrRec::N * j;
-      const double Vj = cjr[CorrRec::VOL];
-      if (Vj == 0.0) continue;    // j not intact
-      if (recheck && cut[off + cpos[k]]) continue;
-      const double fr = cfr[k];
-      const v2d d01 = xi01 - load2(cjr + CorrRec::X);
-      const v2d g01 = splat2(fr) * d01;
-      const v2d b01 = splat2(Vj) * d01;
-      Md -= b01 * g01;
-      Mxy -= b01[0] * g01[1];
-      double d2 = 0.0, g2 = 0.0;
-      if (DIM == 3) {
-        d2 = xi2 - cjr[CorrRec::X + 2];
-        g2 = fr * d2;
-        Mzz -= (Vj * d2) * g2;
-        Mz -= b01 * splat2(g2);
-      }
-      if (newton_pair || j < nlocal) {
-        double *_noalias Mj = a + (size_t) AR::N * j + AR::M;
-        const v2d e01 = Vi2 * d01;
-        store2(Mj, load2(Mj) - e01 * g01);
-        Mj[DIM == 2 ? 2 : 3] -= e01[0] * g01[1];
-        if (DIM == 3) {
-          Mj[2] -= (Vi * d2) * g2;
-          store2(Mj + 4, load2(Mj + 4) - e01 * splat2(g2));
-        }
-      }
-    }
-    store2(Mi, Md);
-    Mi[DIM == 2 ? 2 : 3] = Mxy;
-    if (DIM == 3) {
-      Mi[2] = Mzz;
-      store2(Mi + 4, Mz);
-    }
   }
 }
 
@@ -976,10 +909,10 @@ int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
     return m;
   }
   if (comm_corr) {
-    // correct full: the correction matrix M only (the symmetric block after L)
+    // correct full: the correction matrix M only (CorrAcc)
     const int nm = dim * (dim + 1) / 2;
     for (int i = first; i < last; i++) {
-      const double *a = acc + (size_t) st * i + dim * dim;
+      const double *a = acc + (size_t) st * i;
       for (int k = 0; k < nm; k++) buf[m++] = a[k];
     }
     return m;
@@ -1002,7 +935,7 @@ void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
   if (comm_corr) {
     const int nm = dim * (dim + 1) / 2;
     for (int ii = 0; ii < n; ii++) {
-      double *a = acc + (size_t) st * list_[ii] + dim * dim;
+      double *a = acc + (size_t) st * list_[ii];
       for (int k = 0; k < nm; k++) a[k] += buf[m++];
     }
     return;

@@ -319,7 +319,7 @@ class PairSPHFrac : public Pair {
   void force_prepare();
   void ensure_kernel_cache();
   template <int DIM> void correction_pass();
-  template <int DIM> void correction_pairs(int iifrom, int iito, double *a);
+  template <int DIM, int ISA> void correction_pairs(int iifrom, int iito, double *a);
   void correction_pack(int from, int to);
   // records of atoms from .. to-1; with esum also energy_sums() of those below esum_to, added to
   // esum in atom order (the same bits)
@@ -361,6 +361,7 @@ class PairSPHFrac : public Pair {
     int (PairSPHFrac::*update_range)(int, int, double &);
     void (PairSPHFrac::*force_pack_range)(int, int, double **, double *, int);
     int (PairSPHFrac::*force_range)(int, int, double *, void *);
+    void (PairSPHFrac::*correction_range)(int, int, double *);
   };
   // the set of each unit (one function per unit, defined by it)
   static const LoopSet &loops_generic();
@@ -376,6 +377,7 @@ class PairSPHFrac : public Pair {
   template <int ISA> void rate_pack_range_isa(int from, int to, int vh_to, double *zero, int zero_to);
   template <int ISA> int update_range_isa(int from, int to, double &lmax_bad);
   template <int ISA> void force_pack_range_isa(int from, int to, double **v, double *esum, int esum_to);
+  template <int ISA> void correction_range_isa(int iifrom, int iito, double *a);
   // the LoopSet of the instances for ISA (pointers to the range functions of pair_sphfrac_loops.h).
   // Defined here, before any unit's target switch: it runs on every processor
   template <int ISA>
@@ -392,7 +394,8 @@ class PairSPHFrac : public Pair {
                    &PairSPHFrac::rate_range_isa<ISA>,
                    &PairSPHFrac::update_range_isa<ISA>,
                    &PairSPHFrac::force_pack_range_isa<ISA>,
-                   &PairSPHFrac::force_range_isa<ISA>};
+                   &PairSPHFrac::force_range_isa<ISA>,
+                   &PairSPHFrac::correction_range_isa<ISA>};
   }
 };
 

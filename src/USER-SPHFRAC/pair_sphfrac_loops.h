@@ -200,6 +200,45 @@ template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double
 #undef SPHFRAC_RATE
 }
 
+// correct full: the sums of the correction matrix over list entries iifrom .. iito-1 into the
+// accumulators a (CorrAcc), over the rate loop's compacted pairs less those with a particle that
+// failed since (volume 0 in its correction record) or a cut that appeared (the force loop's
+// test), up to four fields at a time (CorrectionSums, sphfrac_pair_terms.h)
+template <int DIM, int ISA> void PairSPHFrac::correction_pairs(int iifrom, int iito, double *a)
+{
+  const double *_noalias C = corr_pk;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int *ilist = list->ilist;
+  const bool recheck = recheck_cuts;
+  const unsigned char *cut = paircut.data();
+  const int *cj = pair_j.data(), *cpos = pair_list_pos.data();
+  const double *cfr = pair_dw_over_r.data();
+  // (at most four: with eight, a record's load takes the next one's too and crosses cache lines
+  // half the time, and the 3D sums fill only six lanes; measured slower)
+  constexpr int W = (rate_lanes<DIM, ISA>() < 4) ? rate_lanes<DIM, ISA>() : 4;
+  for (int ii = iifrom; ii < iito; ii++) {
+    const int i = ilist[ii];
+    if (C[(size_t) CorrRec::N * i + CorrRec::VOL] == 0.0) continue;    // not intact
+    const int off = pairoff[ii], cs = pair_start[ii];
+    const int *_noalias cji = cj + cs;
+    auto to_j = [&](int j) SPHFRAC_LAMBDA_INLINE { return newton_pair || j < nlocal; };
+    auto skip = [&](int k) SPHFRAC_LAMBDA_INLINE { return recheck && cut[off + cpos[cs + k]]; };
+    // the records of the neighbour PREFETCH_PAIRS pairs ahead (the compacted arrays are padded)
+    auto prefetch = [&](int k) SPHFRAC_LAMBDA_INLINE {
+      prefetch_64(C + (size_t) CorrRec::N * cji[k + PREFETCH_PAIRS]);
+      prefetch_64(a + (size_t) CorrAcc<DIM>::N * cji[k + PREFETCH_PAIRS]);
+    };
+    CorrectionSums<DIM, W>::of(C, a, i, cji, cfr + cs, pair_count[ii], to_j, skip, prefetch);
+  }
+}
+
+template <int ISA> void PairSPHFrac::correction_range_isa(int iifrom, int iito, double *a)
+{
+  if (dim == 2) correction_pairs<2, ISA>(iifrom, iito, a);
+  else correction_pairs<3, ISA>(iifrom, iito, a);
+}
+
 // pairs of list entries iifrom .. iito-1 into the force array f (3 per atom); returns 1 + the
 // first atom with a non-finite force, else 0.  TALLY: the virial tallies of the same pairs
 // (tally_pair) instead, f untouched: on the steps that need them (evflag) a pass after the force
@@ -615,7 +654,7 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
     for (int k = 0; k < FR::NT; k++) p[FR::R + k] = R[(DIM == 2) ? comp2[k] : k];
     if (FULL) {
       for (int a = 0; a < DIM; a++)
-        for (int c = 0; c < DIM; c++) p[FR::A + DIM * a + c] = T[3 * a + c];
+        for (int c = 0; c < DIM; c++) p[FR::A + DIM * c + a] = T[3 * a + c];    // by columns
     } else {
       for (int k = 0; k < FR::NT; k++) p[FR::A + k] = A[(DIM == 2) ? comp2[k] : k];
     }
@@ -636,6 +675,7 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
   template int LAMMPS_NS::PairSPHFrac::force_range_isa<ISA>(int, int, double *, void *);               \
   template void LAMMPS_NS::PairSPHFrac::rate_pack_range_isa<ISA>(int, int, int, double *, int);        \
   template int LAMMPS_NS::PairSPHFrac::update_range_isa<ISA>(int, int, double &);                      \
+  template void LAMMPS_NS::PairSPHFrac::correction_range_isa<ISA>(int, int, double *);                 \
   template void LAMMPS_NS::PairSPHFrac::force_pack_range_isa<ISA>(int, int, double **, double *, int);
 
 #endif

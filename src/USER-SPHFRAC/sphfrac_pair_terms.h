@@ -181,6 +181,134 @@ SPHFRAC_SIMD_INLINE void correction_pair_add(double *m, double vol, const double
   for (int k = AR::M; k < AR::RHO; k++) m[k - AR::M] -= (vol * d[RT::left(k) - RT::RR::X]) * g[RT::right(k)];
 }
 
+// correct full's sums of the correction matrix, M_i -= V_j (x_i - x_j) g^T and M_j -= V_i (x_i -
+// x_j) g^T (symmetric part), are the M fields of the rate table with the volumes and positions
+// of this step: a correction record (CorrRec: x, y, z, V = m/rho, 0 where not intact) gives the
+// left operands V d_row, g = (dW/dr / r) d the right ones, g_col; the sums lie in CorrAcc (M,
+// then padding).  On W lanes: chunk C of the CorrAcc record as one value, its lane t the field
+// C W + t (past the M fields: 0 times 0).
+template <int DIM, int W, int C> struct CorrChunk {
+  using RT = RateTerms<DIM>;
+  using AR = AccRec<DIM>;
+  static constexpr bool pad(int t) { return C * W + t >= AR::NS; }
+  // lanes of (d, 0) and (g, 0): lane W is the first of the zero vector
+  static constexpr int row(int t) { return pad(t) ? W : RT::left(AR::M + C * W + t) - RateRec<DIM>::X; }
+  static constexpr int col(int t) { return pad(t) ? W : RT::right(AR::M + C * W + t); }
+};
+template <int W> struct CorrLanes;
+#if defined(__GNUC__) || defined(__clang__)
+// a correction record (x, y, z, V) as one quadruple
+template <> struct CorrLanes<4> {
+  using V = v4d;
+  static SPHFRAC_SIMD_INLINE V load_rec(const double *p) { return load4(p); }
+  static SPHFRAC_SIMD_INLINE V load(const double *p) { return load4(p); }
+  static SPHFRAC_SIMD_INLINE void store(double *p, V v) { store4(p, v); }
+  static SPHFRAC_SIMD_INLINE V zero() { return splat4(0.0); }
+  static SPHFRAC_SIMD_INLINE V vol(V r) { return shuf4<CorrRec::VOL, CorrRec::VOL, CorrRec::VOL, CorrRec::VOL>(r, r); }
+  template <class CH> static SPHFRAC_SIMD_INLINE V rows(V d, V z)
+  {
+    return shuf4<CH::row(0), CH::row(1), CH::row(2), CH::row(3)>(d, z);
+  }
+  template <class CH> static SPHFRAC_SIMD_INLINE V cols(V g, V z)
+  {
+    return shuf4<CH::col(0), CH::col(1), CH::col(2), CH::col(3)>(g, z);
+  }
+};
+#endif
+
+// chunks C .. NC-1 of one pair: i's sums (registers) and, where to_j, j's record mj
+template <int DIM, int W, int C, int NC> struct CorrChunks {
+  using LN = CorrLanes<W>;
+  using V = typename LN::V;
+  static SPHFRAC_SIMD_INLINE void add(V *sum_i, bool to_j, double *mj, V d, V g, V z, V vol_j, V vol_i)
+  {
+    using CH = CorrChunk<DIM, W, C>;
+    const V rows = LN::template rows<CH>(d, z), cols = LN::template cols<CH>(g, z);
+    sum_i[C] = sum_i[C] - (vol_j * rows) * cols;
+    if (to_j) LN::store(mj + C * W, LN::load(mj + C * W) - (vol_i * rows) * cols);
+    CorrChunks<DIM, W, C + 1, NC>::add(sum_i, to_j, mj, d, g, z, vol_j, vol_i);
+  }
+  static SPHFRAC_SIMD_INLINE void load(V *sum, const double *m)
+  {
+    sum[C] = LN::load(m + C * W);
+    CorrChunks<DIM, W, C + 1, NC>::load(sum, m);
+  }
+  static SPHFRAC_SIMD_INLINE void store(double *m, const V *sum)
+  {
+    LN::store(m + C * W, sum[C]);
+    CorrChunks<DIM, W, C + 1, NC>::store(m, sum);
+  }
+};
+template <int DIM, int W, int NC> struct CorrChunks<DIM, W, NC, NC> {
+  template <class V> static SPHFRAC_SIMD_INLINE void add(V *, bool, double *, V, V, V, V, V) {}
+  template <class V> static SPHFRAC_SIMD_INLINE void load(V *, const double *) {}
+  template <class V> static SPHFRAC_SIMD_INLINE void store(double *, const V *) {}
+};
+
+// The correction sums of particle i over its n interacting pairs (the rate loop's compacted
+// neighbours cj, (dW/dr)/r fr) from the records C into the accumulators a, W fields at a time;
+// i's sums in registers from its accumulator's value on (i never is one of its own j), j's
+// into its record where to_j(j); pairs with a non-intact j or where skip(k) are left out
+template <int DIM, int W> struct CorrectionSums {
+  template <class ToJ, class Skip, class Prefetch>
+  static SPHFRAC_SIMD_INLINE void of(const double *C, double *a, int i, const int *cj, const double *fr, int n,
+                                     ToJ to_j, Skip skip, Prefetch prefetch)
+  {
+    using LN = CorrLanes<W>;
+    using V = typename LN::V;
+    using CA = CorrAcc<DIM>;
+    static_assert(CA::N % W == 0, "the correction accumulator is a whole number of lane groups");
+    constexpr int NC = CA::N / W;
+    using CC = CorrChunks<DIM, W, 0, NC>;
+    const V rec_i = LN::load_rec(C + (size_t) CorrRec::N * i), z = LN::zero();
+    const V vol_i = LN::vol(rec_i);
+    double *mi = a + (size_t) CA::N * i + CA::M;
+    V sum[NC];
+    CC::load(sum, mi);
+    for (int k = 0; k < n; k++) {
+      prefetch(k);
+      const int j = cj[k];
+      const double *cjr = C + (size_t) CorrRec::N * j;
+      if (cjr[CorrRec::VOL] == 0.0 || skip(k)) continue;
+      const V rec_j = LN::load_rec(cjr);
+      const V d = rec_i - rec_j;
+      const V g = fr[k] * d;
+      CC::add(sum, to_j(j), a + (size_t) CA::N * j + CA::M, d, g, z, LN::vol(rec_j), vol_i);
+    }
+    CC::store(mi, sum);
+  }
+};
+// one lane: each product as correction_pair_add
+template <int DIM> struct CorrectionSums<DIM, 1> {
+  template <class ToJ, class Skip, class Prefetch>
+  static SPHFRAC_SIMD_INLINE void of(const double *C, double *a, int i, const int *cj, const double *fr, int n,
+                                     ToJ to_j, Skip skip, Prefetch prefetch)
+  {
+    using CA = CorrAcc<DIM>;
+    constexpr int NS = AccRec<DIM>::NS;
+    const double *ci = C + (size_t) CorrRec::N * i;
+    const double vol_i = ci[CorrRec::VOL];
+    double *mi_acc = a + (size_t) CA::N * i + CA::M;
+    double mi[NS];
+    for (int k = 0; k < NS; k++) mi[k] = mi_acc[k];
+    for (int k = 0; k < n; k++) {
+      prefetch(k);
+      const int j = cj[k];
+      const double *cjr = C + (size_t) CorrRec::N * j;
+      const double vol_j = cjr[CorrRec::VOL];
+      if (vol_j == 0.0 || skip(k)) continue;
+      double d[DIM], g[DIM];
+      for (int c = 0; c < DIM; c++) {
+        d[c] = ci[CorrRec::X + c] - cjr[CorrRec::X + c];
+        g[c] = fr[k] * d[c];
+      }
+      correction_pair_add<DIM>(mi, vol_j, d, g);
+      if (to_j(j)) correction_pair_add<DIM>(a + (size_t) CA::N * j + CA::M, vol_i, d, g);
+    }
+    for (int k = 0; k < NS; k++) mi_acc[k] = mi[k];
+  }
+};
+
 // The table's products on W lanes at a time: the W fields C W .. C W + W - 1 (chunk C) of the
 // record as one value.  RateLanes<DIM, W> holds what a width needs: Rec, a rate record (the
 // operand source), Rhs, the right operands, and the lane selections (shuffles) by the table.
@@ -442,21 +570,31 @@ SPHFRAC_SIMD_INLINE bool artificial_stress_weight(double w, double w_dp, double 
   return true;
 }
 
+// correct full: column c of the general T = (s/rho^2) B^T of a force record, (T_0c, T_1c[, T_2c])
+// (the record holds T by columns from FR::A on)
+template <int DIM, int FULL> SPHFRAC_SIMD_INLINE PairVec<DIM> full_column(const double *p, int c)
+{
+  return vec_load<DIM>(p + ForceRec<DIM, FULL>::A + DIM * c);
+}
+
 // What the force term needs of particle i, taken once per i (its force record pi)
 template <int DIM, int FULL> struct ForceSide {
   using FR = ForceRec<DIM, FULL>;
-  const double *rec;
-  SymLanes<DIM> A, R;    // A: s/rho^2 (FULL: not used, see T in the record), R: artificial stress
+  SymLanes<DIM> A, R;    // A: s/rho^2 (FULL: not used, see T), R: artificial stress
+  PairVec<DIM> T[DIM];   // FULL: the columns of T (else not used)
   double m;
   explicit SPHFRAC_SIMD_INLINE ForceSide(const double *pi) :
-      rec(pi), A(FULL ? sym_zero<DIM>() : sym_load<DIM>(pi + FR::A)), R(sym_load<DIM>(pi + FR::R)), m(pi[FR::M])
+      A(FULL ? sym_zero<DIM>() : sym_load<DIM>(pi + FR::A)), R(sym_load<DIM>(pi + FR::R)), m(pi[FR::M])
   {
+    for (int c = 0; c < DIM; c++) T[c] = FULL ? full_column<DIM, FULL>(pi, c) : PairVec<DIM>{splat2(0.0), 0.0};
   }
 };
 
 // F_ij = m_i m_j (A_i + A_j + f(w) (R_i + R_j) - Pi_ij 1) . g   (correct full: A_i + A_j replaced
-// by (T_i + T_j) . g with T = (s/rho^2) B^T, general); the force on i, -F_ij on j.  pj: j's
-// force record, has_fw: whether the artificial stress acts (weight fw), pv = Pi_ij.
+// by (T_i + T_j) . g with T = (s/rho^2) B^T, general, summed by columns on the lanes of PairVec:
+// row a of the product is ((0 + t_a0 g_0) + t_a1 g_1) + t_a2 g_2, added to the rest times m_i m_j);
+// the force on i, -F_ij on j.  pj: j's force record, has_fw: whether the artificial stress acts
+// (weight fw), pv = Pi_ij.
 template <int DIM, int FULL>
 SPHFRAC_SIMD_INLINE PairVec<DIM> pair_force(const ForceSide<DIM, FULL> &I, const double *pj,
                                             const PairVec<DIM> &g, bool has_fw, double fw, double pv)
@@ -468,14 +606,16 @@ SPHFRAC_SIMD_INLINE PairVec<DIM> pair_force(const ForceSide<DIM, FULL> &I, const
   const double mm = I.m * pj[FR::M];
   PairVec<DIM> f = sym_times_scaled(mm, A, g);
   if (FULL) {
-    double fa[DIM];
-    for (int a = 0; a < DIM; a++) {
-      double sum = 0.0;
-      for (int c = 0; c < DIM; c++) sum += (I.rec[FR::A + DIM * a + c] + pj[FR::A + DIM * a + c]) * g[c];
-      fa[a] = (a < 2 ? f.xy[a] : f.z) + mm * sum;
+    v2d sxy = splat2(0.0);
+    double sz = 0.0;
+    for (int c = 0; c < DIM; c++) {
+      const PairVec<DIM> tj = full_column<DIM, FULL>(pj, c);
+      const double gc = g[c];
+      sxy = sxy + (I.T[c].xy + tj.xy) * splat2(gc);
+      if (DIM == 3) sz = sz + (I.T[c].z + tj.z) * gc;
     }
-    f.xy = make2(fa[0], fa[1]);
-    if (DIM == 3) f.z = fa[DIM - 1];
+    f.xy = f.xy + splat2(mm) * sxy;
+    if (DIM == 3) f.z = f.z + mm * sz;
   }
   return f;
 }

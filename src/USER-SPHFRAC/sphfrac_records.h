@@ -41,8 +41,14 @@ template <int DIM> inline void sym_to_full(const double *m, double M3[3][3])
 struct CorrRec {
   static constexpr int X = 0, VOL = 3, N = 4;
 };
+// correct full, the pair sums of the correction matrix per atom: M (the layout of AccRec::M),
+// padded to 64 bytes in 3D (one cache line of the accumulator array, which it reuses: the rate
+// loop's sums are spent by then)
+template <int DIM> struct CorrAcc {
+  static constexpr int M = 0, N = (DIM == 3) ? 8 : 4;
+};
 // force loop: position, velocity, rho, mass, the per-atom tensor A (s/rho^2, symmetric: 2D xx yy
-// xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM row-major) and the
+// xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM by columns) and the
 // artificial stress (symmetric)
 template <int DIM, int FULL = 0> struct ForceRec {
   static constexpr int NT = (DIM == 2) ? 3 : 6;

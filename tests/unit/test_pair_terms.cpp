@@ -99,7 +99,142 @@ template <int DIM, int W> void check_rate_sums_agree()
     EXPECT_EQ(got[k], one[k]) << W << " lanes, field " << k % AccRec<DIM>::N << " of atom " << k / AccRec<DIM>::N;
   }
 }
+
+// correct full's sums of the correction matrix: n particles, each i < n - 4 against the next
+// nnb (one of them not intact, V = 0; one pair skipped as cut; the last three particles take no
+// sums of their own pairs, as ghosts without newton), W lanes at a time
+template <int DIM, int W> std::vector<double> correction_sums(const std::vector<double> &C, int n, const double *fr,
+                                                              int nnb)
+{
+  using CA = CorrAcc<DIM>;
+  std::vector<double> a((size_t) CA::N * n, 0.0);
+  for (int i = 0; i < n - 4; i++) {
+    if (C[(size_t) CorrRec::N * i + CorrRec::VOL] == 0.0) continue;    // not intact: no sums (the caller's test)
+    std::vector<int> cj(nnb + 8, 0);
+    int m = 0;
+    for (int j = i + 1; j < n && m < nnb; j++) cj[m++] = j;
+    CorrectionSums<DIM, W>::of(
+        C.data(), a.data(), i, cj.data(), fr + i, m, [n](int j) { return j < n - 3; },
+        [](int k) { return k == 2; }, [](int) {});
+  }
+  return a;
+}
+// the formula, M_i -= V_j (x_i - x_j) g^T and M_j -= V_i (x_i - x_j) g^T (symmetric part), over
+// the same pairs
+template <int DIM> std::vector<double> correction_sums_direct(const std::vector<double> &C, int n, const double *fr,
+                                                              int nnb)
+{
+  using CA = CorrAcc<DIM>;
+  std::vector<double> a((size_t) CA::N * n, 0.0);
+  for (int i = 0; i < n - 4; i++) {
+    const double *ci = C.data() + (size_t) CorrRec::N * i;
+    if (ci[CorrRec::VOL] == 0.0) continue;
+    for (int j = i + 1, k = 0; j < n && k < nnb; j++, k++) {
+      const double *cjr = C.data() + (size_t) CorrRec::N * j;
+      if (cjr[CorrRec::VOL] == 0.0 || k == 2) continue;
+      double d[3] = {0, 0, 0}, g[3] = {0, 0, 0};
+      for (int c = 0; c < DIM; c++) {
+        d[c] = ci[CorrRec::X + c] - cjr[CorrRec::X + c];
+        g[c] = fr[i + k] * d[c];
+      }
+      for (int q = 0; q < AccRec<DIM>::NS; q++) {
+        const int r = SymIdx<DIM>::row(q), c = SymIdx<DIM>::col(q);
+        a[(size_t) CA::N * i + CA::M + q] -= cjr[CorrRec::VOL] * d[r] * g[c];
+        if (j < n - 3) a[(size_t) CA::N * j + CA::M + q] -= ci[CorrRec::VOL] * d[r] * g[c];
+      }
+    }
+  }
+  return a;
+}
+
+template <int DIM, int W> void check_correction_sums_agree()
+{
+  const int n = 40, nnb = 12;
+  std::mt19937 gen(11 + DIM);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> C((size_t) CorrRec::N * n + 8, 0.0);
+  for (int i = 0; i < n; i++) {
+    double *c = C.data() + (size_t) CorrRec::N * i;
+    for (int d = 0; d < 3; d++) c[CorrRec::X + d] = (d < DIM) ? 0.01 * u(gen) : 0.0;
+    c[CorrRec::VOL] = (i == 5) ? 0.0 : 1e-6 * (1.5 + u(gen));    // particle 5 not intact
+  }
+  std::vector<double> fr(n + nnb + 8);
+  for (size_t k = 0; k < fr.size(); k++) fr[k] = -1e4 * (1.0 + 0.01 * k);
+  const std::vector<double> ref = correction_sums_direct<DIM>(C, n, fr.data(), nnb);
+  const std::vector<double> one = correction_sums<DIM, 1>(C, n, fr.data(), nnb);
+  const std::vector<double> got = correction_sums<DIM, W>(C, n, fr.data(), nnb);
+  double scale = 0.0;
+  for (double v : ref) scale = std::fmax(scale, std::fabs(v));
+  ASSERT_GT(scale, 0.0);
+  for (size_t k = 0; k < ref.size(); k++) {
+    const int field = k % CorrAcc<DIM>::N, atom = k / CorrAcc<DIM>::N;
+    EXPECT_NEAR(one[k], ref[k], 1e-13 * scale) << "field " << field << " of atom " << atom;
+    // the padding stays 0; the lane widths give the same bits (per lane the same operations)
+    if (field >= AccRec<DIM>::NS) EXPECT_EQ(got[k], 0.0) << W << " lanes, padding of atom " << atom;
+    EXPECT_EQ(got[k], one[k]) << W << " lanes, field " << field << " of atom " << atom;
+  }
+}
 }    // namespace
+
+TEST(PairTerms, CorrectionSumsFollowTheFormula)
+{
+  check_correction_sums_agree<2, 1>();
+  check_correction_sums_agree<3, 1>();
+#if defined(__GNUC__) || defined(__clang__)
+  check_correction_sums_agree<2, 4>();
+  check_correction_sums_agree<3, 4>();
+#endif
+}
+
+// correct full: F_ij = m_i m_j ((T_i + T_j) . g + (f(w) (R_i + R_j) - Pi 1) . g) with the general
+// T of each record (by columns), written out, against pair_force
+TEST(PairTerms, FullCorrectionForceTermFollowsTheFormula)
+{
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  using FR = ForceRec<3, 1>;
+  double pi[FR::N], pj[FR::N];
+  for (int k = 0; k < FR::N; k++) {
+    pi[k] = u(gen);
+    pj[k] = u(gen);
+  }
+  pi[FR::M] = 2.0;
+  pj[FR::M] = 3.0;
+  const ForceSide<3, 1> side(pi);
+  const PairVec<3> g = vec_load<3>(pi + FR::X) - vec_load<3>(pj + FR::X);
+  const double fw = 0.7, pv = 0.3;
+  const PairVec<3> f = pair_force<3, 1>(side, pj, g, true, fw, pv);
+  const int idx[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
+  for (int a = 0; a < 3; a++) {
+    double sum = 0.0;
+    for (int c = 0; c < 3; c++) {
+      const int k = idx[a][c];
+      // T[a][c] lies at A + 3 c + a (by columns)
+      const double t = pi[FR::A + 3 * c + a] + pj[FR::A + 3 * c + a] + fw * (pi[FR::R + k] + pj[FR::R + k]) -
+          (a == c ? pv : 0.0);
+      sum += t * g[c];
+    }
+    EXPECT_NEAR(f[a], 6.0 * sum, 1e-14 * 6.0 * 20.0) << "component " << a;
+  }
+  // 2D: T 2 x 2 by columns
+  using F2 = ForceRec<2, 1>;
+  double qi[F2::N], qj[F2::N];
+  for (int k = 0; k < F2::N; k++) {
+    qi[k] = u(gen);
+    qj[k] = u(gen);
+  }
+  qi[F2::M] = 1.5;
+  qj[F2::M] = 0.5;
+  const ForceSide<2, 1> side2(qi);
+  const PairVec<2> g2 = vec_load<2>(qi + F2::X) - vec_load<2>(qj + F2::X);
+  const PairVec<2> f2 = pair_force<2, 1>(side2, qj, g2, false, 0.0, pv);
+  for (int a = 0; a < 2; a++) {
+    double sum = 0.0;
+    for (int c = 0; c < 2; c++)
+      sum += (qi[F2::A + 2 * c + a] + qj[F2::A + 2 * c + a] - (a == c ? pv : 0.0)) * g2[c];
+    EXPECT_NEAR(f2[a], 0.75 * sum, 1e-14 * 10.0) << "2D component " << a;
+  }
+}
 
 TEST(PairTerms, RateSumsFollowTheFormulas2D)
 {
