@@ -710,7 +710,7 @@ void PairSPHFrac::fail_atom(int i, int newmode, const double s[6], double time)
    correct full: the correction matrix M of the current state over the pairs the force loop
    will treat as bonded (same test), B = M^-1 of the local atoms (the identity where M is
    ill-conditioned, as for the velocity gradient, and for non-intact atoms), ghosts' B by a
-   forward comm.  M is summed in the M block of the rate accumulators.
+   forward comm.  M is summed in the accumulator array at the layout of CorrAcc.
 ------------------------------------------------------------------------- */
 
 template <int DIM> void PairSPHFrac::correction_pass()

@@ -11,6 +11,8 @@
      RateTerms             the velocity-gradient, correction-matrix and
                            density-rate sums, as a table of products, and
                            rate_sums_of, their loop on 1, 4 or 8 lanes
+     CorrectionSums        correct full's correction-matrix sums: the M
+                           fields of the table, on 1 or 4 lanes
      viscous_term / pair_viscosity   Monaghan's artificial viscosity Pi_ij
      artificial_stress_weight        f(w) = (W / W(dp))^n
      pair_force            the momentum pair term F_ij

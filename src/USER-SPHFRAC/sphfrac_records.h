@@ -54,7 +54,8 @@ template <int DIM, int FULL = 0> struct ForceRec {
   static constexpr int NT = (DIM == 2) ? 3 : 6;
   static constexpr int NA = FULL ? DIM * DIM : NT;
   // 3D: records padded to a multiple of 64 bytes, so that x to A (the force loop's fields) lie in
-  // the first two cache lines of each (the arrays are 64-byte aligned)
+  // the first two cache lines of each (the arrays are 64-byte aligned; correct full: T's last
+  // value in the third)
   static constexpr int X = 0, V = DIM, RHO = 2 * DIM, M = 2 * DIM + 1, A = 2 * DIM + 2, R = A + NA,
                        N = (DIM == 3) ? (R + NT + 7) / 8 * 8 : R + NT;
 };
