@@ -41,14 +41,21 @@ template <int DIM> inline void sym_to_full(const double *m, double M3[3][3])
 struct CorrRec {
   static constexpr int X = 0, VOL = 3, N = 4;
 };
+// correct full, the pair sums of the correction matrix per atom: M (the layout of AccRec::M),
+// padded to 64 bytes in 3D (one cache line of the accumulator array, which it reuses: the rate
+// loop's sums are spent by then)
+template <int DIM> struct CorrAcc {
+  static constexpr int M = 0, N = (DIM == 3) ? 8 : 4;
+};
 // force loop: position, velocity, rho, mass, the per-atom tensor A (s/rho^2, symmetric: 2D xx yy
-// xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM row-major) and the
+// xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM by columns) and the
 // artificial stress (symmetric)
 template <int DIM, int FULL = 0> struct ForceRec {
   static constexpr int NT = (DIM == 2) ? 3 : 6;
   static constexpr int NA = FULL ? DIM * DIM : NT;
   // 3D: records padded to a multiple of 64 bytes, so that x to A (the force loop's fields) lie in
-  // the first two cache lines of each (the arrays are 64-byte aligned)
+  // the first two cache lines of each (the arrays are 64-byte aligned; correct full: T's last
+  // value in the third)
   static constexpr int X = 0, V = DIM, RHO = 2 * DIM, M = 2 * DIM + 1, A = 2 * DIM + 2, R = A + NA,
                        N = (DIM == 3) ? (R + NT + 7) / 8 * 8 : R + NT;
 };
