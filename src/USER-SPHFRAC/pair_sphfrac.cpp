@@ -854,24 +854,26 @@ void PairSPHFrac::run_force(double **v)
   if (bad) nonfinite_error(bad - 1);
 }
 
-void PairSPHFrac::force_prepare()
+void PairSPHFrac::force_prepare(bool find_stale)
 {
   const int nall = atom->nlocal + atom->nghost;
   force_record_store.resize((size_t) (dim == 2 ? ForceRec<2, 1>::N : ForceRec<3, 1>::N) * (nall > 0 ? nall : 1) + 8);
   force_records = align64(force_record_store.data());
   ensure_kernel_cache();
-  // a particle (local or ghost) that failed since the rate loop (this step's update, the
-  // non-local step, another rank's update through the forward comm) still has its pairs in the
-  // compacted lists (its rate record is not FAR_AWAY): then the force loop checks the modes
+  bonds_stale = find_stale ? stale_bonds_in(0, nall) : 0;
+}
+
+// 1 if a particle of from .. to-1 (local or ghost) failed since the rate loop (this step's update,
+// the non-local step, another rank's update through the forward comm) and still has its pairs in
+// the compacted lists (its rate record is not FAR_AWAY): then the force loop checks the modes
+int PairSPHFrac::stale_bonds_in(int from, int to) const
+{
   const int *mode = atom->ivector[idx_mode];
   const double *P = rate_records;
   const size_t nrec = (dim == 2) ? RateRec<2>::N : RateRec<3>::N;
-  bonds_stale = 0;
-  for (int i = 0; i < nall; i++)
-    if (mode[i] != MODE_INTACT && P[nrec * i + RateRec<2>::X] != FAR_AWAY) {
-      bonds_stale = 1;
-      break;
-    }
+  for (int i = from; i < to; i++)
+    if (mode[i] != MODE_INTACT && P[nrec * i + RateRec<2>::X] != FAR_AWAY) return 1;
+  return 0;
 }
 
 // at setup (no rate loop before) the kernel cache is filled here, with the same bonding rule

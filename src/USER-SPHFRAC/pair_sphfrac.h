@@ -316,7 +316,10 @@ class PairSPHFrac : public Pair {
   int update_range(int from, int to, double &lmax_bad);
   void update_finish();
   void blowup_error(int i, double lmax);
-  void force_prepare();
+  // the force records' storage and the kernel cache; with find_stale also bonds_stale (else 0: the
+  // caller finds it with stale_bonds_in() over all atoms)
+  void force_prepare(bool find_stale = true);
+  int stale_bonds_in(int from, int to) const;
   void ensure_kernel_cache();
   template <int DIM> void correction_pass();
   template <int DIM> void correction_pairs(int iifrom, int iito, double *a);

@@ -3,21 +3,27 @@
 
    The serial style's passes, each split over the OpenMP threads of
    LAMMPS' OPENMP package (fix omp):
-     rate loop   half-step velocities kept and per-atom records packed in
-                 parallel; the half neighbour list in one fixed chunk per
-                 thread; the sums of L, M and drho into one array per
-                 thread (zeroed only over the atoms its chunk touches),
-                 then reduced over atoms in thread order (deterministic
-                 for a thread count)
+     split       the half neighbour list in 2 x nthreads chunks of about
+                 equal work, thread t taking chunks 2t and 2t+1 in every
+                 pair loop (split_prepare, once per neighbour list)
+     rate loop   half-step velocities kept, per-atom records packed and
+                 the accumulators zeroed in parallel; the sums of L, M
+                 and drho straight into the accumulators, the even chunks
+                 first, then the odd ones, where no atom is touched by two
+                 chunks that are not next to each other (atoms sorted in
+                 space); otherwise into one array per thread (zeroed only
+                 over the atoms its chunks touch), then reduced over atoms
+                 in thread order.  Deterministic for a thread count.
      update      stress/density update and local failure check per atom;
                  the non-local failure step's per-atom parts (binning,
                  candidates, averages and localisation choices, failures)
                  through for_pieces()
      correction  correct full: the sums of M like the rate loop, the
                  inverses per atom
-     force loop  records packed in parallel; forces into the per-thread
-                 force arrays of fix omp, reduced by reduce_thr(); the
-                 sums of the energy check per thread in the same region
+     force loop  records packed (with the energy check's sums and the
+                 search for particles failed since the rate loop) in
+                 parallel; forces into the per-thread force arrays of fix
+                 omp, reduced by reduce_thr()
    MPI communication stays on one thread.
 ------------------------------------------------------------------------- */
 
@@ -48,8 +54,8 @@ constexpr int ESUM_STRIDE = 8;
 /* ---------------------------------------------------------------------- */
 
 PairSPHFracOMP::PairSPHFracOMP(LAMMPS *lmp) :
-    PairSPHFrac(lmp), ThrOMP(lmp, THR_PAIR), eflag_now(0), vflag_now(0), acc_epoch(-1), acc_nthreads(0),
-    acc_inum(-1), acc_ntotal(-1), acc_ranges_valid(0), esum_valid(0)
+    PairSPHFrac(lmp), ThrOMP(lmp, THR_PAIR), eflag_now(0), vflag_now(0), chunk_epoch(-1), chunk_nthreads(0),
+    chunk_inum(-1), chunk_ntotal(-1), direct_acc(0), acc_ranges_valid(0), esum_valid(0)
 {
   suffix_flag |= Suffix::OMP;
   respa_enable = 0;
@@ -91,10 +97,73 @@ void PairSPHFracOMP::for_pieces(int n, const std::function<void(int, int, int)> 
 }
 
 /* ----------------------------------------------------------------------
-   per-thread pair-sum accumulators.  acc_prepare() runs before the parallel
-   region; in it, each thread gets its zeroed array from acc_zero_thr() and,
-   after a barrier, adds its share of the atoms of all arrays into acc in
-   thread order with acc_reduce_thr().
+   the chunks of the list entries and whether the pair sums can go straight
+   into acc (see pair_sphfrac_omp.h)
+------------------------------------------------------------------------- */
+
+void PairSPHFracOMP::split_prepare()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  const int ntotal = force->newton_pair ? nall : atom->nlocal;
+  const int nthreads = comm->nthreads;
+  const int inum = list->inum;
+  if (chunk_epoch == list_epoch && chunk_nthreads == nthreads && chunk_inum == inum && chunk_ntotal == ntotal &&
+      (int) chunk_ii.size() == 2 * nthreads + 1)
+    return;
+  chunk_epoch = list_epoch;
+  chunk_nthreads = nthreads;
+  chunk_inum = inum;
+  chunk_ntotal = ntotal;
+  acc_ranges_valid = 0;
+
+  // the work of the entries before ii: their pairs and one per entry (pairoff[ii] + ii, which
+  // grows with ii); chunk c ends where it reaches c / nchunk of the total
+  const int nchunk = 2 * nthreads;
+  chunk_ii.assign(nchunk + 1, inum);
+  chunk_ii[0] = 0;
+  const double total = (double) pairoff[inum] + inum;
+  int ii = 0;
+  for (int c = 1; c < nchunk; c++) {
+    const double target = total * c / nchunk;
+    while (ii < inum && (double) pairoff[ii] + ii < target) ii++;
+    chunk_ii[c] = ii;
+  }
+
+  // the chunks in order, each atom with the first chunk that touches it: a later chunk more
+  // than one past it rules the direct sums out (the rate loop and the correction sums take
+  // entries of the neighbor list only)
+  // (one thread: the chunks one after the other, the serial style's order)
+  direct_acc = 1;
+  if (nthreads < 2) return;
+  touch_first.assign(ntotal, -1);
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  int *_noalias first = touch_first.data();
+  bool ok = true;
+  for (int c = 0; c < nchunk && ok; c++) {
+    auto touch = [&](int k) {
+      if (k >= ntotal) return true;    // newton off: no sums into ghosts
+      if (first[k] < 0) first[k] = c;
+      return c - first[k] <= 1;
+    };
+    for (int e = chunk_ii[c]; e < chunk_ii[c + 1] && ok; e++) {
+      const int i = ilist[e];
+      ok = touch(i);
+      const int *jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      for (int jj = 0; jj < jnum; jj++) ok &= touch(jlist[jj] & NEIGHMASK);
+    }
+  }
+  direct_acc = ok ? 1 : 0;
+  std::vector<int>().swap(touch_first);
+}
+
+/* ----------------------------------------------------------------------
+   per-thread pair-sum accumulators (where direct_acc is 0).  acc_prepare()
+   runs before the parallel region; in it, each thread gets its zeroed
+   array from acc_zero_thr() and, after a barrier, adds its share of the
+   atoms of all arrays into acc in thread order with acc_reduce_thr().
 ------------------------------------------------------------------------- */
 
 void PairSPHFracOMP::acc_prepare()
@@ -104,16 +173,10 @@ void PairSPHFracOMP::acc_prepare()
   const int nthreads = comm->nthreads;
   const size_t per = (size_t) acc_stride() * ntotal;
   if (nthreads > 1) acc_thr.resize(per * (nthreads - 1));
-  acc_ranges_valid = (acc_epoch == list_epoch && acc_nthreads == nthreads && acc_inum == list->inum &&
-                      acc_ntotal == ntotal && (int) acc_lo.size() == nthreads);
+  // found by the threads in the region that follows, valid until the chunks change
   if (!acc_ranges_valid) {
-    // found by the threads in this region, valid until the neighbor list changes
     acc_lo.assign(nthreads, 0);
     acc_hi.assign(nthreads, 0);
-    acc_epoch = list_epoch;
-    acc_nthreads = nthreads;
-    acc_inum = list->inum;
-    acc_ntotal = ntotal;
   }
 }
 
@@ -121,13 +184,10 @@ double *PairSPHFracOMP::acc_zero_thr(int tid)
 {
   const int nall = atom->nlocal + atom->nghost;
   const int ntotal = force->newton_pair ? nall : atom->nlocal;
-  const int nthreads = comm->nthreads;
   if (!acc_ranges_valid) {
-    // atoms of this thread's list chunk: the i and all their neighbours j
-    int iifrom, iito, t;
-    loop_setup_thr(iifrom, iito, t, list->inum, nthreads);
+    // atoms of this thread's list chunks: the i and all their neighbours j
     int lo = INT_MAX, hi = 0;
-    for (int ii = iifrom; ii < iito; ii++) {
+    for (int ii = chunk_from(tid); ii < chunk_to(tid); ii++) {
       const int i = list->ilist[ii];
       lo = MIN(lo, i);
       hi = MAX(hi, i + 1);
@@ -193,10 +253,12 @@ void PairSPHFracOMP::run_rate()
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
+  const int ntotal = force->newton_pair ? nall : nlocal;
   const int nthreads = comm->nthreads;
-  const int inum = list->inum;
   rate_prepare();
-  acc_prepare();
+  split_prepare();
+  const bool direct = direct_acc;
+  if (!direct) acc_prepare();
 
 #if defined(_OPENMP)
 #pragma omp parallel
@@ -204,14 +266,23 @@ void PairSPHFracOMP::run_rate()
   {
     int ifrom, ito, tid;
     loop_setup_thr(ifrom, ito, tid, nall, nthreads);
-    rate_pack_range(ifrom, ito, MIN(ito, nlocal));    // with the half-step velocities
-    double *a = acc_zero_thr(tid);
-    sync_threads();
-    loop_setup_thr(ifrom, ito, tid, inum, nthreads);
-    rate_range(ifrom, ito, a, true);
-    sync_threads();
-    acc_reduce_thr(tid);
+    if (direct) {
+      // records, half-step velocities and zeroed accumulators in one pass, as the serial style
+      rate_pack_range(ifrom, ito, nlocal, acc, ntotal);
+      sync_threads();
+      rate_range(chunk_ii[2 * tid], chunk_ii[2 * tid + 1], acc, true);
+      sync_threads();
+      rate_range(chunk_ii[2 * tid + 1], chunk_ii[2 * tid + 2], acc, true);
+    } else {
+      rate_pack_range(ifrom, ito, nlocal);    // with the half-step velocities
+      double *a = acc_zero_thr(tid);
+      sync_threads();
+      rate_range(chunk_from(tid), chunk_to(tid), a, true);
+      sync_threads();
+      acc_reduce_thr(tid);
+    }
   }
+  if (!direct) acc_ranges_valid = 1;
 
   if (force->newton_pair) SPHFRAC_NS::reverse_comm_pair(comm, this);
   cache_valid = 1;
@@ -219,22 +290,34 @@ void PairSPHFracOMP::run_rate()
 
 void PairSPHFracOMP::accumulate_pairs(const std::function<void(int, int, double *)> &pairs)
 {
+  const int nall = atom->nlocal + atom->nghost;
+  const int ntotal = force->newton_pair ? nall : atom->nlocal;
   const int nthreads = comm->nthreads;
-  const int inum = list->inum;
-  acc_prepare();
+  split_prepare();
+  const bool direct = direct_acc;
+  if (!direct) acc_prepare();
 
 #if defined(_OPENMP)
 #pragma omp parallel
 #endif
   {
-    int ifrom, ito, tid;
-    loop_setup_thr(ifrom, ito, tid, inum, nthreads);
-    double *a = acc_zero_thr(tid);
-    sync_threads();
-    pairs(ifrom, ito, a);
-    sync_threads();
-    acc_reduce_thr(tid);
+    int from, to, tid;
+    loop_setup_thr(from, to, tid, ntotal, nthreads);
+    if (direct) {
+      rate_zero_range(acc, from, to);
+      sync_threads();
+      pairs(chunk_ii[2 * tid], chunk_ii[2 * tid + 1], acc);
+      sync_threads();
+      pairs(chunk_ii[2 * tid + 1], chunk_ii[2 * tid + 2], acc);
+    } else {
+      double *a = acc_zero_thr(tid);
+      sync_threads();
+      pairs(chunk_from(tid), chunk_to(tid), a);
+      sync_threads();
+      acc_reduce_thr(tid);
+    }
   }
+  if (!direct) acc_ranges_valid = 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -276,11 +359,13 @@ void PairSPHFracOMP::run_force(double **v)
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int nthreads = comm->nthreads;
-  const int inum = list->inum;
-  force_prepare();
+  force_prepare(false);    // bonds_stale 0 here, set by the threads
+  split_prepare();
   int bad = 0;
-  // the energy check follows the force loop (compute()); its per-atom sums are done here
+  // the energy check follows the force loop (compute()); its per-atom sums are done here, with
+  // the records where these take the atoms' velocities (not at setup)
   const bool esum = energycheck;
+  const bool esum_pack = esum && v == atom->v;
   esum_valid = 0;
   if (esum) esum_thr.assign((size_t) ESUM_STRIDE * nthreads, 0.0);
 
@@ -293,19 +378,30 @@ void PairSPHFracOMP::run_force(double **v)
     ThrData *thr = fix->get_thr(tid);
     thr->timer(Timer::START);
     ev_setup_thr(eflag_now, vflag_now, nall, eatom, vatom, nullptr, thr);
-    force_pack_range(ifrom, ito, v);
+    double *es = esum ? &esum_thr[(size_t) ESUM_STRIDE * tid] : nullptr;
+    if (esum_pack) {
+      force_pack_range(ifrom, ito, v, es, nlocal);
+    } else {
+      force_pack_range(ifrom, ito, v);
+      if (esum) {
+        int efrom, eto, t;
+        loop_setup_thr(efrom, eto, t, nlocal, nthreads);
+        energy_sums(efrom, eto, es);
+      }
+    }
+    if (stale_bonds_in(ifrom, ito)) {
+#if defined(_OPENMP)
+#pragma omp atomic write
+#endif
+      bonds_stale = 1;
+    }
     sync_threads();
-    loop_setup_thr(ifrom, ito, tid, inum, nthreads);
-    const int b = force_range(ifrom, ito, thr->get_f()[0], thr);
+    const int b = force_range(chunk_from(tid), chunk_to(tid), thr->get_f()[0], thr);
     if (b) {
 #if defined(_OPENMP)
 #pragma omp critical(sphfrac_omp_force)
 #endif
       if (!bad || b < bad) bad = b;
-    }
-    if (esum) {
-      loop_setup_thr(ifrom, ito, tid, nlocal, nthreads);
-      energy_sums(ifrom, ito, &esum_thr[(size_t) ESUM_STRIDE * tid]);
     }
     thr->timer(Timer::PAIR);
     reduce_thr(this, eflag_now, vflag_now, thr);

@@ -43,13 +43,24 @@ class PairSPHFracOMP : public PairSPHFrac, public ThrOMP {
 
  private:
   int eflag_now, vflag_now;
-  // pair-sum accumulators of threads 1 .. n-1 (thread 0 uses the serial array acc); each sized for
-  // the atoms of this step, reduced into acc after the loop.  Thread t's list entries (a fixed
-  // chunk) touch only the atoms [acc_lo[t], acc_hi[t]) (its i and their neighbours j; found once
-  // per neighbor list): only that range is zeroed and reduced
+  // the list entries in 2 * nthreads chunks of about equal work (entries plus pairs), boundaries
+  // chunk_ii; thread t takes chunks 2t and 2t+1 in every pair loop.  direct_acc: no atom is
+  // touched (as i or j) by two chunks that are not next to each other, so the pair sums go
+  // straight into acc, the even chunks first, then the odd ones (with atoms sorted in space, as
+  // LAMMPS keeps them, a chunk's neighbours lie in the chunks next to it).  Found once per
+  // neighbor list.
+  std::vector<int> chunk_ii;
+  std::vector<int> touch_first;
+  int chunk_epoch, chunk_nthreads, chunk_inum, chunk_ntotal, direct_acc;
+  void split_prepare();
+  int chunk_from(int tid) const { return chunk_ii[2 * tid]; }
+  int chunk_to(int tid) const { return chunk_ii[2 * tid + 2]; }
+  // where direct_acc is 0: the pair sums of threads 1 .. n-1 into arrays of their own (thread 0
+  // uses acc), sized for the atoms of this step, reduced into acc after the loop.  Thread t's
+  // chunks touch only the atoms [acc_lo[t], acc_hi[t]) (found once per neighbor list): only that
+  // range is zeroed and reduced
   std::vector<double> acc_thr;
   std::vector<int> acc_lo, acc_hi;
-  int acc_epoch, acc_nthreads, acc_inum, acc_ntotal;
   int acc_ranges_valid;
   void acc_prepare();
   double *acc_zero_thr(int tid);
