@@ -436,6 +436,17 @@ void PairSPHFracOMP::tally_pair(int i, int j, int nlocal, int newton, double fx,
 
 /* ---------------------------------------------------------------------- */
 
+void *PairSPHFracOMP::extract(const char *str, int &dim_out)
+{
+  if (strcmp(str, "omp_direct_sums") == 0) {
+    dim_out = 0;
+    return (void *) &direct_acc;
+  }
+  return PairSPHFrac::extract(str, dim_out);
+}
+
+/* ---------------------------------------------------------------------- */
+
 double PairSPHFracOMP::memory_usage()
 {
   double bytes = memory_usage_thr();

@@ -29,6 +29,9 @@ class PairSPHFracOMP : public PairSPHFrac, public ThrOMP {
   PairSPHFracOMP(class LAMMPS *);
   void compute(int, int) override;
   double memory_usage() override;
+  // "omp_direct_sums" (int): 1 where the rate and correction sums of the last step went straight
+  // into the accumulators, 0 where into per-thread arrays (see below)
+  void *extract(const char *, int &) override;
 
  protected:
   void run_rate() override;

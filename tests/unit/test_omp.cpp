@@ -49,6 +49,38 @@ TEST(OpenMP, TwoThreadsMatchSerialWithFailureCutsAndContact)
   EXPECT_NEAR(p0, p1, 1e-9 * std::fabs(p0));
 }
 
+// the rate sums go straight into the accumulators where the atoms are in the order of their
+// positions (the plate as created), and into per-thread arrays where the order has atoms of
+// distant list chunks as neighbours (the right half of the plate created before the left half,
+// kept so without LAMMPS' spatial sort): both match the serial style
+TEST(OpenMP, DirectAndPerThreadSumsMatchSerial)
+{
+  const std::string halves = "region left block 0 10 0 24 -0.5 0.5\nregion right block 10 20 0 24 -0.5 0.5\n"
+                             "create_atoms 1 region right\ncreate_atoms 1 region left\natom_modify sort 0 0.0\n";
+  for (int scrambled = 0; scrambled < 2; scrambled++) {
+    std::string deck = plate_2d("sphfrac", "crackcut yes") + "run 300\n";
+    if (scrambled) deck.replace(deck.find("create_atoms 1 box\n"), strlen("create_atoms 1 box\n"), halves);
+    const State ser = run_deck({}, deck);
+    std::string tdeck = "package omp 2\n" + deck;
+    tdeck.replace(tdeck.find("pair_style sphfrac "), strlen("pair_style sphfrac "), "pair_style sphfrac/omp ");
+    LAMMPS *lmp = open_lammps({});
+    run_commands(lmp, tdeck);
+    const State thr = snapshot(lmp);
+    int dim = -1;
+    const int *direct = static_cast<int *>(lmp->force->pair->extract("omp_direct_sums", dim));
+    ASSERT_NE(direct, nullptr);
+    const int direct_sums = *direct;
+    EXPECT_EQ(dim, 0);
+    EXPECT_EQ(direct_sums, scrambled ? 0 : 1);
+    EXPECT_EQ(lmp->comm->nthreads, 2);
+    close_lammps(lmp);
+    printf("[ measured ] 2D plate %s: %d failed after 300 steps, direct sums %d\n",
+           scrambled ? "right half first, not sorted" : "as created", count_failed(ser.mode), direct_sums);
+    ASSERT_GT(count_failed(ser.mode), 5);
+    expect_same(ser, thr, true, scrambled ? "(per-thread sums)" : "(direct sums)");
+  }
+}
+
 TEST(OpenMP, NonlocalCriterionMatchesSerial)
 {
   // toughness mode: K_Ic with an averaging radius of 3 spacings (its non-local step: candidates,
