@@ -174,6 +174,18 @@ template <int DIM, int W> void check_correction_sums_agree()
     EXPECT_EQ(got[k], one[k]) << W << " lanes, field " << field << " of atom " << atom;
   }
 }
+// two force records of layout FR with random entries and masses mi, mj
+template <class FR>
+void random_force_records(std::mt19937 &gen, double *pi, double *pj, double mi, double mj)
+{
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < FR::N; k++) {
+    pi[k] = u(gen);
+    pj[k] = u(gen);
+  }
+  pi[FR::M] = mi;
+  pj[FR::M] = mj;
+}
 }    // namespace
 
 TEST(PairTerms, CorrectionSumsFollowTheFormula)
@@ -191,15 +203,9 @@ TEST(PairTerms, CorrectionSumsFollowTheFormula)
 TEST(PairTerms, FullCorrectionForceTermFollowsTheFormula)
 {
   std::mt19937 gen(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   using FR = ForceRec<3, 1>;
   double pi[FR::N], pj[FR::N];
-  for (int k = 0; k < FR::N; k++) {
-    pi[k] = u(gen);
-    pj[k] = u(gen);
-  }
-  pi[FR::M] = 2.0;
-  pj[FR::M] = 3.0;
+  random_force_records<FR>(gen, pi, pj, 2.0, 3.0);
   const ForceSide<3, 1> side(pi);
   const PairVec<3> g = vec_load<3>(pi + FR::X) - vec_load<3>(pj + FR::X);
   const double fw = 0.7, pv = 0.3;
@@ -219,12 +225,7 @@ TEST(PairTerms, FullCorrectionForceTermFollowsTheFormula)
   // 2D: T 2 x 2 by columns
   using F2 = ForceRec<2, 1>;
   double qi[F2::N], qj[F2::N];
-  for (int k = 0; k < F2::N; k++) {
-    qi[k] = u(gen);
-    qj[k] = u(gen);
-  }
-  qi[F2::M] = 1.5;
-  qj[F2::M] = 0.5;
+  random_force_records<F2>(gen, qi, qj, 1.5, 0.5);
   const ForceSide<2, 1> side2(qi);
   const PairVec<2> g2 = vec_load<2>(qi + F2::X) - vec_load<2>(qj + F2::X);
   const PairVec<2> f2 = pair_force<2, 1>(side2, qj, g2, false, 0.0, pv);
@@ -259,15 +260,9 @@ TEST(PairTerms, RateSumsFollowTheFormulas3D)
 TEST(PairTerms, ForceTermFollowsTheFormula)
 {
   std::mt19937 gen(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   using FR = ForceRec<3, 0>;
   double pi[FR::N], pj[FR::N];
-  for (int k = 0; k < FR::N; k++) {
-    pi[k] = u(gen);
-    pj[k] = u(gen);
-  }
-  pi[FR::M] = 2.0;
-  pj[FR::M] = 3.0;
+  random_force_records<FR>(gen, pi, pj, 2.0, 3.0);
   const ForceSide<3, 0> side(pi);
   const PairVec<3> g = vec_load<3>(pi + FR::X) - vec_load<3>(pj + FR::X);
   const double fw = 0.7, pv = 0.3;
