@@ -972,7 +972,10 @@ int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
   int m = 0;
   const int last = first + n;
   if (comm_chosen) {
-    for (int i = first; i < last; i++) buf[m++] = chosen[i];
+    for (int i = first; i < last; i++) {
+      buf[m++] = chosen[i];
+      if (comm_chosen == 2) buf[m++] = chosen_shear[i];
+    }
     return m;
   }
   if (comm_corr) {
@@ -996,7 +999,10 @@ void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
   const int st = acc_stride();
   int m = 0;
   if (comm_chosen) {
-    for (int ii = 0; ii < n; ii++) chosen[list_[ii]] += buf[m++];
+    for (int ii = 0; ii < n; ii++) {
+      chosen[list_[ii]] += buf[m++];
+      if (comm_chosen == 2) chosen_shear[list_[ii]] += buf[m++];
+    }
     return;
   }
   if (comm_corr) {

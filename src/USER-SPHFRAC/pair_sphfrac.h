@@ -215,6 +215,7 @@ class PairSPHFrac : public Pair {
   // s1 = largest principal stress, elig = may fail (failgroup), tag = tie-break of the localisation
   struct PackedAtom {
     double x[3], m, rho, s[6], s1;
+    double q;     // failure nonlocal/shear: Mohr-Coulomb shear ratio relative to the strength (else 0)
     double pf;    // fluid pressure on the particle as a face of a pressurised cut (effective stress)
     tagint tag;
     int idx, elig;
@@ -226,6 +227,9 @@ class PairSPHFrac : public Pair {
   // their owners by a reverse comm while comm_chosen is set)
   std::vector<double> chosen;
   std::vector<std::vector<int>> chosen_thr;    // atoms chosen in each work piece (merged in order)
+  // failure nonlocal/shear: the same for the choices of the shear triggers (comm_chosen = 2 sends both)
+  std::vector<double> chosen_shear;
+  std::vector<std::vector<int>> chosen_shear_thr;
   int comm_chosen;
   double binlo[3], binsize;
   int nbin[3];

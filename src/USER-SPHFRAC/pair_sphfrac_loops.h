@@ -528,6 +528,7 @@ template <int DIM, int ISA> int PairSPHFrac::update_state(int from, int to, doub
           principal_extremes(s, planar, in.s1, in.s3);
         }
         in.s1avg = in.s1;
+        in.s3avg = in.s3;
         if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
         newmode = failure_check(fkind, in, fp);
       }

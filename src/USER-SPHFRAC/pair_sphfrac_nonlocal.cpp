@@ -107,6 +107,7 @@ void PairSPHFrac::bin_atoms(double cut)
   const int *type = atom->type;
   const int *amask = atom->mask;
   const double *fstr = strength_factors();
+  const bool nlshear = (fmodel->kind == FAILURE_KIND_FailureNonlocalShear);
   for_pieces(nall, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
       if (slot[i] < 0) continue;
@@ -118,8 +119,12 @@ void PairSPHFrac::bin_atoms(double cut)
       // the same function on the same stress for local and ghost atoms: identical on every rank
       double s3;
       principal_extremes(p.s, planar, p.s1, s3);
-      // heterogeneous strength: the localisation compares s1 relative to the particle's strength
-      if (fstr) p.s1 *= 1.0 / fstr[i];
+      p.q = nlshear ? FailureNonlocalShear::ratio(p.s1, s3, fpar[type[i]]) : 0.0;
+      // heterogeneous strength: the localisation compares s1 (and q) relative to the particle's strength
+      if (fstr) {
+        p.s1 *= 1.0 / fstr[i];
+        p.q *= 1.0 / fstr[i];
+      }
       p.pf = fluid ? fluid->pore_pressure(i) : 0.0;
       p.tag = atom->tag[i];
       p.elig = (amask[i] & failbit) ? 1 : 0;
@@ -158,12 +163,23 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
   // R of a particle above it can an average reach a particle's strength)
   const double *fstr = strength_factors();
   const double sigt_hot = fstr ? sigt_min * hetero_fmin : sigt_min;
+  // failure nonlocal/shear: the Mohr-Coulomb check on the average as well, by the same argument
+  // (shear_ratio: only within R of a particle whose own ratio reaches the weakest strength of any
+  // type that can fail can an average reach it)
+  const bool nlshear = (fmodel->kind == FAILURE_KIND_FailureNonlocalShear);
+  const double qhot = fstr ? hetero_fmin : 1.0;
+  auto shear_hot = [&](double s1, double s3) {
+    if (!nlshear) return false;
+    for (int t = 1; t <= atom->ntypes; t++)
+      if (setflag[t][t] && !prefailed[t] && FailureNonlocalShear::ratio(s1, s3, fpar[t]) >= qhot) return true;
+    return false;
+  };
 
   std::vector<int> hot_piece(npieces, 0);
   for_pieces(nlocal, [&](int from, int to, int piece) {
     int hot = 0;
     for (int i = from; i < to && !hot; i++)
-      if (mode[i] == MODE_INTACT && s1loc[i] >= sigt_hot) hot = 1;
+      if (mode[i] == MODE_INTACT && (s1loc[i] >= sigt_hot || shear_hot(s1loc[i], s3loc[i]))) hot = 1;
     hot_piece[piece] = hot;
   });
   int hot = 0;
@@ -202,14 +218,16 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
       unsigned char *cand = cand_thr.data() + (size_t) piece * nlocal;
       for (int k = from; k < to; k++) {
         if (mode[k] != MODE_INTACT) continue;
-        double s1;
-        if (k < nlocal) s1 = s1loc[k];
-        else {
-          double sk[6], s3;
+        double s1, s3;
+        if (k < nlocal) {
+          s1 = s1loc[k];
+          s3 = s3loc[k];
+        } else {
+          double sk[6];
           for (int q = 0; q < 6; q++) sk[q] = sp[q][k];
           principal_extremes(sk, planar, s1, s3);
         }
-        if (s1 < sigt_hot) continue;
+        if (s1 < sigt_hot && !shear_hot(s1, s3)) continue;
         int c[3];
         cell(k, c);
         for (int cz = MAX(0, c[2] - span[2]); cz <= MIN(nbin[2] - 1, c[2] + span[2]); cz++)
@@ -243,6 +261,11 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     chosen.assign(nall, 0.0);
     chosen_thr.resize(npieces);
     for (auto &c : chosen_thr) c.clear();
+    if (nlshear) {
+      chosen_shear.assign(nall, 0.0);
+      chosen_shear_thr.resize(npieces);
+      for (auto &c : chosen_shear_thr) c.clear();
+    }
     // per candidate i: its average (own record, same summation order for any split) and the
     // particle it chooses (kept in its piece's list)
     for_pieces(nlocal, [&](int from, int to, int piece) {
@@ -256,6 +279,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         double pore = 0.0;    // the largest fluid pressure on a cut face in the disc
         // localisation: the intact particle of the disc that may fail with the largest local s1
         const PackedAtom *best = nullptr;
+        const PackedAtom *bestq = nullptr;    // nonlocal/shear: the largest shear ratio
         const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
         int c[3];
         cell(i, c);
@@ -286,6 +310,8 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
                 }
                 if (pj->pf > pore) pore = pj->pf;
                 if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
+                if (nlshear && pj->elig && (!bestq || nonlocal_prefers(pj->q, pj->tag, bestq->q, bestq->tag)))
+                  bestq = pj;
                 if (gmts && r2 > 0.0)
                   gmts_thr[piece].push_back({-dx, -dy, wv, pj->s[0], pj->s[1], pj->s[3], (int) (pj - packed.data())});
               }
@@ -300,6 +326,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         FailureInput in;
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
+        in.s3avg = s3loc[i];
         if (gmts) {
           double theta;
           const double amax = gmts_window_max(gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
@@ -330,7 +357,17 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
           }
         } else {
           principal_extremes(a, planar, in.s1avg, s3);
+          in.s3avg = s3;
           if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
+        }
+        if (nlshear) {
+          // both checks on the average are triggers: the disc's particle with the largest s1
+          // (tension) or shear ratio (shear) is chosen; i itself fails only if chosen
+          const int trig = failure_check(fmodel->kind, in, fp);
+          if (trig == MODE_TENSILE && best) chose.push_back(best->idx);
+          if (trig == MODE_SHEAR && bestq) chosen_shear_thr[piece].push_back(bestq->idx);
+          newmode[i] = MODE_INTACT;
+          continue;
         }
         if (failure_check(fmodel->kind, in, fp) == MODE_TENSILE) {
           // the tension criterion is met in the disc of i: i chooses the particle that fails
@@ -343,10 +380,13 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     // a mark is a mark: the set of chosen atoms does not depend on the order
     for (const auto &c : chosen_thr)
       for (int idx : c) chosen[idx] = 1.0;
+    if (nlshear)
+      for (const auto &c : chosen_shear_thr)
+        for (int idx : c) chosen_shear[idx] = 1.0;
     // a ghost chosen here is an atom of another rank (or a periodic image): mark its owner
-    comm_chosen = 1;
+    comm_chosen = nlshear ? 2 : 1;
     const int save = comm_reverse;
-    comm_reverse = 1;
+    comm_reverse = comm_chosen;
     reverse_comm_pair(comm, this);
     comm_reverse = save;
     comm_chosen = 0;
@@ -363,11 +403,18 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
         const double s1eff = s1loc[i] + (fluid ? fluid->pore_pressure(i) : 0.0);
         if (nonlocal_chosen_fails(fstr ? s1eff * (1.0 / fstr[i]) : s1eff, fpar[type[i]])) newmode[i] = MODE_TENSILE;
       }
+      if (cand && nlshear && chosen_shear[i] > 0.0 && newmode[i] == MODE_INTACT) {
+        // the shear ratio of the chosen particle's own effective stress, relative to its strength
+        const double pf = fluid ? fluid->pore_pressure(i) : 0.0;
+        const double q = FailureNonlocalShear::ratio(s1loc[i] + pf, s3loc[i] + pf, fpar[type[i]]);
+        if (nonlocal_shear_chosen_fails(fstr ? q * (1.0 / fstr[i]) : q)) newmode[i] = MODE_SHEAR;
+      }
       if (!cand && mode[i] == MODE_INTACT && (amask[i] & failbit)) {
         FailureInput in;
         in.s1 = s1loc[i];
         in.s3 = s3loc[i];
         in.s1avg = s1loc[i];
+        in.s3avg = s3loc[i];
         if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
         newmode[i] = failure_check(fmodel->kind, in, fpar[type[i]]);
       }

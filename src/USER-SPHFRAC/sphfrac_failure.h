@@ -77,6 +77,9 @@ struct FailureInput {
   // can reach sigma_t; elsewhere (no particle within R has s1 >= sigma_t, so the average cannot
   // reach it either) the particle's own s1, which is then below sigma_t.  Local models: = s1.
   double s1avg;
+  // smallest principal stress of that average: read only by failure nonlocal/shear (its Mohr-Coulomb
+  // check on the averaged stress), which the pair style gives it for every particle it checks
+  double s3avg;
 };
 
 // Heterogeneous strength (pair_style keyword hetero, sphfrac_hetero.h): particle i's strengths
@@ -90,6 +93,7 @@ inline void failure_input_scale(FailureInput &in, double inv_f)
   in.s1 *= inv_f;
   in.s3 *= inv_f;
   in.s1avg *= inv_f;
+  in.s3avg *= inv_f;
 }
 
 // a criterion as the pair style sees it (built by the registry from the criterion's struct)

@@ -16,11 +16,13 @@
 #include "sphfrac_failure_hoek_brown.h"
 #include "sphfrac_failure_mohr_coulomb.h"
 #include "sphfrac_failure_nonlocal.h"
+#include "sphfrac_failure_nonlocal_shear.h"
 
 #include <vector>
 
 // every criterion, in the order of the 'failure' keyword's list (the first is the default)
-#define SPHFRAC_FAILURE_MODELS(X) X(FailureMohrCoulomb) X(FailureNonlocal) X(FailureHoekBrown) X(FailureNonlocalGmts)
+#define SPHFRAC_FAILURE_MODELS(X) X(FailureMohrCoulomb) X(FailureNonlocal) X(FailureHoekBrown) X(FailureNonlocalGmts) \
+  X(FailureNonlocalShear)
 
 namespace SPHFRAC_NS {
 

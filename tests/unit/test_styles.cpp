@@ -99,6 +99,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"kic_and_gf", "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5 Gf 5", "", "either KIc or Gf, once"},
         BadInput{"kic_twice", "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5 KIc 4e5", "", "either KIc or Gf, once"},
         BadInput{"nonlocal_without_kic", "failure nonlocal", G.c_str(), "run 0\n", "failure nonlocal needs the fracture toughness of every type: add 'KIc value'"},
+        BadInput{"nlshear_without_kic", "failure nonlocal/shear", G.c_str(), "run 0\n", "failure nonlocal/shear needs the fracture toughness of every type: add 'KIc value'"},
+        BadInput{"nlshear_kic_negative", "failure nonlocal/shear", "2600 17e9 0.2 1e6 3e6 30 KIc -1", "", "KIc = -1 must be > 0"},
+        BadInput{"nlshear_unknown_argument", "failure nonlocal/shear", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5 broken", "", "unknown argument 'broken', allowed: KIc value, Gf value, prefailed"},
+        BadInput{"nlshear_radius_beyond_box", "failure nonlocal/shear", "2600 17e9 0.2 1e6 3e6 30 KIc 1e6", "run 0\n", "exceeds the box size 0.06"},
         BadInput{"radius_beyond_box", "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 1e6", "run 0\n", "exceeds the box size 0.06; K_Ic/sigma_t is too large"},
         BadInput{"kic_with_mohr_coulomb", "", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5", "run 0\n", "gives KIc, which failure mohr/coulomb does not use"},
         BadInput{"failgroup", "failgroup nogroup", "2600 17e9 0.2 1e6 3e6 30", "", "group 'nogroup' does not exist"},
@@ -352,6 +356,58 @@ TEST(NonlocalGmts, PlateFailsAndRestartResumesExactly)
   EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
   EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
   EXPECT_NE(msg.find("nonlocal/gmts"), std::string::npos) << msg;
+}
+
+// failure nonlocal/shear on a compressed plate whose shear strength is low (c 0.3 MPa, tension
+// off by sigma_t 1 GPa, K_Ic such that R = 3 spacings): it fails in shear only, and later than the
+// local Mohr-Coulomb check of the same deck, which fails first at the stress concentration at the
+// corners of the grips (a concentration over less than R is averaged out: the length scale); a
+// split run through a restart file resumes it exactly
+TEST(NonlocalShear, CompressedPlateFailsLaterAndRestartResumesExactly)
+{
+  const std::string kic = "KIc " + std::to_string(1e9 * std::sqrt(3 * 0.005 * M_PI / 1.1562));
+  auto plate = [&](const std::string &failure, const std::string &coeff) {
+    return plate_commands(12, 16, 0.005, "failgroup body " + failure, "2600 17e9 0.2 1e9 0.3e6 30 " + coeff) +
+        compression_commands(0.1, 2e-4);
+  };
+  const std::string nls = plate("failure nonlocal/shear", kic);
+  // the first step with failures, and how many fail in it
+  auto first_failures = [](const std::string &deck, int &step) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, deck);
+    int n = 0;
+    for (step = 0; step < 1500 && n == 0;) {
+      run_commands(lmp, "run 2\n");
+      step += 2;
+      n = (int) std::lround(evaluate(lmp, "c_st[3]") + evaluate(lmp, "c_st[4]"));
+    }
+    const double tensile = evaluate(lmp, "c_st[3]");
+    close_lammps(lmp);
+    EXPECT_EQ(tensile, 0.0);
+    return n;
+  };
+  int step_nl = 0, step_loc = 0;
+  const int n_nl = first_failures(nls, step_nl);
+  const int n_loc = first_failures(plate("", ""), step_loc);
+  printf("[ measured ] first failures: nonlocal/shear %d by step %d, mohr/coulomb %d by step %d\n", n_nl, step_nl,
+         n_loc, step_loc);
+  EXPECT_GT(n_nl, 0);
+  EXPECT_GT(n_loc, 0);
+  EXPECT_GT(step_nl, step_loc);
+
+  const int total = step_nl + 100, split = step_nl - 20;
+  State ref, got;
+  run_split_at_restart(nls, total, split, "comm_modify vel yes\nneighbor 0.0015 bin\n" + compression_commands(0.1, 2e-4),
+                       tmp_path("nlshear.restart"), [&](LAMMPS *lmp, int stage) {
+                         if (stage == 0) ref = snapshot(lmp);
+                         if (stage == 2) got = snapshot(lmp);
+                       });
+  int nshear = 0;
+  for (double m : ref.mode) nshear += (m == 4);
+  EXPECT_GT(nshear, n_nl) << "the reference run should go on failing after the split";
+  EXPECT_EQ(ref.mode, got.mode);
+  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
+  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
 }
 
 TEST(Rejected3D, GmtsIn3D)
