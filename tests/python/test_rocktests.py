@@ -239,6 +239,27 @@ def test_ucs_intact_serial_and_mpi(tmp_path):
     _same(s, p, ("ucs_Pa", "E_Pa", "n_tensile", "n_shear"))
 
 
+def test_ucs_nonlocal_shear_serial_and_mpi(tmp_path):
+    # failure nonlocal/shear (Mohr-Coulomb on the averaged stress) on a reduced closed-flaw prism:
+    # it fails in shear and tension, and 1 and 2 MPI ranks agree (the shear choices of ghosts go
+    # to their owners by the reverse comm); the intact prism at R = 3 spacings keeps the local UCS
+    need_lmp(mpi=True)
+    common = ["--test", "ucs", "--nx", "16", "--width", "0.076", "--height", "0.152", "--flaw", "0.0254", "45",
+              "--flaw-friction", "0.5", "--var", "KIc", "0.25e6", "--var", "failmodel", "nonlocal/shear",
+              "--var", "crackcut", "yes", "--var", "stopfrac", "0.7"]
+    s = _run(tmp_path, "n1", *common)
+    print("ucs nonlocal/shear flaw nx 16: %.4g Pa, tensile %d shear %d, %.1f s"
+          % (s["ucs_Pa"], s["n_tensile"], s["n_shear"], s["wall_time_s"]))
+    assert s["n_shear"] > 0 and s["n_tensile"] > 0
+    p = _run(tmp_path, "n2", *common, "--np", "2")
+    _same(s, p, ("ucs_Pa", "E_Pa", "n_tensile", "n_shear"))
+    paper = _run(tmp_path, "i0", "--test", "ucs", "--nx", "20")
+    nls = _run(tmp_path, "i1", "--test", "ucs", "--nx", "20", "--var", "KIc", "0.4945e6", "--var", "failmodel",
+               "nonlocal/shear")
+    print("ucs intact nx 20: mohr/coulomb %.4g Pa, nonlocal/shear %.4g Pa" % (paper["ucs_Pa"], nls["ucs_Pa"]))
+    assert nls["ucs_Pa"] == pytest.approx(paper["ucs_Pa"], rel=0.03)
+
+
 def test_scb_serial_and_mpi(tmp_path):
     need_lmp(mpi=True)
     common = ["--test", "scb", "--nx", "40"]

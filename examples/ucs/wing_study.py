@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""Single closed frictional flaw in uniaxial compression (wing cracks): runs the cases, measures the
+initiation stress, the kink angle, the direction and the width of the wing cracks, and compares the
+initiation with 'sphfrac predict --closed-flaw' (LEFM/MTS and the non-local model's own prediction).
+
+    examples/ucs/wing_study.py [--nx 48] [--KIc 0.125e6] [--two-a 0.0254] [--beta 30,45,60]
+                               [--mu 0,0.5] [--failure nonlocal/shear] [--work DIR] [--tag NAME]
+
+Each case is 'tools/sphfrac run --test ucs --nx NX --width 0.076 --height 0.152 --flaw 2A BETA
+--flaw-friction MU --var KIc K --var failmodel F --var crackcut yes --var stopfrac 0.7' in
+WORK/<case>.  Measured per flaw tip, from the final dump (failure mode and time of every particle,
+on the initial positions) and load.csv, over the tensile failures up to the peak within one flaw
+length 2a of the tip (and nearer to it than to the other tip):
+- initiation: the first tensile failure within 3 spacings of the tip; its applied stress;
+- kink: the direction from the tip to the centroid of the wing's failures within 4 spacings of it,
+  from the flaw plane (the flaw's outward direction at that tip; MTS: 70.5 deg);
+- wing direction: principal axis of the wing's failures between a and 2a from the tip, from the
+  loading axis;
+- width: failures of the wing per spacing of its length along its principal axis (1 = one
+  particle wide).
+Writes WORK/<tag>.csv and WORK/<tag>.md (table) and prints the table.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+TOOL = os.path.join(ROOT, "tools", "sphfrac")
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+
+from sphfraclib import analysis as an  # noqa: E402
+from sphfraclib import predict_flaw as pf  # noqa: E402
+from sphfraclib.rocktests import read_atoms  # noqa: E402
+
+
+def case_name(failure, nx, kic, two_a, beta, mu):
+    return "%s_nx%d_K%g_2a%g_b%g_mu%g" % (failure.replace("/", "_"), nx, kic, two_a, beta, mu)
+
+
+def run_case(work, failure, nx, kic, two_a, beta, mu, extra=()):
+    out = os.path.join(work, case_name(failure, nx, kic, two_a, beta, mu))
+    if not os.path.isfile(os.path.join(out, "summary.json")):
+        cmd = [sys.executable, TOOL, "run", "--test", "ucs", "--nx", str(nx), "--width", "0.076",
+               "--height", "0.152", "--flaw", "%g" % two_a, "%g" % beta, "--flaw-friction", "%g" % mu,
+               "--var", "KIc", "%g" % kic, "--var", "failmodel", failure, "--var", "crackcut", "yes",
+               "--var", "stopfrac", "0.7", "--out", out, "-q"] + list(extra)
+        subprocess.run(cmd, check=True)
+    return out
+
+
+def principal_axis(x, y):
+    """Unit vector of the principal axis of the points (None for fewer than 2)."""
+    if len(x) < 2:
+        return None
+    c = np.cov(np.vstack([x - x.mean(), y - y.mean()]))
+    w, v = np.linalg.eigh(c)
+    return v[:, int(np.argmax(w))]
+
+
+def measure(out):
+    s = json.load(open(os.path.join(out, "summary.json")))
+    spec = s["specimen"]
+    dx = spec["dx"]
+    x1, y1, x2, y2 = spec["flaw"]
+    L = math.hypot(x2 - x1, y2 - y1)
+    load = np.genfromtxt(os.path.join(out, "load.csv"), delimiter=",", names=True)
+    ipk = int(np.argmax(load["stress"]))
+    t_peak, peak = float(load["time"][ipk]), float(load["stress"][ipk])
+    pos = read_atoms(os.path.join(out, "specimen"))
+    dump = an.read_dump(os.path.join(out, "dump.ucs.final.gz"))
+    c = dump["columns"]
+    ids = c["id"].astype(int)
+    mode = c["i_mode"].astype(int)
+    tf = c["d_tfail"]
+    x0 = np.array([pos[i][0] for i in ids])
+    y0 = np.array([pos[i][1] for i in ids])
+    tips = [(x1, y1, x1 - x2, y1 - y2), (x2, y2, x2 - x1, y2 - y1)]
+    res = {"case": os.path.basename(out), "dx": dx, "peak_MPa": peak / 1e6, "tips": []}
+    for k, (tx, ty, ux, uy) in enumerate(tips):
+        u = np.array([ux, uy]) / L
+        ox, oy = tips[1 - k][0], tips[1 - k][1]
+        r = np.hypot(x0 - tx, y0 - ty)
+        ro = np.hypot(x0 - ox, y0 - oy)
+        wing = (mode == an.MODE_TENSILE) & (tf <= t_peak) & (r <= L) & (r < ro)
+        tip = {"init_MPa": None, "kink_deg": None, "wing_from_axis_deg": None, "width": None,
+               "n_wing": int(wing.sum())}
+        near = wing & (r <= 3.0 * dx)
+        if near.any():
+            t0 = float(tf[near].min())
+            tip["init_MPa"] = float(np.interp(t0, load["time"], load["stress"])) / 1e6
+        k4 = wing & (r <= 4.0 * dx)
+        if k4.any():
+            d = np.array([x0[k4].mean() - tx, y0[k4].mean() - ty])
+            tip["kink_deg"] = math.degrees(math.acos(max(-1.0, min(1.0, float(d @ u) / np.linalg.norm(d)))))
+        far = wing & (r >= 0.5 * L)
+        ax = principal_axis(x0[far], y0[far])
+        if ax is not None:
+            tip["wing_from_axis_deg"] = math.degrees(math.acos(min(1.0, abs(float(ax[1])))))
+        axw = principal_axis(x0[wing], y0[wing])
+        if axw is not None:
+            p = x0[wing] * axw[0] + y0[wing] * axw[1]
+            length = (p.max() - p.min()) / dx + 1.0
+            tip["width"] = float(wing.sum() / length)
+        res["tips"].append(tip)
+    # first failure of any mode and the mode of the failures up to the peak
+    failed = (mode == an.MODE_TENSILE) | (mode == an.MODE_SHEAR)
+    if failed.any():
+        t0 = float(tf[failed].min())
+        first = failed & (tf == t0)
+        res["first_failure_mode"] = "tensile" if (mode[first] == an.MODE_TENSILE).any() else "shear"
+        res["first_failure_MPa"] = float(np.interp(t0, load["time"], load["stress"])) / 1e6
+    res["n_tensile_to_peak"] = int(((mode == an.MODE_TENSILE) & (tf <= t_peak)).sum())
+    res["n_shear_to_peak"] = int(((mode == an.MODE_SHEAR) & (tf <= t_peak)).sum())
+    return res
+
+
+def fmt(v, f="%.2f"):
+    return "-" if v is None else f % v
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--nx", type=int, default=48)
+    p.add_argument("--KIc", type=float, default=0.125e6)
+    p.add_argument("--two-a", type=float, default=0.0254)
+    p.add_argument("--beta", default="30,45,60")
+    p.add_argument("--mu", default="0,0.5")
+    p.add_argument("--failure", default="nonlocal/shear")
+    p.add_argument("--work", default=os.path.join(HERE, "wing_runs"))
+    p.add_argument("--tag", default="wing")
+    a = p.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    rows = []
+    for beta in [float(b) for b in a.beta.split(",")]:
+        for mu in [float(m) for m in a.mu.split(",")]:
+            out = run_case(a.work, a.failure, a.nx, a.KIc, a.two_a, beta, mu)
+            m = measure(out)
+            pr = pf.predictions(a.KIc, 1e6, 0.5 * a.two_a, math.radians(beta), mu)
+            init = [t["init_MPa"] for t in m["tips"] if t["init_MPa"] is not None]
+            row = {"beta": beta, "mu": mu, "nx": a.nx, "dx_mm": 1e3 * m["dx"],
+                   "l_over_dx": pr["l"] / m["dx"], "a_over_l": pr["a_over_l"],
+                   "init_MPa": min(init) if init else None,
+                   "lefm_MPa": pr["lefm"] / 1e6 if pr["lefm"] else None,
+                   "nonlocal_MPa": pr["nonlocal"] / 1e6 if pr["nonlocal"] else None,
+                   "first_failure": "%s %.2f" % (m.get("first_failure_mode", "-"), m.get("first_failure_MPa", float("nan"))),
+                   "peak_MPa": m["peak_MPa"],
+                   "kink_deg": [t["kink_deg"] for t in m["tips"]],
+                   "nl_kink_deg": pr["nonlocal_crack_deg"],
+                   "wing_from_axis_deg": [t["wing_from_axis_deg"] for t in m["tips"]],
+                   "width": [t["width"] for t in m["tips"]],
+                   "n_wing": [t["n_wing"] for t in m["tips"]],
+                   "n_tensile_to_peak": m["n_tensile_to_peak"], "n_shear_to_peak": m["n_shear_to_peak"],
+                   "case": m["case"]}
+            row["init_over_peak"] = (row["init_MPa"] / row["peak_MPa"]) if row["init_MPa"] else None
+            row["init_over_nonlocal"] = (row["init_MPa"] / row["nonlocal_MPa"]) if (row["init_MPa"] and row["nonlocal_MPa"]) else None
+            row["init_over_lefm"] = (row["init_MPa"] / row["lefm_MPa"]) if (row["init_MPa"] and row["lefm_MPa"]) else None
+            rows.append(row)
+    two = lambda v, f="%.0f": "/".join(fmt(x, f) for x in v)
+    head = ("| beta | mu | l/dx | a/l | initiation [MPa] | model pred. | vs model | LEFM | vs LEFM | first failure "
+            "| peak [MPa] | init/peak | kink from flaw (tips) | model kink | wing from axis | width [particles] "
+            "| tensile/shear to peak |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        lines.append("| %g | %g | %.1f | %.2f | %s | %s | %s | %s | %s | %s | %.2f | %s | %s | %s | %s | %s | %d/%d |" % (
+            r["beta"], r["mu"], r["l_over_dx"], r["a_over_l"], fmt(r["init_MPa"]), fmt(r["nonlocal_MPa"]),
+            fmt(r["init_over_nonlocal"]), fmt(r["lefm_MPa"]), fmt(r["init_over_lefm"]), r["first_failure"],
+            r["peak_MPa"], fmt(r["init_over_peak"]), two(r["kink_deg"]), fmt(r["nl_kink_deg"], "%.0f"),
+            two(r["wing_from_axis_deg"]), two(r["width"], "%.2f"), r["n_tensile_to_peak"], r["n_shear_to_peak"]))
+    table = "\n".join(lines)
+    print(table)
+    with open(os.path.join(a.work, a.tag + ".md"), "w") as fh:
+        fh.write(table + "\n")
+    with open(os.path.join(a.work, a.tag + ".csv"), "w", newline="") as fh:
+        w = csv.writer(fh)
+        keys = list(rows[0].keys())
+        w.writerow(keys)
+        for r in rows:
+            w.writerow([r[k] for k in keys])
+
+
+if __name__ == "__main__":
+    main()
