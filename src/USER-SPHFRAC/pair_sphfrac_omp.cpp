@@ -266,21 +266,11 @@ void PairSPHFracOMP::run_rate()
   {
     int ifrom, ito, tid;
     loop_setup_thr(ifrom, ito, tid, nall, nthreads);
-    if (direct) {
-      // records, half-step velocities and zeroed accumulators in one pass, as the serial style
-      rate_pack_range(ifrom, ito, nlocal, acc, ntotal);
-      sync_threads();
-      rate_range(chunk_ii[2 * tid], chunk_ii[2 * tid + 1], acc, true);
-      sync_threads();
-      rate_range(chunk_ii[2 * tid + 1], chunk_ii[2 * tid + 2], acc, true);
-    } else {
-      rate_pack_range(ifrom, ito, nlocal);    // with the half-step velocities
-      double *a = acc_zero_thr(tid);
-      sync_threads();
-      rate_range(chunk_from(tid), chunk_to(tid), a, true);
-      sync_threads();
-      acc_reduce_thr(tid);
-    }
+    // direct: records, half-step velocities and zeroed accumulators in one pass, as the serial
+    // style; else records and half-step velocities (each thread zeroes its own array)
+    if (direct) rate_pack_range(ifrom, ito, nlocal, acc, ntotal);
+    else rate_pack_range(ifrom, ito, nlocal);
+    pair_sums_thr(tid, direct, [this](int iifrom, int iito, double *a) { rate_range(iifrom, iito, a, true); });
   }
   if (!direct) acc_ranges_valid = 1;
 
@@ -303,19 +293,8 @@ void PairSPHFracOMP::accumulate_pairs(const std::function<void(int, int, double 
   {
     int from, to, tid;
     loop_setup_thr(from, to, tid, ntotal, nthreads);
-    if (direct) {
-      rate_zero_range(acc, from, to);
-      sync_threads();
-      pairs(chunk_ii[2 * tid], chunk_ii[2 * tid + 1], acc);
-      sync_threads();
-      pairs(chunk_ii[2 * tid + 1], chunk_ii[2 * tid + 2], acc);
-    } else {
-      double *a = acc_zero_thr(tid);
-      sync_threads();
-      pairs(chunk_from(tid), chunk_to(tid), a);
-      sync_threads();
-      acc_reduce_thr(tid);
-    }
+    if (direct) rate_zero_range(acc, from, to);
+    pair_sums_thr(tid, direct, pairs);
   }
   if (!direct) acc_ranges_valid = 1;
 }

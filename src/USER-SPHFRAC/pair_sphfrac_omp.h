@@ -68,6 +68,24 @@ class PairSPHFracOMP : public PairSPHFrac, public ThrOMP {
   void acc_prepare();
   double *acc_zero_thr(int tid);
   void acc_reduce_thr(int tid);
+  // thread tid's part of a pass of pair sums pairs(iifrom, iito, a), inside the parallel region,
+  // after the accumulators of the direct path were zeroed: direct, its even chunk, a barrier, its
+  // odd chunk, straight into acc; else into its own zeroed array, reduced into acc
+  template <class Pairs> void pair_sums_thr(int tid, bool direct, const Pairs &pairs)
+  {
+    if (direct) {
+      sync_threads();
+      pairs(chunk_ii[2 * tid], chunk_ii[2 * tid + 1], acc);
+      sync_threads();
+      pairs(chunk_ii[2 * tid + 1], chunk_ii[2 * tid + 2], acc);
+    } else {
+      double *a = acc_zero_thr(tid);
+      sync_threads();
+      pairs(chunk_from(tid), chunk_to(tid), a);
+      sync_threads();
+      acc_reduce_thr(tid);
+    }
+  }
   // energy check: kinetic energy, elastic energy and mass per thread, summed in the force region
   std::vector<double> esum_thr;
   int esum_valid;
