@@ -40,6 +40,20 @@ State snapshot(LAMMPS *lmp)
           gather(lmp, "mode")};
 }
 
+// a run continued from a restart file (got) against the unbroken run (ref): the reference has
+// failures, the same particles failed, positions to 1e-15 m and stress to 1e-12 of its largest;
+// returns the number of failed particles of the reference
+int expect_restart_continues(const State &ref, const State &got)
+{
+  int nfailed = 0;
+  for (double m : ref.mode) nfailed += (m >= 3);
+  EXPECT_GT(nfailed, 0) << "the reference run should contain failures";
+  EXPECT_EQ(ref.mode, got.mode);
+  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
+  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
+  return nfailed;
+}
+
 }    // namespace
 
 TEST(Smoke, StylesAreRegistered)
@@ -234,12 +248,7 @@ TEST(Restart, SplitRunMatchesUnsplitRun)
   close_lammps(lmp);
   std::remove(file.c_str());
 
-  int nfailed = 0;
-  for (double m : ref.mode) nfailed += (m >= 3);
-  EXPECT_GT(nfailed, 0) << "the reference run should contain failures";
-  EXPECT_EQ(ref.mode, got.mode);
-  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
-  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
+  expect_restart_continues(ref, got);
   EXPECT_LT(max_abs_diff(ref.rho, got.rho), 1e-12);
   EXPECT_LT(max_abs_diff(ref.vy, got.vy), 1e-12 * max_abs(ref.vy));
   EXPECT_NEAR(disp, disp_ref, 1e-15);
@@ -349,12 +358,7 @@ TEST(NonlocalGmts, PlateFailsAndRestartResumesExactly)
                                         "comm_modify vel yes\nneighbor 0.0015 bin\n" + PULL + "run 10\n");
   close_lammps(lmp);
   std::remove(file.c_str());
-  int nfailed = 0;
-  for (double m : ref.mode) nfailed += (m >= 3);
-  EXPECT_GT(nfailed, 0) << "the reference run should contain failures";
-  EXPECT_EQ(ref.mode, got.mode);
-  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
-  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
+  expect_restart_continues(ref, got);
   EXPECT_NE(msg.find("nonlocal/gmts"), std::string::npos) << msg;
 }
 
@@ -734,13 +738,8 @@ TEST(Platen, SplitRunMatchesUnsplitRun)
   const double travel = evaluate(lmp, "f_top[5]"), peak = evaluate(lmp, "f_top[6]");
   close_lammps(lmp);
   std::remove(file.c_str());
-  int nfailed = 0;
-  for (double m : ref.mode) nfailed += (m >= 3);
+  const int nfailed = expect_restart_continues(ref, got);
   printf("[ measured ] platen restart: %d failures in the reference run\n", nfailed);
-  EXPECT_GT(nfailed, 0);
-  EXPECT_EQ(ref.mode, got.mode);
-  EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
-  EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
   EXPECT_NEAR(travel, travel_ref, 1e-15);
   EXPECT_NEAR(peak, peak_ref, 1e-9 * peak_ref);
 }
