@@ -90,6 +90,58 @@ def test_disc_and_flats():
         sp.disc(-1, 40)
 
 
+@pytest.mark.parametrize("angle", [15.0, 30.0, 45.0, 89.0])
+def test_disc_lattice_rotated(angle):
+    """--lattice-angle: the square lattice (spacing dx) rotated about the disc centre, the
+    outline and the flats unchanged, the same number of particles within a few boundary cells."""
+    x0, y0, _ = sp.disc(0.05, 40, 10.0)
+    x, y, info = sp.disc(0.05, 40, 10.0, angle)
+    dx = info["dx"]
+    assert info["lattice_angle_deg"] == angle
+    assert np.all(x * x + y * y <= 0.025 ** 2)
+    assert np.abs(y).max() <= 0.025 * math.cos(math.radians(5)) + 1e-12
+    assert abs(x.size - x0.size) < 0.03 * x0.size
+    # lattice directions: in the rotated frame every particle sits on the grid of spacing dx
+    c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+    u, v = (c * x + s * y) / dx, (-s * x + c * y) / dx
+    assert np.allclose(u - np.floor(u), 0.5, atol=1e-9) and np.allclose(v - np.floor(v), 0.5, atol=1e-9)
+    # and it is not the aligned lattice
+    assert not np.allclose((x / dx) - np.floor(x / dx), 0.5, atol=1e-6)
+
+
+def test_disc_lattice_angle_zero_is_the_aligned_lattice():
+    x0, y0, i0 = sp.disc(0.05, 40, 10.0)
+    x, y, i = sp.disc(0.05, 40, 10.0, 0.0)
+    assert np.array_equal(x0, x) and np.array_equal(y0, y) and "lattice_angle_deg" not in i
+    # rotating the full grid by 0 about the centre gives the same points (the same phase)
+    u, v = sp.rotated_grid(0.025, 0.05 / 40, 0.0)
+    keep = (u * u + v * v <= 0.025 ** 2) & (np.abs(v) <= 0.025 * math.cos(math.radians(5)))
+    assert sorted(zip(np.round(u[keep], 12), np.round(v[keep], 12))) == \
+        sorted(zip(np.round(x0, 12), np.round(y0, 12)))
+
+
+@pytest.mark.parametrize("angle", [-1.0, 90.0, float("nan")])
+def test_disc_lattice_angle_rejected(angle):
+    with pytest.raises(sp.SpecimenError, match="lattice angle must lie in"):
+        sp.disc(0.05, 40, 10.0, angle)
+
+
+def test_brazilian_loading_vars():
+    """The deck variables of --loading / --lattice-angle: none for the default (platens on the
+    aligned lattice, so the committed runs stay as they were), the exact diameter on a rotated
+    lattice, and loading, flat angle and grip depth with grips."""
+    class A:
+        loading = None
+        lattice_angle = None
+    spec = {"diameter": 0.1, "flat_angle_deg": 20.0}
+    assert rt.brazilian_loading_vars(A, spec) == {}
+    A.loading = "grips"
+    assert rt.brazilian_loading_vars(A, spec) == {"diameter": "0.1", "loading": "grips", "flat": "20.0",
+                                                  "gripdepth": str(rt.GRIP_DEPTH)}
+    spec["lattice_angle_deg"] = 30.0
+    assert rt.brazilian_loading_vars(A, spec)["diameter"] == "0.1"
+
+
 def test_semidisc_notch_between_columns(tmp_path):
     x, y, info = sp.semidisc(0.05, 40, 0.025)
     dx = info["dx"]
@@ -148,6 +200,16 @@ def test_specimen_command(tmp_path):
     (["--test", "scb", "--span", "0.01"], "outside the ISRM range [0.5, 0.8]"),
     (["--test", "brazilian", "--flat-angle", "70"], "--flat-angle must lie in [0, 60)"),
     (["--test", "brazilian", "--diameter", "-1"], "--diameter must be > 0"),
+    (["--test", "brazilian", "--lattice-angle", "30"], "--lattice-angle 30 with --loading platens"),
+    (["--test", "brazilian", "--lattice-angle", "90", "--loading", "grips"],
+     "--lattice-angle must lie in [0, 90)"),
+    (["--test", "brazilian", "--lattice-angle", "-5", "--loading", "grips"],
+     "--lattice-angle must lie in [0, 90)"),
+    (["--test", "brazilian", "--loading", "grips", "--flat-angle", "0"],
+     "--loading grips needs flats to grip"),
+    (["--test", "brazilian", "--loading", "jaws"], "invalid choice: 'jaws'"),
+    (["--test", "ucs", "--lattice-angle", "30"], "--lattice-angle applies to --test brazilian only"),
+    (["--test", "scb", "--loading", "grips"], "--loading applies to --test brazilian only"),
     (["--test", "ucs", "--flaw", "-0.01", "45"], "the length must be > 0"),
     (["--test", "ucs", "--data", "x.data"], "--data applies to --test tension only"),
     (["--test", "cube"], "invalid choice: 'cube'"),
@@ -223,6 +285,52 @@ def test_brazilian_intact_serial_and_mpi(tmp_path):
     assert absolute_paths((tmp_path / "b1" / "summary.json").read_text()) == []
     p = _run(tmp_path, "b2", *common, "--np", "2")
     _same(s, p, ("tensile_strength_Pa", "peak_load_N_per_m", "n_tensile", "n_shear"))
+
+
+def test_brazilian_grips_on_a_rotated_lattice(tmp_path):
+    """--loading grips: the flats' particles as rigid frictionless grips split the disc along the
+    loaded diameter on the aligned and on a 30-degree lattice, at nearly the same load (the platens
+    on the rotated lattice would press its staircase flats on single particles)."""
+    need_lmp()
+    common = ["--test", "brazilian", "--nx", "32", "--flat-angle", "20", "--loading", "grips",
+              "--var", "v", "0.01"]
+    a = _run(tmp_path, "g0", *common)
+    r = _run(tmp_path, "g30", *common, "--lattice-angle", "30")
+    print("grips nx 32: P %.4g / %.4g N/m (0 / 30 deg), first failure r/D %.3f / %.3f"
+          % (a["peak_load_N_per_m"], r["peak_load_N_per_m"],
+             a["first_failure"]["distance_from_centre_over_D"],
+             r["first_failure"]["distance_from_centre_over_D"]))
+    assert r["specimen"]["lattice_angle_deg"] == 30.0 and "lattice_angle_deg" not in a["specimen"]
+    assert r["settings"]["geometry"]["lattice_angle"] == 30.0
+    assert a["settings"]["geometry"]["loading"] == "grips"
+    assert "lattice_angle" not in a["settings"]["geometry"]
+    for s in (a, r):
+        assert s["status"] == "ok"
+        assert abs(s["tensile_strength_Pa"] / 1e6 - 1) < 0.2
+        assert s["first_failure"]["mode"] == "tensile"
+        assert s["split_coverage"] >= 0.8
+    assert r["peak_load_N_per_m"] == pytest.approx(a["peak_load_N_per_m"], rel=0.06)
+    # the grip of the top flat: its particles' x-span is the flat's chord within a spacing
+    dx = a["specimen"]["dx"]
+    chord = 0.05 * math.sin(math.radians(10))
+    assert abs(a["contact_width_at_peak_m"] - chord) <= dx
+
+
+@pytest.mark.parametrize("extra,text", [
+    (["-var", "loading", "jaws"], "loading jaws: allowed platens or grips"),
+    (["-var", "loading", "grips", "-var", "flat", "0"], "loading grips needs flats"),
+    (["-var", "loading", "grips", "-var", "flat", "1", "-var", "gripdepth", "0"], "a grip has no particles"),
+])
+def test_brazilian_deck_rejects_bad_loading(tmp_path, extra, text):
+    need_lmp()
+    import subprocess
+    r = run_tool("specimen", "--test", "brazilian", "--nx", "16", "-o", str(tmp_path / "d.data"))
+    assert r.returncode == 0, r.stderr
+    p = subprocess.run([LMP, "-in", os.path.join(REPO, "examples", "brazilian", "in.brazilian"),
+                        "-var", "data", "d.data", "-log", "none"] + extra,
+                       cwd=str(tmp_path), capture_output=True, text=True, timeout=120)
+    assert p.returncode != 0
+    assert text in p.stdout + p.stderr
 
 
 def test_ucs_intact_serial_and_mpi(tmp_path):

@@ -48,7 +48,8 @@ ALL_TESTS = ("tension",) + TESTS
 #: the fissures of a ucs prism, and the LAMMPS options besides the ones run_case names)
 ROCK_DEFAULTS = {
     "scheme": None, "seed": 1, "nx": None, "generator": None, "fissure_list": None,
-    "diameter": None, "flat_angle": None, "width": None, "height": None, "flaw": None,
+    "diameter": None, "flat_angle": None, "lattice_angle": None, "loading": None, "width": None,
+    "height": None, "flaw": None,
     "radius": None, "notch": None, "span": None, "roller": None, "rho": 2600.0,
 }
 

@@ -127,6 +127,13 @@ def rock_settings(test, args, base=None):
         geometry["diameter"] = geometry["diameter"] or d["diameter"]
         if geometry["flat_angle"] is None:
             geometry["flat_angle"] = d["flat_angle"]
+        # recorded only where they differ from the default, so that cases run before these
+        # options existed keep their settings
+        angle = getattr(args, "lattice_angle", None)
+        if angle:
+            geometry["lattice_angle"] = angle
+        if getattr(args, "loading", None) not in (None, "platens"):
+            geometry["loading"] = args.loading
     elif test == "ucs":
         geometry["width"] = geometry["width"] or d["width"]
         geometry["height"] = geometry["height"] or d["height"]

@@ -30,7 +30,8 @@ def add_face_options(p):
         "Closed cuts carry compression and Coulomb friction (pair_style sphfrac ... faces K, "
         "pair_coeff ... friction MU on every type of the specimen); off by default.")
     g.add_argument("--friction", type=float, metavar="MU",
-                   help="tension (fissures of --scheme / --data) and ucs (--fissure-list, --scheme): "
+                   help="tension (fissures of --scheme / --data), ucs (--fissure-list, --scheme) and "
+                        "brazilian (--fissure-list): "
                         "switch the crack faces on with Coulomb friction MU >= 0 on every cut")
     g.add_argument("--flaw-friction", type=float, metavar="MU",
                    help="ucs --flaw: close the flaw (faces on) with Coulomb friction MU >= 0; "
@@ -68,9 +69,11 @@ def face_settings(args):
     flaw = getattr(args, "flaw", None)
     if mu is not None:
         _check_mu("--friction", mu)
-        if test not in ("tension", "ucs"):
-            raise UsageError("--friction applies to --test tension and ucs (their decks take the "
-                             "friction through coeffextra), not to --test %s" % test)
+        if test not in ("tension", "ucs", "brazilian"):
+            raise UsageError("--friction applies to --test tension, ucs and brazilian (their decks "
+                             "take the friction through coeffextra), not to --test %s" % test)
+        if test == "brazilian" and not getattr(args, "fissure_list", None):
+            raise UsageError("--friction needs fissures: --test brazilian --fissure-list FILE")
         if test == "tension" and not _has_fissures(args):
             raise UsageError("--friction needs fissures: a --scheme other than intact, or --data FILE "
                              "with its FILE.fissures")

@@ -150,7 +150,7 @@ def build_specimen(test, args, path):
         if test == "brazilian":
             D = args.diameter or d["diameter"]
             fa = d["flat_angle"] if args.flat_angle is None else args.flat_angle
-            x, y, info = sp.disc(D, nx, fa)
+            x, y, info = sp.disc(D, nx, fa, lattice_angle_of(args))
             segs = _fissure_segments(args, D, D, nx, info) if args.fissure_list else []
         elif test == "ucs":
             W = args.width or d["width"]
@@ -201,9 +201,45 @@ def check_scb_rollers(R, s, r):
                          "radius <= %g R = %g m (default 0.1 R)" % (r, r / R, SCB_ROLLER_MAX, SCB_ROLLER_MAX * R))
 
 
+#: how the Brazilian disc is loaded (--loading): contact platens (the default) or rigid grips
+LOADINGS = ("platens", "grips")
+#: depth of the grip layer below each flat, in particle spacings (the deck's gripdepth)
+GRIP_DEPTH = 2
+
+
+def lattice_angle_of(args):
+    a = getattr(args, "lattice_angle", None)
+    return 0.0 if a is None else float(a)
+
+
+def loading_of(args):
+    return getattr(args, "loading", None) or LOADINGS[0]
+
+
+def check_brazilian_loading(args):
+    """--lattice-angle and --loading of --test brazilian (clear messages)."""
+    a = getattr(args, "lattice_angle", None)
+    lo, hi = sp.LATTICE_ANGLE_RANGE
+    if a is not None and not (math.isfinite(a) and lo <= a < hi):
+        raise UsageError("--lattice-angle must lie in [0, 90) degrees (a square lattice repeats "
+                         "every 90 degrees), got %s" % a)
+    loading = loading_of(args)
+    if loading not in LOADINGS:
+        raise UsageError("--loading %s: allowed %s" % (loading, ", ".join(LOADINGS)))
+    if lattice_angle_of(args) != 0.0 and loading == "platens":
+        raise UsageError("--lattice-angle %g with --loading platens: on a rotated lattice the "
+                         "outermost particles of a flat form a staircase that the platens press "
+                         "on single particles (the flats crush before the disc splits); use "
+                         "--loading grips" % a)
+    fa = DEFAULTS["brazilian"]["flat_angle"] if args.flat_angle is None else args.flat_angle
+    if loading == "grips" and not fa > 0:
+        raise UsageError("--loading grips needs flats to grip: --flat-angle must be > 0, got %s" % fa)
+
+
 def check_args(test, args):
     """Reject options that do not apply to the test (clear messages)."""
-    own = {"brazilian": ("diameter", "flat_angle"), "ucs": ("width", "height", "flaw"),
+    own = {"brazilian": ("diameter", "flat_angle", "lattice_angle", "loading"),
+           "ucs": ("width", "height", "flaw"),
            "scb": ("radius", "notch", "span", "roller")}
     for t, names in own.items():
         if t == test:
@@ -235,6 +271,8 @@ def check_args(test, args):
                           else DEFAULTS["scb"]["roller_ratio"] * R)
     if test == "brazilian" and args.flat_angle is not None and not (0 <= args.flat_angle < 60):
         raise UsageError("--flat-angle must lie in [0, 60) degrees, got %s" % args.flat_angle)
+    if test == "brazilian":
+        check_brazilian_loading(args)
     if getattr(args, "flaw", None) is not None and not (args.flaw[0] > 0):
         raise UsageError("--flaw LENGTH ANGLE: the length must be > 0, got %s" % args.flaw[0])
 
@@ -523,6 +561,18 @@ def case_name(test, args):
     return "%s_nx%d" % (test, args.nx or DEFAULTS[test]["nx"])
 
 
+def brazilian_loading_vars(args, spec):
+    """Deck variables of the disc's loading: none for platens on the aligned lattice (the deck's
+    defaults); the exact diameter on a rotated lattice (the particles' extent is not D there);
+    with grips also loading, flat angle and grip depth."""
+    dv = {}
+    if "lattice_angle_deg" in spec or loading_of(args) == "grips":
+        dv["diameter"] = repr(spec["diameter"])
+    if loading_of(args) == "grips":
+        dv.update(loading="grips", flat=repr(spec["flat_angle_deg"]), gripdepth=str(GRIP_DEPTH))
+    return dv
+
+
 def run_case(test, args, out, progress=True, command=None):
     """Generate the specimen, run the deck in `out`, analyse, plot; returns summary.json's dict."""
     t_start = time.time()
@@ -541,6 +591,8 @@ def run_case(test, args, out, progress=True, command=None):
     dvars = {"data": SPECIMEN, "dumpevery": str(args.dumpevery or 0)}
     if test == "scb":
         dvars.update(span=repr(spec["span"]), rroll=repr(spec["roller_radius"]))
+    if test == "brazilian":
+        dvars.update(brazilian_loading_vars(args, spec))
     # velocity ramp over RAMP_TRANSITS wave transits of the specimen, so that the start excites little
     # ringing: longer than the period of the specimen's slowest mode (SCB: the half disc bouncing on
     # its supports, about 28 transits of R)
@@ -722,7 +774,8 @@ def analyze_dir(root, test, stream=None):
 
 #: the options of a rock-test case that its config keeps (a sweep's case, a Slurm array task):
 #: what run_case, build_specimen and casesettings.rock_settings read, besides scheme, seed, var
-CASE_OPTIONS = ("nx", "generator", "fissure_list", "flaw", "diameter", "flat_angle", "width", "height",
+CASE_OPTIONS = ("nx", "generator", "fissure_list", "flaw", "diameter", "flat_angle", "lattice_angle",
+                "loading", "width", "height",
                 "radius", "notch", "span", "roller", "rho", "lmp", "np", "mpirun", "dumpevery")
 
 

@@ -10,7 +10,7 @@ from .. import lammps
 from .. import runoptions
 from ..caseparams import DEFAULTS, TESTS, deck_path
 from ..errors import Interrupted, NoPeak, RunError, UsageError
-from ..rocktests import build_specimen, check_args, headline, run_case
+from ..rocktests import GRIP_DEPTH, LOADINGS, build_specimen, check_args, headline, run_case
 from .. import hydrofrac
 
 
@@ -20,6 +20,15 @@ def add_test_options(p):
     g.add_argument("--diameter", type=float, help="brazilian: disc diameter D [m] (default 0.05)")
     g.add_argument("--flat-angle", type=float, help="brazilian: loading angle 2 alpha of the two flats "
                                                     "[deg] (default 10; 0 = round disc)")
+    g.add_argument("--lattice-angle", type=float, metavar="DEG",
+                   help="brazilian: rotate the particle lattice by DEG in [0, 90) about the disc "
+                        "centre against the loading axis (the outline, flats and fissures stay); "
+                        "needs --loading grips (default 0)")
+    g.add_argument("--loading", choices=LOADINGS,
+                   help="brazilian: platens (default: rigid platens in compression-only contact "
+                        "with the outermost particles) or grips (the particles of the two flats, "
+                        "within the chord and %g spacings of the flat's plane, driven as rigid "
+                        "frictionless grips; works on any lattice orientation)" % GRIP_DEPTH)
     g.add_argument("--width", type=float, help="ucs: specimen width [m] (default 0.6)")
     g.add_argument("--height", type=float, help="ucs: specimen height [m] (default 0.6)")
     g.add_argument("--flaw", type=float, nargs=2, metavar=("LENGTH", "ANGLE"),
@@ -89,7 +98,8 @@ def handle_hydrofrac(args, parser):
     try:
         if not args.out:
             raise UsageError("--out DIR is required")
-        for name in ("diameter", "flat_angle", "height", "radius", "span", "roller"):
+        for name in ("diameter", "flat_angle", "lattice_angle", "loading", "height", "radius", "span",
+                     "roller"):
             if getattr(args, name, None) is not None:
                 raise UsageError("--%s does not apply to --test hydrofrac" % name.replace("_", "-"))
         if args.nx is None:

@@ -40,16 +40,43 @@ def _grid(x0, x1, y0, y1, dx):
     return X.ravel(), Y.ravel()
 
 
-def disc(diameter, nx, flat_angle=0.0):
+#: lattice angles of the disc: a square lattice repeats itself every 90 degrees
+LATTICE_ANGLE_RANGE = (0.0, 90.0)
+
+
+def rotated_grid(R, dx, angle_deg):
+    """Cell centres of the square lattice of spacing dx covering the disc of radius R about the
+    origin, rotated by angle_deg about the origin.  angle 0 gives the lattice of _grid(-R, R, -R, R,
+    dx) (the same phase: a lattice point of the unrotated grid rotates about the disc centre)."""
+    n = int(math.floor(2 * R / dx + 0.5))
+    # indices reaching beyond the disc's circumscribed square in the rotated frame
+    extra = int(math.ceil(0.5 * n * (math.sqrt(2.0) - 1.0))) + 2
+    us = -R + (np.arange(-extra, n + extra) + 0.5) * dx
+    U, V = np.meshgrid(us, us, indexing="xy")
+    U, V = U.ravel(), V.ravel()
+    c, s = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+    return c * U - s * V, s * U + c * V
+
+
+def disc(diameter, nx, flat_angle=0.0, lattice_angle=0.0):
     """Brazilian disc centred at the origin.  flat_angle: loading angle 2*alpha in degrees of two
-    flats at y = +-R cos(alpha) (0 = round disc).  Returns (x, y, info)."""
+    flats at y = +-R cos(alpha) (0 = round disc).  lattice_angle: the particle lattice rotated by
+    this angle [deg, 0 <= angle < 90] about the disc centre against the loading axis (the outline,
+    the flats and any fissure stay where they are).  Returns (x, y, info)."""
     _check(diameter > 0, "disc diameter must be > 0, got %s" % fmt(diameter))
     _check(nx >= 8, "nx must be >= 8 across the disc, got %d" % nx)
     _check(0.0 <= flat_angle < 60.0, "flat loading angle 2 alpha must lie in [0, 60) degrees, got %s"
            % fmt(flat_angle))
+    lo, hi = LATTICE_ANGLE_RANGE
+    _check(math.isfinite(lattice_angle) and lo <= lattice_angle < hi,
+           "lattice angle must lie in [0, 90) degrees (a square lattice repeats every 90 degrees), "
+           "got %s" % fmt(lattice_angle))
     R = 0.5 * diameter
     dx = diameter / nx
-    x, y = _grid(-R, R, -R, R, dx)
+    if lattice_angle == 0.0:
+        x, y = _grid(-R, R, -R, R, dx)
+    else:
+        x, y = rotated_grid(R, dx, lattice_angle)
     keep = x * x + y * y <= R * R
     alpha = math.radians(0.5 * flat_angle)
     yflat = R * math.cos(alpha)
@@ -59,6 +86,8 @@ def disc(diameter, nx, flat_angle=0.0):
     info = {"shape": "disc", "diameter": diameter, "radius": R, "dx": dx, "nx": nx,
             "flat_angle_deg": flat_angle, "contact_width": 2 * R * math.sin(alpha),
             "y_top": float(y.max()), "y_bottom": float(y.min()), "thickness": 1.0}
+    if lattice_angle != 0.0:
+        info["lattice_angle_deg"] = lattice_angle
     return x, y, info
 
 
