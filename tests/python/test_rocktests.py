@@ -309,11 +309,40 @@ def test_brazilian_grips_on_a_rotated_lattice(tmp_path):
         assert abs(s["tensile_strength_Pa"] / 1e6 - 1) < 0.2
         assert s["first_failure"]["mode"] == "tensile"
         assert s["split_coverage"] >= 0.8
-    assert r["peak_load_N_per_m"] == pytest.approx(a["peak_load_N_per_m"], rel=0.06)
+    # 6 % apart at nx 32 (2.7 % at nx 40, within 2 % at nx 60: results.md); the platens on the
+    # rotated lattice do not reach a peak at all
+    assert r["peak_load_N_per_m"] == pytest.approx(a["peak_load_N_per_m"], rel=0.1)
     # the grip of the top flat: its particles' x-span is the flat's chord within a spacing
     dx = a["specimen"]["dx"]
     chord = 0.05 * math.sin(math.radians(10))
     assert abs(a["contact_width_at_peak_m"] - chord) <= dx
+
+
+def test_brazilian_grips_elastic_centre_stress_on_a_rotated_lattice(tmp_path):
+    """The elastic stress at the centre of the disc loaded by the grips, per 2P/(pi D), on the
+    aligned and on a 45-degree lattice (artificial stress off: with the default astress 0.3 4 the
+    centre stress of the 45-degree lattice is about 19 % higher, results.md): an isotropic disc
+    loaded by tractions has a field independent of the lattice."""
+    need_lmp()
+    from sphfraclib import mixedmode as mm
+    ratios = []
+    for a in ("0", "45"):
+        out = tmp_path / ("e" + a)
+        r = run_tool("run", "--test", "brazilian", "--nx", "32", "--flat-angle", "20", "--loading",
+                     "grips", "--lattice-angle", a, "--var", "pairextra", "astress 0 4",
+                     "--var", "maxdisp", "7e-6", "--dumpevery", "1000", "--out", str(out), "-q")
+        assert "no peak" in r.stderr, r.stdout + r.stderr      # stopped in the elastic range
+        load = np.genfromtxt(str(out / "load.csv"), delimiter=",", names=True)
+        assert load["n_failed"][-1] == 0
+        step = max(int(f.name.split(".")[-2]) for f in out.glob("dump.brazilian.*.gz")
+                   if f.name.split(".")[-2].isdigit())
+        d = mm._read_final_dump(str(out / ("dump.brazilian.%d.gz" % step)))
+        s0 = 2 * np.interp(step, load["step"], load["load"]) / (math.pi * 0.05)
+        c = np.hypot(d["x"], d["y"]) < 0.003
+        ratios.append(d["d_sxx"][c].mean() / s0)
+    print("centre sxx / (2P/(pi D)): %.3f (aligned), %.3f (45 deg)" % tuple(ratios))
+    assert 0.9 < ratios[0] < 1.02
+    assert ratios[1] == pytest.approx(ratios[0], rel=0.03)
 
 
 @pytest.mark.parametrize("extra,text", [

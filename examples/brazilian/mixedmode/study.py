@@ -11,8 +11,9 @@ brazilian).
 
     study.py --runs DIR [--crit gmts,nonlocal] [--nx 60,80,100] [--beta 0,10,15,20,25,30]
              [--contact no|FACTOR] [--loading platens|grips] [--lattice 0,30] [--friction MU]
-             [--KIc K] [--flat DEG] [--table-only]
+             [--KIc K] [--flat DEG] [--astress 'EPS N'] [--table-only]
     study.py --runs DIR --intact --loading grips --lattice 0,15,30,45 --nx 60   (intact disc)
+    study.py --runs DIR --centre-stress --loading grips --lattice 0,45 --nx 40 [--astress '0 4']
 
 The crack, the outline and the loading stay where they are for every --lattice angle (the particle
 lattice is rotated about the disc centre); a rotated lattice needs --loading grips (the flats'
@@ -40,8 +41,9 @@ D_INTACT, FLAT_INTACT = 0.05, 20.0
 class Opts:
     """How the cases of one invocation are run: criterion-independent settings."""
 
-    def __init__(self, contact=None, loading="platens", friction=None, kic=KIC, flat=None):
+    def __init__(self, contact=None, loading="platens", friction=None, kic=KIC, flat=None, astress=None):
         self.contact, self.loading, self.friction, self.kic, self.flat = contact, loading, friction, kic, flat
+        self.astress = astress      # "EPS N" of pair sphfrac astress; None = the default (0.3 4)
 
     def tag(self, lattice):
         """Suffix of the case directory: empty for the settings of the first study (platens,
@@ -57,6 +59,8 @@ class Opts:
             t += "_K%g" % self.kic
         if self.flat is not None:
             t += "_flat%g" % self.flat
+        if self.astress is not None:
+            t += "_as" + self.astress.split()[0]
         return t
 
 
@@ -90,19 +94,27 @@ def run_case(runs, crit, beta, nx, opts, lattice=0.0):
     with open(fl, "w") as fh:
         fh.write("xc,yc,length,angle_deg\n0,0,%g,%g\n" % (TWO_A, 90.0 - beta))
     cmd = tool_command(out, nx, opts, lattice, D) + ["--fissure-list", fl, "--var", "KIc", str(opts.kic)]
-    if crit == "gmts":
-        cmd += ["--var", "pairextra", "failure nonlocal/gmts"]
+    extra = (["failure nonlocal/gmts"] if crit == "gmts" else []) + pair_extra(opts)
+    if extra:
+        cmd += ["--var", "pairextra", " ".join(extra)]
     if opts.friction is not None:
         cmd += ["--friction", "%g" % opts.friction]
     subprocess.run(cmd, check=True)
     return out
 
 
+def pair_extra(opts):
+    return ["astress " + opts.astress] if opts.astress is not None else []
+
+
 def run_intact(runs, nx, opts, lattice):
     """The intact disc (D_INTACT, the paper's local criterion: the deck's default)."""
     out = case_dir(runs, "paper", None, nx, opts, lattice)
     if not os.path.exists(os.path.join(out, "summary.json")):
-        subprocess.run(tool_command(out, nx, opts, lattice, D_INTACT), check=True)
+        cmd = tool_command(out, nx, opts, lattice, D_INTACT)
+        if pair_extra(opts):
+            cmd += ["--var", "pairextra", " ".join(pair_extra(opts))]
+        subprocess.run(cmd, check=True)
     return out
 
 
@@ -115,10 +127,47 @@ def measure(out):
             "kinks": (k1, k2)}
 
 
+def centre_stress(out):
+    """(load P, sxx/s0, syy/s0) at the centre of the disc (particles within 0.06 D) in the last
+    dump before the first failure, s0 = 2P/(pi D t): the elastic field, which for an isotropic
+    disc does not depend on E or nu (plane problem with tractions only)."""
+    s = json.load(open(os.path.join(out, "summary.json")))
+    D_ = s["specimen"]["diameter"]
+    L = np.genfromtxt(os.path.join(out, "load.csv"), delimiter=",", names=True)
+    steps = sorted(int(f.split(".")[-2]) for f in os.listdir(out)
+                   if f.startswith("dump.brazilian.") and f.split(".")[-2].isdigit())
+    steps = [st for st in steps if st > 0 and np.interp(st, L["step"], L["n_failed"]) == 0]
+    d = mm._read_final_dump(os.path.join(out, "dump.brazilian.%d.gz" % steps[-1]))
+    P = float(np.interp(steps[-1], L["step"], L["load"]))
+    s0 = 2.0 * P / (math.pi * D_)
+    c = np.hypot(d["x"], d["y"]) < 0.06 * D_
+    return P, float(d["d_sxx"][c].mean() / s0), float(d["d_syy"][c].mean() / s0)
+
+
+def centre_stress_table(args, opts, lattices):
+    """Short elastic runs (up to about half the aligned peak displacement) of the intact disc."""
+    print("| loading | astress | nx | lattice [deg] | P [kN/m] | sxx/s0 at the centre | syy/s0 at the centre |")
+    print("|---|---|---|---|---|---|---|")
+    for nx in (int(n) for n in args.nx.split(",")):
+        for lat in lattices:
+            out = case_dir(args.runs, "elastic", None, nx, opts, lat)
+            if not args.table_only and not os.path.exists(os.path.join(out, "summary.json")):
+                cmd = tool_command(out, nx, opts, lat, D_INTACT) + [
+                    "--dumpevery", "1000", "--var", "maxdisp", "%g" % (2.5 * D_INTACT * SIGT / 17e9)]
+                if pair_extra(opts):
+                    cmd += ["--var", "pairextra", " ".join(pair_extra(opts))]
+                subprocess.run(cmd, check=False)     # no peak by design: the run stops at maxdisp
+            if not os.path.exists(os.path.join(out, "summary.json")):
+                continue
+            P, rx, ry = centre_stress(out)
+            print("| %s | %s | %d | %g | %.1f | %.3f | %.3f |"
+                  % (opts.loading, opts.astress or "0.3 4", nx, lat, P * 1e-3, rx, ry))
+
+
 def intact_table(args, opts, lattices):
-    print("| loading | nx | lattice [deg] | peak [kN/m] | sigma_t = 2P/(pi D) [MPa] | vs lattice %g | "
+    print("| loading | astress | nx | lattice [deg] | peak [kN/m] | sigma_t = 2P/(pi D) [MPa] | vs lattice %g | "
           "first failure r/D | split coverage | tensile / shear |" % lattices[0])
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for nx in (int(n) for n in args.nx.split(",")):
         p_ref = None
         for lat in lattices:
@@ -130,8 +179,8 @@ def intact_table(args, opts, lattices):
             s = json.load(open(os.path.join(out, "summary.json")))
             P = s["peak_load_N_per_m"]
             p_ref = P if p_ref is None else p_ref
-            print("| %s | %d | %g | %.1f | %.3f | %+.1f %% | %.3f | %.2f | %d / %d |"
-                  % (opts.loading, nx, lat, P * 1e-3, s["tensile_strength_Pa"] * 1e-6,
+            print("| %s | %s | %d | %g | %.1f | %.3f | %+.1f %% | %.3f | %.2f | %d / %d |"
+                  % (opts.loading, opts.astress or "0.3 4", nx, lat, P * 1e-3, s["tensile_strength_Pa"] * 1e-6,
                      100.0 * (P / p_ref - 1.0), s["first_failure"]["distance_from_centre_over_D"],
                      s["split_coverage"], s["n_tensile"], s["n_shear"]))
 
@@ -151,21 +200,27 @@ def main():
     ap.add_argument("--KIc", type=float, default=KIC, help="fracture toughness [Pa sqrt(m)] (default 0.1e6)")
     ap.add_argument("--flat", type=float, default=None, help="flat angle 2 alpha [deg] (default: the tool's 10; "
                     "--intact: %g)" % FLAT_INTACT)
+    ap.add_argument("--astress", default=None, metavar="'EPS N'",
+                    help="pair sphfrac astress EPS N (default: the pair style's 0.3 4; '0 4' = off)")
     ap.add_argument("--intact", action="store_true",
                     help="the intact disc D = %g m (the paper's criterion) at each --lattice angle" % D_INTACT)
+    ap.add_argument("--centre-stress", action="store_true",
+                    help="the elastic stress at the centre of the intact disc (short runs, no failure)")
     ap.add_argument("--table-only", action="store_true")
     args = ap.parse_args()
     lattices = [float(a) for a in args.lattice.split(",")]
     opts = Opts(args.contact, args.loading, args.friction, args.KIc,
-                FLAT_INTACT if (args.intact and args.flat is None) else args.flat)
+                FLAT_INTACT if ((args.intact or args.centre_stress) and args.flat is None) else args.flat, args.astress)
+    if args.centre_stress:
+        return centre_stress_table(args, opts, lattices)
     if args.intact:
         return intact_table(args, opts, lattices)
     betas = [float(b) for b in args.beta.split(",")]
     ref = {r["beta"]: r for r in mm.brazilian_gmts(D, TWO_A, args.KIc, SIGT, betas)}
     ell = (args.KIc / SIGT) ** 2 / math.pi
-    print("| criterion | loading | lattice | faces | nx | l/dx | beta | peak [kN/m] | P/P(0) | "
+    print("| criterion | loading | astress | lattice | faces | nx | l/dx | beta | peak [kN/m] | P/P(0) | "
           "initiation [kN/m] | GMTS P/P(0) | model / GMTS | kink tips [deg] | GMTS kink |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     faces = "free" if args.contact == "no" and args.friction is None else (
         "mu %g" % args.friction if args.friction is not None else "contact %s" % (args.contact or "0.5"))
     for crit in args.crit.split(","):
@@ -183,13 +238,13 @@ def main():
                         p0 = m["peak"]
                     if p0 is None:      # beta 0 from the run without faces (a closed crack needs none at 0)
                         base = case_dir(args.runs, crit, 0.0, nx, Opts(args.contact, args.loading, None,
-                                                                       args.KIc, args.flat), lat)
+                                                                       args.KIc, args.flat, args.astress), lat)
                         if os.path.exists(os.path.join(base, "summary.json")):
                             p0 = measure(base)["peak"]
                     ratio = m["peak"] / p0 if p0 else float("nan")
-                    print("| %s | %s | %g | %s | %d | %.1f | %g | %.1f | %.3f | %.1f | %.3f | %+.0f %% | "
+                    print("| %s | %s | %s | %g | %s | %d | %.1f | %g | %.1f | %.3f | %.1f | %.3f | %+.0f %% | "
                           "%.0f / %.0f | %.0f |"
-                          % (crit, args.loading, lat, faces, nx, ell * nx / D, b, m["peak"] * 1e-3, ratio,
+                          % (crit, args.loading, args.astress or "0.3 4", lat, faces, nx, ell * nx / D, b, m["peak"] * 1e-3, ratio,
                              m["init"] * 1e-3, ref[b]["ratio"], 100.0 * (ratio / ref[b]["ratio"] - 1.0),
                              m["kinks"][0], m["kinks"][1], ref[b]["kink_deg"]))
 
