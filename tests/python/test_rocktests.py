@@ -126,6 +126,30 @@ def test_disc_lattice_angle_rejected(angle):
         sp.disc(0.05, 40, 10.0, angle)
 
 
+def test_brazilian_crack_as_a_pure_cut(tmp_path):
+    """--fissure-width 0 on a brazilian --fissure-list crack: the pair cut alone, no particle
+    starts failed; auto keeps the band of particles within dx/2 (as before)."""
+    f = tmp_path / "c.csv"
+    f.write_text("xc,yc,length,angle_deg\n0,0,0.03,60\n")
+    class A:
+        test = "brazilian"
+        nx = 60
+        diameter = 0.1
+        flat_angle = None
+        lattice_angle = 30.0
+        loading = "grips"
+        fissure_list = str(f)
+        scheme = None
+        flaw = None
+        rho = 2600.0
+    A.fissure_width = "auto"
+    band = rt.build_specimen("brazilian", A, str(tmp_path / "a.data"))
+    A.fissure_width = "0"
+    cut = rt.build_specimen("brazilian", A, str(tmp_path / "b.data"))
+    assert band["nfissure_particles"] >= 0.03 / (0.1 / 60) - 2 and cut["nfissure_particles"] == 0
+    assert band["segments"] == cut["segments"] and band["nfissures"] == cut["nfissures"] == 1
+
+
 def test_brazilian_loading_vars():
     """The deck variables of --loading / --lattice-angle: none for the default (platens on the
     aligned lattice, so the committed runs stay as they were), the exact diameter on a rotated
@@ -209,6 +233,10 @@ def test_specimen_command(tmp_path):
      "--loading grips needs flats to grip"),
     (["--test", "brazilian", "--loading", "jaws"], "invalid choice: 'jaws'"),
     (["--test", "ucs", "--lattice-angle", "30"], "--lattice-angle applies to --test brazilian only"),
+    (["--test", "brazilian", "--fissure-width", "0"], "--fissure-width with --test brazilian applies to "
+     "the cracks of --fissure-list"),
+    (["--test", "ucs", "--fissure-width", "0"], "--fissure-width applies to --test tension presets and "
+     "--test brazilian --fissure-list, not to --test ucs"),
     (["--test", "scb", "--loading", "grips"], "--loading applies to --test brazilian only"),
     (["--test", "ucs", "--flaw", "-0.01", "45"], "the length must be > 0"),
     (["--test", "ucs", "--data", "x.data"], "--data applies to --test tension only"),

@@ -134,6 +134,9 @@ def rock_settings(test, args, base=None):
             geometry["lattice_angle"] = angle
         if getattr(args, "loading", None) not in (None, "platens"):
             geometry["loading"] = args.loading
+        fw = getattr(args, "fissure_width", None)
+        if fw is not None and str(fw).strip().lower() != "auto":
+            geometry["fissure_width"] = float(fw)
     elif test == "ucs":
         geometry["width"] = geometry["width"] or d["width"]
         geometry["height"] = geometry["height"] or d["height"]

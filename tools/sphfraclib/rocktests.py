@@ -170,6 +170,8 @@ def build_specimen(test, args, path):
         # the SCB notch runs between two particle columns: a sharp cut (pairs across it do not
         # interact) without failed particles, so fissure particles only within dx/4 of a segment
         fw = 0.25 * info["dx"] if test == "scb" else None
+        if test == "brazilian":
+            fw = brazilian_fissure_width(args)
         nfp = sp.write_specimen(path, x, y, info["dx"], args.rho, segs, fissure_width=fw,
                                 header=["test=%s nx=%d" % (test, nx)])
     except sp.SpecimenError as e:
@@ -205,6 +207,15 @@ def check_scb_rollers(R, s, r):
 LOADINGS = ("platens", "grips")
 #: depth of the grip layer below each flat, in particle spacings (the deck's gripdepth)
 GRIP_DEPTH = 2
+
+
+def brazilian_fissure_width(args):
+    """--fissure-width of a brazilian --fissure-list crack: None (auto: dx/2, as the rock tests
+    draw fissures) or the given width [m] (0: the crack is its pair cut alone)."""
+    fw = getattr(args, "fissure_width", None)
+    if fw is None or str(fw).strip().lower() == "auto":
+        return None
+    return float(fw)
 
 
 def lattice_angle_of(args):
@@ -775,7 +786,7 @@ def analyze_dir(root, test, stream=None):
 #: the options of a rock-test case that its config keeps (a sweep's case, a Slurm array task):
 #: what run_case, build_specimen and casesettings.rock_settings read, besides scheme, seed, var
 CASE_OPTIONS = ("nx", "generator", "fissure_list", "flaw", "diameter", "flat_angle", "lattice_angle",
-                "loading", "width", "height",
+                "loading", "fissure_width", "width", "height",
                 "radius", "notch", "span", "roller", "rho", "lmp", "np", "mpirun", "dumpevery")
 
 

@@ -37,10 +37,12 @@ def add_common_run_options(p):
     p.add_argument("--var", nargs=2, action="append", metavar=("NAME", "VALUE"), default=[],
                    help="forward '-var NAME VALUE' to the deck (repeatable), e.g. --var sigt 2e6")
     p.add_argument("--fissure-width", metavar="W|auto", default="auto",
-                   help="tension presets: particles within W [m] of a fissure start failed; 0 = "
+                   help="tension presets and brazilian --fissure-list: particles within W [m] of "
+                        "a fissure start failed; 0 = "
                         "the fissures are pair cuts only (default auto: dx/2 in the paper mode, "
                         "0 in the toughness mode --var KIc VALUE, so that the flaws do not "
-                        "change with dx; see doc/toughness.rst)")
+                        "change with dx; see doc/toughness.rst; brazilian: auto = dx/2 in both "
+                        "modes, as before)")
     add_hetero_options(p)
     add_face_options(p)
 
@@ -60,9 +62,14 @@ def check_fissure_width_args(args):
             raise UsageError("--fissure-width applies to --scheme presets; the data file of --data "
                              "already fixes its fissure particles (give --fissure-width to "
                              "'sphfrac fissures' instead)")
-        if getattr(args, "test", "tension") != "tension":
-            raise UsageError("--fissure-width applies to --test tension presets, not to --test %s"
-                             % args.test)
+        test = getattr(args, "test", "tension")
+        if test == "brazilian":
+            if not getattr(args, "fissure_list", None):
+                raise UsageError("--fissure-width with --test brazilian applies to the cracks of "
+                                 "--fissure-list FILE")
+        elif test != "tension":
+            raise UsageError("--fissure-width applies to --test tension presets and --test "
+                             "brazilian --fissure-list, not to --test %s" % test)
 
 
 def validate_common(args):

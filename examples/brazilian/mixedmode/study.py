@@ -11,7 +11,7 @@ brazilian).
 
     study.py --runs DIR [--crit gmts,nonlocal] [--nx 60,80,100] [--beta 0,10,15,20,25,30]
              [--contact no|FACTOR] [--loading platens|grips] [--lattice 0,30] [--friction MU]
-             [--KIc K] [--flat DEG] [--astress 'EPS N'] [--table-only]
+             [--KIc K] [--flat DEG] [--astress 'EPS N'] [--fissure-width W] [--table-only]
     study.py --runs DIR --intact --loading grips --lattice 0,15,30,45 --nx 60   (intact disc)
     study.py --runs DIR --centre-stress --loading grips --lattice 0,45 --nx 40 [--astress '0 4']
 
@@ -41,8 +41,10 @@ D_INTACT, FLAT_INTACT = 0.05, 20.0
 class Opts:
     """How the cases of one invocation are run: criterion-independent settings."""
 
-    def __init__(self, contact=None, loading="platens", friction=None, kic=KIC, flat=None, astress=None):
+    def __init__(self, contact=None, loading="platens", friction=None, kic=KIC, flat=None, astress=None,
+                 fissure_width=None):
         self.contact, self.loading, self.friction, self.kic, self.flat = contact, loading, friction, kic, flat
+        self.fissure_width = fissure_width      # None: the tool's dx/2 band; 0: the pair cut alone
         self.astress = astress      # "EPS N" of pair sphfrac astress; None = the default (0.3 4)
 
     def tag(self, lattice):
@@ -61,6 +63,8 @@ class Opts:
             t += "_flat%g" % self.flat
         if self.astress is not None:
             t += "_as" + self.astress.split()[0]
+        if self.fissure_width is not None:
+            t += "_fw%g" % self.fissure_width
         return t
 
 
@@ -94,6 +98,8 @@ def run_case(runs, crit, beta, nx, opts, lattice=0.0):
     with open(fl, "w") as fh:
         fh.write("xc,yc,length,angle_deg\n0,0,%g,%g\n" % (TWO_A, 90.0 - beta))
     cmd = tool_command(out, nx, opts, lattice, D) + ["--fissure-list", fl, "--var", "KIc", str(opts.kic)]
+    if opts.fissure_width is not None:
+        cmd += ["--fissure-width", "%g" % opts.fissure_width]
     extra = (["failure nonlocal/gmts"] if crit == "gmts" else []) + pair_extra(opts)
     if extra:
         cmd += ["--var", "pairextra", " ".join(extra)]
@@ -202,6 +208,8 @@ def main():
                     "--intact: %g)" % FLAT_INTACT)
     ap.add_argument("--astress", default=None, metavar="'EPS N'",
                     help="pair sphfrac astress EPS N (default: the pair style's 0.3 4; '0 4' = off)")
+    ap.add_argument("--fissure-width", type=float, default=None,
+                    help="sphfrac run --fissure-width (default: the dx/2 band; 0 = the pair cut alone)")
     ap.add_argument("--intact", action="store_true",
                     help="the intact disc D = %g m (the paper's criterion) at each --lattice angle" % D_INTACT)
     ap.add_argument("--centre-stress", action="store_true",
@@ -210,7 +218,8 @@ def main():
     args = ap.parse_args()
     lattices = [float(a) for a in args.lattice.split(",")]
     opts = Opts(args.contact, args.loading, args.friction, args.KIc,
-                FLAT_INTACT if ((args.intact or args.centre_stress) and args.flat is None) else args.flat, args.astress)
+                FLAT_INTACT if ((args.intact or args.centre_stress) and args.flat is None) else args.flat, args.astress,
+                args.fissure_width)
     if args.centre_stress:
         return centre_stress_table(args, opts, lattices)
     if args.intact:
@@ -221,7 +230,9 @@ def main():
     print("| criterion | loading | astress | lattice | faces | nx | l/dx | beta | peak [kN/m] | P/P(0) | "
           "initiation [kN/m] | GMTS P/P(0) | model / GMTS | kink tips [deg] | GMTS kink |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    faces = "free" if args.contact == "no" and args.friction is None else (
+    faces = "" if args.fissure_width is None else (
+        "cut only, " if args.fissure_width == 0 else "band %g m, " % args.fissure_width)
+    faces += "free" if args.contact == "no" and args.friction is None else (
         "mu %g" % args.friction if args.friction is not None else "contact %s" % (args.contact or "0.5"))
     for crit in args.crit.split(","):
         for lat in lattices:
@@ -238,7 +249,8 @@ def main():
                         p0 = m["peak"]
                     if p0 is None:      # beta 0 from the run without faces (a closed crack needs none at 0)
                         base = case_dir(args.runs, crit, 0.0, nx, Opts(args.contact, args.loading, None,
-                                                                       args.KIc, args.flat, args.astress), lat)
+                                                                       args.KIc, args.flat, args.astress,
+                                                                       args.fissure_width), lat)
                         if os.path.exists(os.path.join(base, "summary.json")):
                             p0 = measure(base)["peak"]
                     ratio = m["peak"] / p0 if p0 else float("nan")
