@@ -150,6 +150,13 @@ def test_brazilian_crack_as_a_pure_cut(tmp_path):
     assert band["segments"] == cut["segments"] and band["nfissures"] == cut["nfissures"] == 1
 
 
+def test_specimen_command_prints_the_grip_variables(tmp_path):
+    r = run_tool("specimen", "--test", "brazilian", "--nx", "20", "--loading", "grips", "--lattice-angle",
+                 "30", "-o", str(tmp_path / "g.data"))
+    assert r.returncode == 0, r.stderr
+    assert "(deck: -var diameter 0.05 -var loading grips -var flat 10.0 -var gripdepth 2)" in r.stdout
+
+
 def test_brazilian_loading_vars():
     """The deck variables of --loading / --lattice-angle: none for the default (platens on the
     aligned lattice, so the committed runs stay as they were), the exact diameter on a rotated

@@ -10,7 +10,8 @@ from .. import lammps
 from .. import runoptions
 from ..caseparams import DEFAULTS, TESTS, deck_path
 from ..errors import Interrupted, NoPeak, RunError, UsageError
-from ..rocktests import GRIP_DEPTH, LOADINGS, build_specimen, check_args, headline, run_case
+from ..rocktests import (GRIP_DEPTH, LOADINGS, brazilian_loading_vars, build_specimen, check_args,
+                         headline, run_case)
 from .. import hydrofrac
 
 
@@ -157,6 +158,10 @@ def handle_specimen(args, parser):
     extra = ""
     if args.test == "scb":
         extra = " (deck: -var span %g -var rroll %g)" % (info["span"], info["roller_radius"])
+    elif args.test == "brazilian":
+        dv = brazilian_loading_vars(args, info)
+        if dv:
+            extra = " (deck: %s)" % " ".join("-var %s %s" % kv for kv in dv.items())
     sys.stdout.write("sphfrac specimen: wrote %s (+ .fissures): %s, %d particles, dx = %g m, "
                      "%d fissure segments%s\n" % (args.output, info["shape"], info["natoms"], info["dx"],
                                                   info["nfissures"], extra))
