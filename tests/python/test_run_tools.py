@@ -195,7 +195,8 @@ def test_damage_classification_from_dump(tmp_path):
     (["run", "--data", "spec", "--fissure-width", "0", "--out", "x"], "applies to --scheme presets"),
     (["run", "--test", "ucs", "--fissure-width", "0", "--out", "x"], "applies to --test tension"),
     (["sweep", "--schemes", "A1", "--fissure-width", "-1", "--out", "x"], "--fissure-width must be"),
-    (["sweep", "--test", "brazilian", "--fissure-width", "0", "--out", "x"], "applies to --test tension"),
+    (["sweep", "--test", "brazilian", "--fissure-width", "0", "--out", "x"],
+     "--fissure-width with --test brazilian applies to the cracks of --fissure-list"),
 ])
 def test_argument_errors(tmp_path, args, text):
     r = run_tool(*args, cwd=str(tmp_path))
