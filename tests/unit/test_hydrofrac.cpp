@@ -293,6 +293,116 @@ TEST(Viscous, SameAsFixViscousFromRestAndRejectsBadInput)
   close_lammps(lmp);
 }
 
+// ---- the penny-shaped crack (3D) ---------------------------------------------------------------
+
+// a cube of 12^3 particles (dx = 5 mm, side 0.06 m) with a disc fissure of radius R = 4 spacings on
+// z = 0 (between two particle layers), crack faces on
+static const double PENNY_R = 0.02, PENNY_EP = 17e9 / (1.0 - 0.2 * 0.2);
+static std::string penny_cube(const std::string &pair_extra, const std::string &coeff_extra = "")
+{
+  const std::string file = tmp_path("hydro_penny.fissures");
+  FILE *fp = fopen(file.c_str(), "w");
+  fprintf(fp, "0 0 0 0 0 1 %.17g\n", PENNY_R);
+  fclose(fp);
+  return "units si\ndimension 3\nboundary f f f\natom_style atomic\natom_modify map array\n"
+         "comm_modify vel yes\nnewton on\nlattice sc 0.005 origin 0.5 0.5 0.5\n"
+         "region box block -6 6 -6 6 -6 6\ncreate_box 1 box\ncreate_atoms 1 box\nmass 1 3.25e-4\n"
+         "pair_style sphfrac h 0.006 " + pair_extra + " fissures " + file + " faces 10\n"
+         "pair_coeff 1 1 2600 17e9 0.2 1e6 3e6 30" + coeff_extra + "\n"
+         "neighbor 0.0015 bin\ntimestep 5.5e-7\n"
+         "region upper block INF INF INF INF 0 INF\ngroup upper region upper\n";
+}
+
+TEST(Penny, PressureOnTheDiscTotalsPressureTimesItsAreaAndBalances)
+{
+  // at the first force pass there is no elastic stress: the z force on the particles above the disc
+  // is the pressure force on the upper face, p sum(a_ij); the whole body's force is zero
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, penny_cube("failure no") + "fix fluid all sphfrac/fluid pressure 1 1e6\nfix nve all nve\n"
+                                               "compute fup upper reduce sum fz\ncompute fall all reduce sum fx fy fz\n"
+                                               "thermo_style custom step c_fup c_fall[1] c_fall[2] c_fall[3]\nrun 0\n");
+  const double area = evaluate(lmp, "c_fup") / 1e6, disc = M_PI * PENNY_R * PENNY_R;
+  printf("[ measured ] penny R/dx = 4: face area sum(a_ij) / (pi R^2) = %.4f\n", area / disc);
+  EXPECT_GT(area, 0.9 * disc);
+  EXPECT_LT(area, 1.1 * disc);
+  for (int k = 1; k <= 3; k++)
+    EXPECT_LT(std::fabs(evaluate(lmp, "c_fall[" + std::to_string(k) + "]")), 1e-10 * 1e6 * disc);
+  close_lammps(lmp);
+}
+
+TEST(Penny, OpensAsSneddonsDiscHalfASpacingLarger)
+{
+  // p = 1 MPa ramped in over 100 steps, damped (2 pi c_p / L per unit mass) for 6 P-wave transits:
+  // the volume lies between Sneddon's 16 p R^3/(3 E') of the disc and of a disc one spacing larger
+  // (the pair-cut rim opens as a crack about half a spacing larger; the free cube of side 3R, with a
+  // ligament of two spacings beyond the rim, adds about 25 %)
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, penny_cube("failure no") +
+                        "fix fluid all sphfrac/fluid pressure 1 1e6 ramp 5.5e-5\nfix nve all nve\n"
+                        "fix damp all sphfrac/viscous 91.7\ncompute ke all ke\n"
+                        "thermo_style custom step f_fluid[1] f_fluid[2] c_ke\nrun 550\n");
+  const double V = evaluate(lmp, "f_fluid[2]");
+  auto sneddon = [](double R) { return 16.0 * 1e6 * R * R * R / (3.0 * PENNY_EP); };
+  printf("[ measured ] penny R/dx = 4, cube 3R: V / V_Sneddon(R) = %.4f, V / V_Sneddon(R + dx/2) = %.4f\n",
+         V / sneddon(PENNY_R), V / sneddon(PENNY_R + 0.0025));
+  EXPECT_EQ(evaluate(lmp, "f_fluid[1]"), 1e6);
+  EXPECT_GT(V, sneddon(PENNY_R));
+  EXPECT_LT(V, sneddon(PENNY_R + 0.005));
+  // at rest: kinetic energy a tiny fraction of the elastic energy p V / 2
+  EXPECT_LT(evaluate(lmp, "c_ke"), 1e-3 * 0.5 * 1e6 * V);
+  close_lammps(lmp);
+}
+
+// injection into the disc (toughness mode, K_Ic = sigma_t sqrt(pi l) with l = 1 spacing: breakdown at
+// (K_Ic/2) sqrt(pi/R) = 0.785 MPa), storage compliance 16 R^3/(3 E'), the breakdown volume reached
+// in about 160 steps, damped
+static std::string penny_injection(int steps)
+{
+  return penny_cube("failure nonlocal crackcut yes", " KIc 1.2533e5") +
+         "fix fluid all sphfrac/fluid inject 1 4.25e-5 modulus 2.2e9 storage 5.30e-6\nfix nve all nve\n"
+         "fix damp all sphfrac/viscous 91.7\nfix x0 all store/state 0 z\n"
+         "compute pa all property/atom i_mode\nvariable off atom (c_pa>=3)*abs(f_x0)\n"
+         "compute off all reduce max v_off\nvariable nf atom c_pa>=3\ncompute nf all reduce sum v_nf\n"
+         "thermo_style custom step f_fluid[1] f_fluid[2] f_fluid[3] f_fluid[4] c_off c_nf\nrun " +
+         std::to_string(steps) + "\n";
+}
+
+TEST(Penny, InjectionFollowsTheVolumeBalanceAndTheDiscGrowsInItsPlane)
+{
+  LAMMPS *lmp = open_lammps();
+  run_commands(lmp, penny_injection(300));
+  const double V = evaluate(lmp, "f_fluid[2]");
+  printf("[ measured ] penny injection R/dx = 4: p %.4g MPa, V %.4g m^3, %g failed, %g wet\n",
+         evaluate(lmp, "f_fluid[1]") * 1e-6, V, evaluate(lmp, "c_nf"), evaluate(lmp, "f_fluid[4]"));
+  EXPECT_GT(evaluate(lmp, "c_nf"), 0.0) << "the disc should have grown";
+  EXPECT_GT(evaluate(lmp, "f_fluid[4]"), 0.0) << "the fluid should fill the new crack";
+  // the crack grows in the plane of the disc: every failed particle in the two layers next to it
+  EXPECT_LT(evaluate(lmp, "c_off"), 0.005);
+  // one more step, without the setup's neighbor build (a rebuild re-evaluates which pairs cross the
+  // disc with the current positions, and the pairs whose crossing point lies on the rim may switch);
+  // its pressure comes from the opening V at the end of the last step
+  run_commands(lmp, "run 1 pre no\n");
+  const double Vinj = evaluate(lmp, "f_fluid[3]"), p = evaluate(lmp, "f_fluid[1]");
+  EXPECT_NEAR(p, 2.2e9 * (Vinj - V) / (5.30e-6 + V), 1e-9 * p);
+  close_lammps(lmp);
+}
+
+TEST(Mpi, PennyInjectionOneAndTwoRanksAgree)
+{
+  double p[2] = {0, 0}, V[2] = {0, 0}, nw[2] = {0, 0};
+  const int me = run_on_one_and_all_ranks(penny_injection(300), [&](LAMMPS *lmp, bool one) {
+    p[one] = evaluate(lmp, "f_fluid[1]");
+    V[one] = evaluate(lmp, "f_fluid[2]");
+    nw[one] = evaluate(lmp, "f_fluid[4]");
+  });
+  if (me == 0) {
+    ASSERT_GT(nw[1], 0.0);
+    EXPECT_EQ(nw[0], nw[1]);
+    EXPECT_NEAR(V[0], V[1], 1e-9 * V[1]);
+    EXPECT_NEAR(p[0], p[1], 1e-7 * p[1] + 1e-3);
+  }
+}
+
 TEST(Mpi, InjectionOneAndTwoRanksAgree)
 {
   double p[2] = {0, 0}, V[2] = {0, 0}, nw[2] = {0, 0};
