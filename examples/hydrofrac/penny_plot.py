@@ -2,6 +2,7 @@
 """Opening profile of the penny-shaped crack (in.penny) against Sneddon's w(r).
 
     penny_plot.py OUT.png penny_opening_nR4_L4.txt [penny_opening_nR6_L4.txt ...] [--R 0.05] [--p 1e6]
+                  [--finite F] [--title TEXT]
 
 Each input is the dump of in.penny: the two particle layers next to the disc (id, initial x y z,
 final x y z). The opening of a column (x, y) is the change of the z distance between its particle
@@ -55,6 +56,9 @@ def main():
     ap.add_argument("--p", type=float, default=1e6)
     ap.add_argument("--E", type=float, default=17e9)
     ap.add_argument("--nu", type=float, default=0.2)
+    ap.add_argument("--finite", type=float, default=None, metavar="F",
+                    help="also draw Sneddon's profile times F (a finite body's volume factor, dashed)")
+    ap.add_argument("--title", default="Penny-shaped crack under pressure p")
     a = ap.parse_args()
     Ep = a.E / (1 - a.nu ** 2)
     w0 = 8 * a.p * a.R / (math.pi * Ep)
@@ -65,10 +69,12 @@ def main():
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     rr = np.linspace(0, 1, 200)
     ax.plot(rr, np.sqrt(1 - rr ** 2), "k-", lw=2, label="Sneddon (infinite body)")
+    if a.finite:
+        ax.plot(rr, a.finite * np.sqrt(1 - rr ** 2), "k--", lw=1, label="Sneddon x %.3f (finite body)" % a.finite)
     for path in a.files:
         r, w, dx = columns(read_layers(path))
-        m = re.search(r"nR(\d+)", path)
-        lab = "R/dx = %s" % (m.group(1) if m else path)
+        m = re.search(r"nR(\d+)(?:_L(\d+))?", path)
+        lab = ("R/dx = %s" % m.group(1) + (", L = %s R" % m.group(2) if m.group(2) else "")) if m else path
         nb = int(math.ceil(r.max() / dx))
         edges = np.arange(nb + 1) * dx
         idx = np.digitize(r, edges) - 1
@@ -83,7 +89,7 @@ def main():
     ax.set_xlim(0, 1.6)
     ax.set_xlabel("r / R")
     ax.set_ylabel("opening w / (8 p R / (pi E'))")
-    ax.set_title("Penny-shaped crack under pressure p")
+    ax.set_title(a.title, fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()

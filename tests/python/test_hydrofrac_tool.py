@@ -47,6 +47,29 @@ def test_formulas_are_consistent():
     assert hf.default_storage(0.05, 2.2e9, EP) == pytest.approx(2 * math.pi * 0.0025 * 2.2e9 / EP)
 
 
+def test_penny_formulas_are_consistent():
+    # on the toughness-dominated penny curve the disc is critical (K_I = 2 p_net sqrt(R/pi) = K_Ic)
+    # and Sneddon's volume holds; the volume is the integral of the opening
+    for V in (1e-8, 1e-7, 1e-6):
+        for sn in (0.0, 2e6):
+            R = float(hf.penny_radius(V, KIC, EP))
+            p = float(hf.penny_pressure(V, KIC, EP, sn))
+            assert p == pytest.approx(hf.penny_breakdown_pressure(KIC, R, sn), rel=1e-12)
+            assert 2 * (p - sn) * math.sqrt(R / math.pi) == pytest.approx(KIC, rel=1e-12)
+            assert hf.penny_volume(p - sn, R, EP) == pytest.approx(V, rel=1e-12)
+            assert float(hf.penny_radius_from_volume(V, p - sn, EP)) == pytest.approx(R, rel=1e-12)
+    R0 = 0.05
+    assert hf.penny_critical_volume(KIC, R0, EP) == pytest.approx(
+        hf.penny_volume(hf.penny_breakdown_pressure(KIC, R0), R0, EP), rel=1e-12)
+    r = np.linspace(0.0, R0, 20001)
+    w = hf.penny_opening(r, 1e6, R0, EP)
+    assert np.trapz(2 * math.pi * r * w, r) == pytest.approx(hf.penny_volume(1e6, R0, EP), rel=1e-4)
+    assert float(hf.penny_opening(1.5 * R0, 1e6, R0, EP)) == 0.0
+    assert np.isnan(hf.penny_radius_from_volume(1e-8, 0.0, EP))
+    assert hf.penny_storage(R0, 2.2e9, EP) == pytest.approx(
+        2.2e9 * hf.penny_volume(1.0, R0, EP), rel=1e-12)
+
+
 @pytest.mark.parametrize("args,msg", [
     (["--nx", "41"], "--nx must be even"),
     (["--notch", "0.2"], "notch half-length must lie in"),

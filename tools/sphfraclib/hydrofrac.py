@@ -14,6 +14,9 @@ compression positive), pure functions below (tests/python/test_hydrofrac_tool.py
 * Sneddon: V = 2 pi (p - sigma_n) a^2 / E', hence a = sqrt(E' V / (2 pi (p - sigma_n)));
 * KGD, toughness-dominated, zero viscosity: a(V) = (E'^2 V^2 / (4 pi K_Ic^2))^(1/3),
   p(V) = sigma_n + (2 K_Ic^4 / (pi E' V))^(1/3), from V_c = 2 sqrt(pi) K_Ic a0^(3/2) / E' on.
+
+The penny-shaped crack (3D) has the same set (penny_*): breakdown sigma_n + (K_Ic/2) sqrt(pi/R0),
+Sneddon's V = 16 p_net R^3/(3 E') and R(V) = (3 E' V/(8 sqrt(pi) K_Ic))^(2/5).
 """
 
 import math
@@ -101,6 +104,55 @@ def default_storage(a0, Kf, Ep):
     """Storage volume 2 pi a0^2 K_f / E': the compliance of the well equals the notch's, which keeps
     the explicit volume-pressure coupling stable (doc/fix_sphfrac_fluid_inject.rst)."""
     return 2.0 * math.pi * a0 * a0 * Kf / Ep
+
+
+# ---------------------------------------------------------------- penny-shaped crack (3D)
+# Sneddon's disc of radius R under the net pressure p_net: opening w(r) = 8 p_net R sqrt(1 - r^2/R^2)
+# / (pi E'), volume V = 16 p_net R^3 / (3 E'), K_I = 2 p_net sqrt(R / pi) (examples/hydrofrac/in.penny,
+# in.penny_inject)
+
+def penny_volume(p_net, R, Ep):
+    """Sneddon's volume of a penny crack, 16 p_net R^3 / (3 E')."""
+    return 16.0 * p_net * R ** 3 / (3.0 * Ep)
+
+
+def penny_opening(r, p_net, R, Ep):
+    """Sneddon's opening w(r) = 8 p_net R sqrt(1 - r^2/R^2) / (pi E'), 0 beyond the rim."""
+    x = 1.0 - (np.asarray(r, float) / R) ** 2
+    return 8.0 * p_net * R / (math.pi * Ep) * np.sqrt(np.clip(x, 0.0, None))
+
+
+def penny_breakdown_pressure(KIc, R, sigma_n=0.0):
+    """p_c = sigma_n + (K_Ic / 2) sqrt(pi / R)."""
+    return sigma_n + 0.5 * KIc * math.sqrt(math.pi / R)
+
+
+def penny_critical_volume(KIc, R0, Ep):
+    """V_c = (8/3) sqrt(pi) K_Ic R0^(5/2) / E': the volume at breakdown (infinite body)."""
+    return 8.0 / 3.0 * math.sqrt(math.pi) * KIc * R0 ** 2.5 / Ep
+
+
+def penny_radius(V, KIc, Ep):
+    """Toughness-dominated penny, zero viscosity: R(V) = (3 E' V / (8 sqrt(pi) K_Ic))^(2/5)."""
+    return (3.0 * Ep * np.asarray(V, float) / (8.0 * math.sqrt(math.pi) * KIc)) ** 0.4
+
+
+def penny_pressure(V, KIc, Ep, sigma_n=0.0):
+    """p(V) = sigma_n + (pi^3 K_Ic^6 / (12 E' V))^(1/5)."""
+    return sigma_n + (math.pi ** 3 * KIc ** 6 / (12.0 * Ep * np.asarray(V, float))) ** 0.2
+
+
+def penny_radius_from_volume(V, p_net, Ep):
+    """R = (3 E' V / (16 p_net))^(1/3) (Sneddon inverted); NaN where p_net <= 0."""
+    V, p_net = np.asarray(V, float), np.asarray(p_net, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        R = np.cbrt(3.0 * Ep * V / (16.0 * p_net))
+    return np.where(p_net > 0, R, np.nan)
+
+
+def penny_storage(R0, Kf, Ep):
+    """Storage volume 16 R0^3 K_f / (3 E'): the compliance of the well equals the disc notch's."""
+    return 16.0 * R0 ** 3 * Kf / (3.0 * Ep)
 
 
 # ---------------------------------------------------------------- settings
