@@ -3,6 +3,7 @@
 #include "lmp_fixture.h"
 #include "sphfrac_fluid_balance.h"
 
+#include "input.h"
 #include "lammps.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <vector>
 
 using namespace sphfrac_test;
@@ -384,6 +387,51 @@ TEST(Penny, InjectionFollowsTheVolumeBalanceAndTheDiscGrowsInItsPlane)
   run_commands(lmp, "run 1 pre no\n");
   const double Vinj = evaluate(lmp, "f_fluid[3]"), p = evaluate(lmp, "f_fluid[1]");
   EXPECT_NEAR(p, 2.2e9 * (Vinj - V) / (5.30e-6 + V), 1e-9 * p);
+  close_lammps(lmp);
+}
+
+// the example decks of the penny-shaped crack, reduced (R/dx = 4 in a cube of side 3R), run in a
+// scratch directory (they write their fissure and csv files there)
+static LAMMPS *run_penny_deck(const std::string &deck, const std::vector<std::string> &vars)
+{
+  const std::string dir = tmp_path("penny_deck");
+  mkdir(dir.c_str(), 0755);
+  char cwd[4096];
+  if (!getcwd(cwd, sizeof(cwd)) || chdir(dir.c_str()) != 0) return nullptr;
+  std::vector<std::string> args;
+  for (size_t k = 0; k + 1 < vars.size(); k += 2) args.insert(args.end(), {"-var", vars[k], vars[k + 1]});
+  LAMMPS *lmp = open_lammps(args);
+  std::string error;
+  try {
+    lmp->input->file((test_dir() + "/../examples/hydrofrac/" + deck).c_str());
+  } catch (std::exception &e) {
+    error = e.what();
+  }
+  EXPECT_EQ(chdir(cwd), 0);
+  EXPECT_EQ(error, "") << deck;
+  return lmp;
+}
+
+TEST(PennyDecks, PressureDeckOpensTheDisc)
+{
+  LAMMPS *lmp = run_penny_deck("in.penny", {"nR", "4", "Lfac", "3", "transits", "8"});
+  ASSERT_NE(lmp, nullptr);
+  const double ratio = evaluate(lmp, "v_Vm/v_Vs");
+  printf("[ measured ] in.penny R/dx = 4, cube 3R: V / V_Sneddon = %.4f\n", ratio);
+  // between Sneddon's disc and a disc one spacing larger (test Penny.OpensAsSneddonsDiscHalfASpacingLarger)
+  EXPECT_GT(ratio, 1.0);
+  EXPECT_LT(ratio, 1.25 * 1.25 * 1.25);
+  close_lammps(lmp);
+}
+
+TEST(PennyDecks, InjectionDeckBreaksDownAndStops)
+{
+  // l = R0/4 (one spacing), breakdown volume in 4 transits, stop at 1.5 V_c
+  LAMMPS *lmp = run_penny_deck("in.penny_inject",
+                               {"nR", "4", "Lfac", "3", "R0overl", "4", "transits", "4", "vendfac", "1.5"});
+  ASSERT_NE(lmp, nullptr);
+  EXPECT_GT(evaluate(lmp, "c_nf"), 0.0) << "the disc should have grown";
+  EXPECT_GT(evaluate(lmp, "v_stop"), 0.5) << "the run should end at its stop volume or at the cube's faces";
   close_lammps(lmp);
 }
 
