@@ -81,6 +81,7 @@ def test_penny_formulas_are_consistent():
     (["--scheme", "C2"], "does not apply to --test hydrofrac"),
     (["--diameter", "0.05"], "does not apply to --test hydrofrac"),
     (["--var", "Q", "1"], "set by sphfrac run --test hydrofrac"),
+    (["--dim", "3"], "the 3D penny-shaped fracture is the deck examples/hydrofrac/in.penny_inject"),
 ])
 def test_rejected_input(tmp_path, args, msg):
     if args[0] == "--var":

@@ -188,6 +188,10 @@ def check_args(args):
     if args.insitu is not None and not all(math.isfinite(v) and v >= 0 for v in args.insitu):
         raise UsageError("--insitu SXX SYY: compressive in-situ stresses, >= 0 (Pa), got %s %s"
                          % tuple(args.insitu))
+    if getattr(args, "dim", 2) == 3:
+        raise UsageError("--test hydrofrac runs the 2D plate only; the 3D penny-shaped fracture is the "
+                         "deck examples/hydrofrac/in.penny_inject (build/lmp -in ... -var nR N; analysis "
+                         "examples/hydrofrac/penny_inject_table.py)")
     for k in ("data", "scheme", "flaw", "fissure_list"):
         if getattr(args, k, None) not in (None, "intact"):
             raise UsageError("--%s does not apply to --test hydrofrac (the notch is the only fissure)"
