@@ -5,8 +5,8 @@
 
 Each RUN_DIR holds penny_inject_nR<n>.csv and log.penny_inject of one run (the deck's settings are
 read from its PENNY_INJECT SETUP line). Printed per run: the pressure at the first failure and the
-peak against p_c = (K_Ic/2) sqrt(pi/R0); over the samples after the peak with V >= Vmin (default
-1.3 V_c): the mean and largest error of the radius from the volume, R = (3 E' V/(16 p))^(1/3), and of
+peak against p_c = (K_Ic/2) sqrt(pi/R0); over the samples from the first failure on with V >= Vmin
+(default 1.3 V_c): the mean and largest error of the radius from the volume, R = (3 E' V/(16 p))^(1/3), and of
 the failed-particle radius against R(V) = (3 E' V/(8 sqrt(pi) K_Ic))^(2/5), and of p against
 p(V) = (pi^3 K_Ic^6/(12 E' V))^(1/5). No in-situ stress (sigma_n = 0).
 """
@@ -56,7 +56,8 @@ def analyse(d, vmin_over_vc):
     Vc = hf.penny_critical_volume(KIc, R0, Ep)
     failed = np.nonzero(t["n_failed"] > 0)[0]
     ip = int(np.argmax(p))
-    sel = (np.arange(p.size) >= ip) & (V >= vmin_over_vc * Vc)
+    first = failed[0] if failed.size else p.size
+    sel = (np.arange(p.size) >= first) & (V >= vmin_over_vc * Vc)
     res = {"dir": d, "dx": s["dx"], "L": s["L"], "R0": R0, "l": s["l"], "pc": pc, "Vc": Vc,
            "p_first": float(p[failed[0]]) if failed.size else float("nan"), "p_peak": float(p[ip]),
            "V_end_over_Vc": float(V[-1] / Vc), "R_failed_end": float(t["R_failed"][-1]),
@@ -67,7 +68,7 @@ def analyse(d, vmin_over_vc):
         er, ef = Rv / RK - 1, t["R_failed"][sel] / RK - 1
         epp = p[sel] / hf.penny_pressure(V[sel], KIc, Ep) - 1
         res.update(R_vol_err_mean=float(np.mean(er)), R_vol_err_max=float(np.max(np.abs(er))),
-                   R_failed_err_mean=float(np.mean(ef)), p_err_mean=float(np.mean(epp)),
+                   R_failed_err_mean=float(np.mean(ef)), R_failed_err_max=float(np.max(np.abs(ef))), p_err_mean=float(np.mean(epp)),
                    p_err_max=float(np.max(np.abs(epp))), R_end_formula=float(RK[-1]))
     return res
 
@@ -80,16 +81,17 @@ def main():
     a = ap.parse_args()
     rows = [analyse(d, a.vmin) for d in a.dirs]
     print("| run | dx mm | R0/dx | l/dx | L/R0 | p_c MPa | p first failure (err) | p peak (err) | V_end/V_c | "
-          "samples | R from V err mean (max) | R failed err mean | p(V) err mean (max) |")
+          "samples | R from V err mean (max) | R failed err mean (max) | p(V) err mean (max) |")
     print("|" + "---|" * 13)
     f = lambda v: "%+.1f %%" % (100 * v)
     for r in rows:
         g = lambda k: r.get(k, float("nan"))
-        print("| %s | %.2f | %.0f | %.2f | %.0f | %.4f | %.4f (%s) | %.4f (%s) | %.2f | %d | %s (%.1f %%) | %s | %s (%.1f %%) |" % (
+        print("| %s | %.2f | %.0f | %.2f | %.0f | %.4f | %.4f (%s) | %.4f (%s) | %.2f | %d | %s (%.1f %%) | %s (%.1f %%) | %s (%.1f %%) |" % (
             os.path.basename(os.path.normpath(r["dir"])), r["dx"] * 1e3, r["R0"] / r["dx"], r["l"] / r["dx"],
             r["L"] / r["R0"], r["pc"] * 1e-6, r["p_first"] * 1e-6, f(r["p_first"] / r["pc"] - 1),
             r["p_peak"] * 1e-6, f(r["p_peak"] / r["pc"] - 1), r["V_end_over_Vc"], r["n_samples"],
-            f(g("R_vol_err_mean")), 100 * g("R_vol_err_max"), f(g("R_failed_err_mean")), f(g("p_err_mean")),
+            f(g("R_vol_err_mean")), 100 * g("R_vol_err_max"), f(g("R_failed_err_mean")),
+            100 * g("R_failed_err_max"), f(g("p_err_mean")),
             100 * g("p_err_max")))
     if a.png:
         import matplotlib

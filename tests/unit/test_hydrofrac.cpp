@@ -333,12 +333,12 @@ TEST(Penny, PressureOnTheDiscTotalsPressureTimesItsAreaAndBalances)
   close_lammps(lmp);
 }
 
-TEST(Penny, OpensAsSneddonsDiscHalfASpacingLarger)
+TEST(Penny, VolumeLiesBetweenSneddonsDiscAndOneASpacingLarger)
 {
-  // p = 1 MPa ramped in over 100 steps, damped (2 pi c_p / L per unit mass) for 6 P-wave transits:
+  // p = 1 MPa ramped in over 100 steps, damped (2 pi c_p / L per unit mass) for 13 P-wave transits:
   // the volume lies between Sneddon's 16 p R^3/(3 E') of the disc and of a disc one spacing larger
-  // (the pair-cut rim opens as a crack about half a spacing larger; the free cube of side 3R, with a
-  // ligament of two spacings beyond the rim, adds about 25 %)
+  // (the pair-cut rim opens as a disc about a quarter spacing larger, x 1.22 at R/dx = 4, and the
+  // free cube of side 3R about x 1.49: 1.81 of Sneddon's; examples/hydrofrac/results.md)
   LAMMPS *lmp = open_lammps();
   run_commands(lmp, penny_cube("failure no") +
                         "fix fluid all sphfrac/fluid pressure 1 1e6 ramp 5.5e-5\nfix nve all nve\n"
@@ -418,7 +418,7 @@ TEST(PennyDecks, PressureDeckOpensTheDisc)
   ASSERT_NE(lmp, nullptr);
   const double ratio = evaluate(lmp, "v_Vm/v_Vs");
   printf("[ measured ] in.penny R/dx = 4, cube 3R: V / V_Sneddon = %.4f\n", ratio);
-  // between Sneddon's disc and a disc one spacing larger (test Penny.OpensAsSneddonsDiscHalfASpacingLarger)
+  // between Sneddon's disc and a disc one spacing larger (test Penny.VolumeLiesBetweenSneddonsDiscAndOneASpacingLarger)
   EXPECT_GT(ratio, 1.0);
   EXPECT_LT(ratio, 1.25 * 1.25 * 1.25);
   close_lammps(lmp);
