@@ -9,6 +9,10 @@ peak against p_c = (K_Ic/2) sqrt(pi/R0); over the samples from the first failure
 (default 1.3 V_c): the mean and largest error of the radius from the volume, R = (3 E' V/(16 p))^(1/3), and of
 the failed-particle radius against R(V) = (3 E' V/(8 sqrt(pi) K_Ic))^(2/5), and of p against
 p(V) = (pi^3 K_Ic^6/(12 E' V))^(1/5). No in-situ stress (sigma_n = 0).
+
+--k K: the free cube's compliance term of penny_table.py, V(R, L) = V_S(R) (1 + K (R/L)^3); by
+Irwin-Kies (G = (p^2/2) dC/dA, C = V/p) the cube raises K_I by sqrt(1 + 2 K (R/L)^3), so the breakdown
+in the cube is p_c / sqrt(1 + 2 K (R0/L)^3) (column "p_c cube"; an estimate, not an exact solution).
 """
 import argparse
 import glob
@@ -42,7 +46,7 @@ def variable_of(log, name, default):
     return default
 
 
-def analyse(d, vmin_over_vc):
+def analyse(d, vmin_over_vc, kcube=None):
     log = os.path.join(d, "log.penny_inject")
     csv = glob.glob(os.path.join(d, "penny_inject_nR*.csv"))[0]
     s = setup_of(log)
@@ -58,7 +62,8 @@ def analyse(d, vmin_over_vc):
     ip = int(np.argmax(p))
     first = failed[0] if failed.size else p.size
     sel = (np.arange(p.size) >= first) & (V >= vmin_over_vc * Vc)
-    res = {"dir": d, "dx": s["dx"], "L": s["L"], "R0": R0, "l": s["l"], "pc": pc, "Vc": Vc,
+    pc_cube = pc / math.sqrt(1 + 2 * kcube * (R0 / s["L"]) ** 3) if kcube is not None else float("nan")
+    res = {"dir": d, "dx": s["dx"], "L": s["L"], "R0": R0, "l": s["l"], "pc": pc, "Vc": Vc, "pc_cube": pc_cube,
            "p_first": float(p[failed[0]]) if failed.size else float("nan"), "p_peak": float(p[ip]),
            "V_end_over_Vc": float(V[-1] / Vc), "R_failed_end": float(t["R_failed"][-1]),
            "n_failed": int(t["n_failed"][-1]), "n_samples": int(sel.sum()), "t": t, "Ep": Ep, "KIc": KIc}
@@ -78,17 +83,22 @@ def main():
     ap.add_argument("dirs", nargs="+")
     ap.add_argument("--vmin", type=float, default=1.3, help="growth samples from this V/V_c on (default 1.3)")
     ap.add_argument("--png", default=None)
+    ap.add_argument("--k", type=float, nargs="+", default=None,
+                    help="the cube's compliance term k of each run (penny_table.py), one value or one per run")
     a = ap.parse_args()
-    rows = [analyse(d, a.vmin) for d in a.dirs]
-    print("| run | dx mm | R0/dx | l/dx | L/R0 | p_c MPa | p first failure (err) | p peak (err) | V_end/V_c | "
-          "samples | R from V err mean (max) | R failed err mean (max) | p(V) err mean (max) |")
-    print("|" + "---|" * 13)
+    ks = a.k if a.k is None or len(a.k) == len(a.dirs) else a.k * len(a.dirs)
+    rows = [analyse(d, a.vmin, ks[i] if ks else None) for i, d in enumerate(a.dirs)]
+    print("| run | dx mm | R0/dx | l/dx | L/R0 | p_c MPa | p_c cube MPa | p first failure (err; err cube) | "
+          "p peak (err) | V_end/V_c | samples | R from V err mean (max) | R failed err mean (max) | "
+          "p(V) err mean (max) |")
+    print("|" + "---|" * 14)
     f = lambda v: "%+.1f %%" % (100 * v)
     for r in rows:
         g = lambda k: r.get(k, float("nan"))
-        print("| %s | %.2f | %.0f | %.2f | %.0f | %.4f | %.4f (%s) | %.4f (%s) | %.2f | %d | %s (%.1f %%) | %s (%.1f %%) | %s (%.1f %%) |" % (
+        print("| %s | %.2f | %.0f | %.2f | %.0f | %.4f | %.4f | %.4f (%s; %s) | %.4f (%s) | %.2f | %d | %s (%.1f %%) | %s (%.1f %%) | %s (%.1f %%) |" % (
             os.path.basename(os.path.normpath(r["dir"])), r["dx"] * 1e3, r["R0"] / r["dx"], r["l"] / r["dx"],
-            r["L"] / r["R0"], r["pc"] * 1e-6, r["p_first"] * 1e-6, f(r["p_first"] / r["pc"] - 1),
+            r["L"] / r["R0"], r["pc"] * 1e-6, r["pc_cube"] * 1e-6, r["p_first"] * 1e-6, f(r["p_first"] / r["pc"] - 1),
+            f(r["p_first"] / r["pc_cube"] - 1),
             r["p_peak"] * 1e-6, f(r["p_peak"] / r["pc"] - 1), r["V_end_over_Vc"], r["n_samples"],
             f(g("R_vol_err_mean")), 100 * g("R_vol_err_max"), f(g("R_failed_err_mean")),
             100 * g("R_failed_err_max"), f(g("p_err_mean")),
