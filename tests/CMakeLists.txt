@@ -19,7 +19,7 @@ function(sphfrac_deck_test_program name source)
 endfunction()
 
 add_executable(test_physics unit/test_physics.cpp unit/test_failure.cpp unit/test_pair_terms.cpp unit/test_failure_gmts.cpp
-  unit/test_nonlocal_bound.cpp unit/test_failure_nonlocal_shear.cpp)
+  unit/test_nonlocal_bound.cpp unit/test_failure_nonlocal_shear.cpp unit/test_failure_gmts_shear.cpp)
 target_link_libraries(test_physics PRIVATE sphfrac_core GTest::gtest_main)
 add_test(NAME unit.physics COMMAND test_physics)
 

@@ -237,7 +237,7 @@ void PairSPHFrac::init_style()
     if (!bad.empty()) error->all(FLERR, "pair sphfrac: failure {} {}", fmodel->name, bad);
     sigt_min = (sigt_min == 0.0) ? fp.sigt : MIN(sigt_min, fp.sigt);
     if (!fmodel->nonlocal) continue;
-    if (fmodel->kind == FAILURE_KIND_FailureNonlocalGmts && dim != 2)
+    if (failure_uses_gmts_window(fmodel->kind) && dim != 2)
       error->all(FLERR, "pair sphfrac: failure {} is implemented in 2D only; use failure nonlocal in 3D", fmodel->name);
     const double kic = FailureNonlocal::kic(fp, mat);
     const double boxmax = MAX(domain->xprd, MAX(domain->yprd, (dim == 3) ? domain->zprd : 0.0));
@@ -245,7 +245,7 @@ void PairSPHFrac::init_style()
       error->all(FLERR, "pair sphfrac: failure {} type {}: averaging radius R = {:.6g} (K_Ic = {:.6g}, sigma_t = "
                  "{:.6g}) exceeds the box size {:.6g}; K_Ic/sigma_t is too large for this specimen",
                  fmodel->name, t, fp.radius, kic, fp.sigt, boxmax);
-    radius_max = MAX(radius_max, fp.radius);
+    radius_max = MAX(radius_max, MAX(fp.radius, fp.radius_shear));
     if (comm->me == 0) {
       const double gf = fp.coeff[FailureNonlocal::GF];
       const double dpt = atom->mass_setflag[t] ? pow(atom->mass[t] / rho0[t], 1.0 / dim) : 0.0;
@@ -253,6 +253,9 @@ void PairSPHFrac::init_style()
                      "(K_Ic/sigma_t)^2/pi = {:.6g}, averaging radius R = {:.6g} = {:.4g} spacings\n", fmodel->name,
                      t, kic, gf > 0.0 ? fmt::format(" (from G_f = {:.6g})", gf) : std::string(),
                      material_length(kic, fp.sigt), fp.radius, dpt > 0.0 ? fp.radius / dpt : 0.0);
+      if (fp.radius_shear > 0.0)
+        utils::logmesg(lmp, "pair sphfrac: failure {} type {}: radius of the shear check's disc average R_s = {:.6g} "
+                       "= {:.4g} spacings\n", fmodel->name, t, fp.radius_shear, dpt > 0.0 ? fp.radius_shear / dpt : 0.0);
       if (fp.radius < 2.0 * h)
         error->warning(FLERR, "pair sphfrac: averaging radius {:.4g} of type {} is below the kernel support "
                        "2h = {:.4g}: the particle spacing does not resolve the material length and the "

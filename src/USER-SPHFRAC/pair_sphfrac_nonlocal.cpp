@@ -108,7 +108,7 @@ void PairSPHFrac::bin_atoms(double cut)
   const int *type = atom->type;
   const int *amask = atom->mask;
   const double *fstr = strength_factors();
-  const bool nlshear = (fmodel->kind == FAILURE_KIND_FailureNonlocalShear);
+  const bool nlshear = failure_uses_nonlocal_shear(fmodel->kind);
   for_pieces(nall, [&](int from, int to, int) {
     for (int i = from; i < to; i++) {
       if (slot[i] < 0) continue;
@@ -167,7 +167,7 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
   // failure nonlocal/shear: the Mohr-Coulomb check on the average as well, by the same argument
   // (shear_ratio: only within R of a particle whose own ratio reaches the weakest strength of any
   // type that can fail can an average reach it)
-  const bool nlshear = (fmodel->kind == FAILURE_KIND_FailureNonlocalShear);
+  const bool nlshear = failure_uses_nonlocal_shear(fmodel->kind);
   const double qhot = fstr ? hetero_fmin : 1.0;
   auto shear_hot = [&](double s1, double s3) {
     if (!nlshear) return false;
@@ -255,8 +255,11 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
       }
     });
     // failure nonlocal/gmts: the directional window average of the normal stress instead of the
-    // principal stress of the disc average (sphfrac_failure_gmts.h)
-    const bool gmts = (fmodel->kind == FAILURE_KIND_FailureNonlocalGmts);
+    // principal stress of the disc average (sphfrac_failure_gmts.h); nonlocal/gmts/shear: the same
+    // window for tension and the shear check of nonlocal/shear on a disc average of its own radius
+    // (sphfrac_failure_gmts_shear.h)
+    const bool gmts = failure_uses_gmts_window(fmodel->kind);
+    const bool gmts_shear = (fmodel->kind == FAILURE_KIND_FailureNonlocalGmtsShear);
     std::vector<std::vector<GmtsSample>> gmts_thr(gmts ? npieces : 0);
     savg.assign(6 * (size_t) nlocal, 0.0);
     chosen.assign(nall, 0.0);
@@ -314,13 +317,19 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     // pressure of a wet face of the disc added to the normal stresses: the effective stress of a
     // pressurised crack), the disc's eligible particle with the largest local s1 (localisation) and,
     // for nonlocal/gmts, the window samples of the piece
-    // (nonlocal/shear: also the disc's eligible particle with the largest shear ratio, into *bestq)
-    auto disc_average = [&](int i, int piece, const PackedAtom **bestq = nullptr) -> const PackedAtom * {
+    // (nonlocal/shear: also the disc's eligible particle with the largest shear ratio, into *bestq;
+    // nonlocal/gmts/shear: that particle within the shear disc of radius R_s, and the average over
+    // that disc into shavg)
+    auto disc_average = [&](int i, int piece, const PackedAtom **bestq = nullptr,
+                            double *shavg = nullptr) -> const PackedAtom * {
       if (gmts) gmts_thr[piece].clear();
       const FailureParams &fp = fpar[type[i]];
       const double R2 = fp.radius * fp.radius;
       double sum[6] = {0, 0, 0, 0, 0, 0}, wsum = 0.0;
       double pore = 0.0;    // the largest fluid pressure on a cut face in the disc
+      // the shear disc of nonlocal/gmts/shear (2D: xx yy zz xy)
+      const double Rs2 = gmts_shear ? fp.radius_shear * fp.radius_shear : 0.0;
+      double ssum[4] = {0, 0, 0, 0}, swsum = 0.0, spore = 0.0;
       const PackedAtom *best = nullptr, *bq = nullptr;
       const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
       int c[3];
@@ -352,7 +361,16 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
               }
               if (pj->pf > pore) pore = pj->pf;
               if (pj->elig && (!best || nonlocal_prefers(pj->s1, pj->tag, best->s1, best->tag))) best = pj;
-              if (nlshear && pj->elig && (!bq || nonlocal_prefers(pj->q, pj->tag, bq->q, bq->tag))) bq = pj;
+              if (gmts_shear) {
+                if (r2 < Rs2) {
+                  const double ws = nonlocal_weight(r2, Rs2) * pj->m / pj->rho;
+                  swsum += ws;
+                  for (int q = 0; q < 4; q++) ssum[q] += ws * pj->s[q];
+                  if (pj->pf > spore) spore = pj->pf;
+                  if (pj->elig && (!bq || nonlocal_prefers(pj->q, pj->tag, bq->q, bq->tag))) bq = pj;
+                }
+              } else if (nlshear && pj->elig && (!bq || nonlocal_prefers(pj->q, pj->tag, bq->q, bq->tag)))
+                bq = pj;
               if (gmts && r2 > 0.0)
                 gmts_thr[piece].push_back({-dx, -dy, wv, pj->s[0], pj->s[1], pj->s[3], (int) (pj - packed.data())});
             }
@@ -361,6 +379,10 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
       for (int q = 0; q < 6; q++) a[q] = sum[q] / wsum;
       if (pore > 0.0)
         for (int q = 0; q < 3; q++) a[q] += pore;
+      if (shavg) {
+        for (int q = 0; q < 6; q++) shavg[q] = (q < 4 && swsum > 0.0) ? ssum[q] / swsum : 0.0;
+        for (int q = 0; q < 3; q++) shavg[q] += spore;
+      }
       if (bestq) *bestq = bq;
       return best;
     };
@@ -371,6 +393,9 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
     std::vector<std::vector<unsigned char>> cell_rejected(plain ? npieces : 0);
     auto reject = [&](int i, int piece) -> bool {
       const FailureParams &fp = fpar[type[i]];
+      // nonlocal/gmts/shear: the shear check needs every candidate's disc average (the gate is
+      // applied to the window in the candidate loop)
+      if (gmts_shear) return false;
       if (gmts) return gmts_gate_below(s1loc[i], fstr ? fp.sigt * fstr[i] : fp.sigt, fstr ? 1.0 / fstr[i] : 1.0, fstr != nullptr, fp.sigt);
       if (!plain) return false;
       int c[3];
@@ -459,10 +484,18 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
           continue;
         }
         const PackedAtom *bestq = nullptr;    // nonlocal/shear: the largest shear ratio
-        const PackedAtom *best = disc_average(i, piece, &bestq);
+        double shavg[6];                      // nonlocal/gmts/shear: the shear disc's average
+        const PackedAtom *best = disc_average(i, piece, &bestq, gmts_shear ? shavg : nullptr);
         double *a = &savg[6 * (size_t) i];
         double s3;
-        if (gmts) {
+        if (gmts_shear &&
+            gmts_gate_below(s1loc[i], fstr ? fp.sigt * fstr[i] : fp.sigt, fstr ? 1.0 / fstr[i] : 1.0, fstr != nullptr, fp.sigt)) {
+          // the gate of nonlocal/gmts: no window maximum triggers i in tension (its crack stress, if
+          // a neighbour chooses it, comes after the choices as for a rejected candidate)
+          rejected[i] = 1;
+          in.s1avg = -HUGE_VAL;
+          if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
+        } else if (gmts) {
           double theta;
           const double amax = gmts_window_max(gmts_thr[piece].data(), gmts_thr[piece].size(), theta);
           // the gate at the particle's own strength (sigma_t times its heterogeneity factor)
@@ -494,6 +527,20 @@ template <int DIM> void PairSPHFrac::nonlocal_failure()
           principal_extremes(a, planar, in.s1avg, s3);
           in.s3avg = s3;
           if (fstr) failure_input_scale(in, 1.0 / fstr[i]);
+        }
+        if (gmts_shear) {
+          // the tension trigger chose above; the shear trigger: nonlocal/shear's check on the shear
+          // disc's average (sphfrac_failure_gmts_shear.h), choosing its largest shear ratio
+          double d1, d3;
+          principal_extremes(shavg, planar, d1, d3);
+          if (fstr) {
+            d1 *= 1.0 / fstr[i];
+            d3 *= 1.0 / fstr[i];
+          }
+          if (FailureNonlocalGmtsShear::trigger(in.s1avg, d1, d3, fp) == MODE_SHEAR && bestq)
+            chosen_shear_thr[piece].push_back(bestq->idx);
+          newmode[i] = MODE_INTACT;
+          continue;
         }
         if (nlshear) {
           // both checks on the average are triggers: the disc's particle with the largest s1

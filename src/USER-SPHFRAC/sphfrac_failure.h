@@ -61,6 +61,9 @@ struct FailureParams {
   double cphi = 1.0;      // cos and sin of the friction angle, where the criterion has one
   double sphi = 0.0;
   double radius = 0.0;    // averaging radius R of the non-local criteria, 0 for the local ones
+  // radius of the disc average of a non-local shear check that differs from radius (failure
+  // nonlocal/gmts/shear: radius is the tension window's R_w), 0 otherwise
+  double radius_shear = 0.0;
 };
 
 // what derive() may use besides the coefficients: the type's elastic constants and the geometry

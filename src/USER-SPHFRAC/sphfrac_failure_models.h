@@ -13,6 +13,7 @@
 
 #include "sphfrac_failure.h"
 #include "sphfrac_failure_gmts.h"
+#include "sphfrac_failure_gmts_shear.h"
 #include "sphfrac_failure_hoek_brown.h"
 #include "sphfrac_failure_mohr_coulomb.h"
 #include "sphfrac_failure_nonlocal.h"
@@ -22,7 +23,7 @@
 
 // every criterion, in the order of the 'failure' keyword's list (the first is the default)
 #define SPHFRAC_FAILURE_MODELS(X) X(FailureMohrCoulomb) X(FailureNonlocal) X(FailureHoekBrown) X(FailureNonlocalGmts) \
-  X(FailureNonlocalShear)
+  X(FailureNonlocalShear) X(FailureNonlocalGmtsShear)
 
 namespace SPHFRAC_NS {
 
@@ -32,6 +33,18 @@ enum FailureKind {
 #undef SPHFRAC_FAILURE_KIND
       FAILURE_NKINDS
 };
+
+// the pieces of the non-local pass a criterion uses: the directional tension window of
+// nonlocal/gmts, the non-local Mohr-Coulomb check of nonlocal/shear
+inline bool failure_uses_gmts_window(int kind)
+{
+  return kind == FAILURE_KIND_FailureNonlocalGmts || kind == FAILURE_KIND_FailureNonlocalGmtsShear;
+}
+
+inline bool failure_uses_nonlocal_shear(int kind)
+{
+  return kind == FAILURE_KIND_FailureNonlocalShear || kind == FAILURE_KIND_FailureNonlocalGmtsShear;
+}
 
 // the kernel functions of criterion kind, inlined where they are called (the stress update's
 // switch on an enum that is the same for every particle of a run)

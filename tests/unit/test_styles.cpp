@@ -117,6 +117,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"nlshear_kic_negative", "failure nonlocal/shear", "2600 17e9 0.2 1e6 3e6 30 KIc -1", "", "KIc = -1 must be > 0"},
         BadInput{"nlshear_unknown_argument", "failure nonlocal/shear", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5 broken", "", "unknown argument 'broken', allowed: KIc value, Gf value, prefailed"},
         BadInput{"nlshear_radius_beyond_box", "failure nonlocal/shear", "2600 17e9 0.2 1e6 3e6 30 KIc 1e6", "run 0\n", "exceeds the box size 0.06"},
+        BadInput{"gmts_shear_without_kic", "failure nonlocal/gmts/shear", G.c_str(), "run 0\n", "failure nonlocal/gmts/shear needs the fracture toughness of every type: add 'KIc value'"},
+        BadInput{"gmts_shear_kic_negative", "failure nonlocal/gmts/shear", "2600 17e9 0.2 1e6 3e6 30 KIc -1", "", "KIc = -1 must be > 0"},
+        BadInput{"gmts_shear_kic_and_gf", "failure nonlocal/gmts/shear", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5 Gf 5", "", "either KIc or Gf, once"},
+        BadInput{"gmts_shear_unknown_argument", "failure nonlocal/gmts/shear", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5 broken", "", "unknown argument 'broken', allowed: KIc value, Gf value, prefailed"},
+        BadInput{"gmts_shear_radius_beyond_box", "failure nonlocal/gmts/shear", "2600 17e9 0.2 1e6 3e6 30 KIc 1e6", "run 0\n", "exceeds the box size 0.06"},
+        BadInput{"gmts_shear_misspelt", "failure nonlocal/gmts/sheer", G.c_str(), "", "nonlocal/gmts/shear"},
         BadInput{"radius_beyond_box", "failure nonlocal", "2600 17e9 0.2 1e6 3e6 30 KIc 1e6", "run 0\n", "exceeds the box size 0.06; K_Ic/sigma_t is too large"},
         BadInput{"kic_with_mohr_coulomb", "", "2600 17e9 0.2 1e6 3e6 30 KIc 3e5", "run 0\n", "gives KIc, which failure mohr/coulomb does not use"},
         BadInput{"failgroup", "failgroup nogroup", "2600 17e9 0.2 1e6 3e6 30", "", "group 'nogroup' does not exist"},
@@ -412,6 +418,78 @@ TEST(NonlocalShear, CompressedPlateFailsLaterAndRestartResumesExactly)
   EXPECT_EQ(ref.mode, got.mode);
   EXPECT_LT(max_abs_diff(ref.y, got.y), 1e-15);
   EXPECT_LT(max_abs_diff(ref.syy, got.syy), 1e-12 * max_abs(ref.syy));
+}
+
+// failure nonlocal/gmts/shear is its two pieces: with the shear strength out of reach (c 1 TPa)
+// it fails as nonlocal/gmts on the pulled weak plate, bit for bit; with the tension out of reach
+// (sigma_t 1 GPa) on the compressed plate of low cohesion it fails in shear as nonlocal/shear (the
+// same disc radius, weight and localisation: same first step and count); a split run through a
+// restart file resumes it exactly
+TEST(NonlocalGmtsShear, IsGmtsInTensionAndNonlocalShearInShear)
+{
+  auto pulled = [](const std::string &failure) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, plate_commands(12, 16, 0.005, "failgroup body failure " + failure, "2600 17e9 0.2 2e4 1e12 30 KIc 3456") +
+                     PULL + "run 400\n");
+    const State st = snapshot(lmp);
+    close_lammps(lmp);
+    return st;
+  };
+  const State g = pulled("nonlocal/gmts"), gs = pulled("nonlocal/gmts/shear");
+  EXPECT_GT(count_failed(g.mode), 0);
+  EXPECT_EQ(g.mode, gs.mode);
+  EXPECT_EQ(g.y, gs.y);
+  EXPECT_EQ(g.syy, gs.syy);
+
+  const std::string kic = "KIc " + std::to_string(1e9 * std::sqrt(3 * 0.005 * M_PI / 1.1562));
+  auto plate = [&](const std::string &failure) {
+    return plate_commands(12, 16, 0.005, "failgroup body failure " + failure, "2600 17e9 0.2 1e9 0.3e6 30 " + kic) +
+        compression_commands(0.1, 2e-4);
+  };
+  auto first_failures = [](const std::string &deck, int &step, int &tensile) {
+    LAMMPS *lmp = open_lammps();
+    run_commands(lmp, deck);
+    int n = 0;
+    for (step = 0; step < 1500 && n == 0;) {
+      run_commands(lmp, "run 2\n");
+      step += 2;
+      n = (int) std::lround(evaluate(lmp, "c_st[3]") + evaluate(lmp, "c_st[4]"));
+    }
+    tensile = (int) std::lround(evaluate(lmp, "c_st[3]"));
+    close_lammps(lmp);
+    return n;
+  };
+  int step_s = 0, step_gs = 0, t_s = 0, t_gs = 0;
+  const int n_s = first_failures(plate("nonlocal/shear"), step_s, t_s);
+  const int n_gs = first_failures(plate("nonlocal/gmts/shear"), step_gs, t_gs);
+  printf("[ measured ] first shear failures: nonlocal/shear %d by step %d, nonlocal/gmts/shear %d by step %d\n", n_s,
+         step_s, n_gs, step_gs);
+  EXPECT_GT(n_gs, 0);
+  EXPECT_EQ(t_gs, 0);
+  EXPECT_EQ(step_gs, step_s);
+  EXPECT_EQ(n_gs, n_s);
+
+  const int total = step_gs + 100, split = step_gs - 20;
+  State ref, got;
+  run_split_at_restart(plate("nonlocal/gmts/shear"), total, split,
+                       "comm_modify vel yes\nneighbor 0.0015 bin\n" + compression_commands(0.1, 2e-4),
+                       tmp_path("gmtsshear.restart"), [&](LAMMPS *lmp, int stage) {
+                         if (stage == 0) ref = snapshot(lmp);
+                         if (stage == 2) got = snapshot(lmp);
+                       });
+  expect_restart_continues(ref, got);
+}
+
+TEST(Rejected3D, GmtsShearIn3D)
+{
+  LAMMPS *lmp = open_lammps();
+  const std::string msg = error_of(lmp, "units si\ndimension 3\nboundary f f f\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
+                                        "region b block 0 0.1 0 0.1 0 0.1\ncreate_box 1 b\n"
+                                        "create_atoms 1 single 0.05 0.05 0.05\nmass 1 1.0\n"
+                                        "pair_style sphfrac h 0.01 failure nonlocal/gmts/shear\n"
+                                        "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 KIc 1e4\nrun 0\n");
+  EXPECT_NE(msg.find("2D only"), std::string::npos) << msg;
+  close_lammps(lmp);
 }
 
 TEST(Rejected3D, GmtsIn3D)
