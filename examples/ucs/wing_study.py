@@ -5,6 +5,7 @@ initiation with 'sphfrac predict --closed-flaw' (LEFM/MTS and the non-local mode
 
     examples/ucs/wing_study.py [--nx 48] [--KIc 0.125e6] [--two-a 0.0254] [--beta 30,45,60]
                                [--mu 0,0.5] [--failure nonlocal/shear] [--work DIR] [--tag NAME]
+                               [--cost BETA,MU [--cost-steps N] [--cost-chunk N]]
 
 Each case is 'tools/sphfrac run --test ucs --nx NX --width 0.076 --height 0.152 --flaw 2A BETA
 --flaw-friction MU --var KIc K --var failmodel F --var crackcut yes --var stopfrac 0.7' in
@@ -17,8 +18,21 @@ length 2a of the tip (and nearer to it than to the other tip):
 - wing direction: principal axis of the wing's failures between a and 2a from the tip, from the
   loading axis;
 - width: failures of the wing per spacing of its length along its principal axis (1 = one
-  particle wide).
-Writes WORK/<tag>.csv and WORK/<tag>.md (table) and prints the table.
+  particle wide);
+- growth: the applied stress when the farthest tensile failure of the tip (within 2 flaw lengths,
+  nearer to it than to the other tip) is first 2 spacings, a, 2a and 4a from it ('*': after the
+  peak, on the falling branch); stable growth needs a rising stress between them.
+The model's predictions: 'sphfrac predict --closed-flaw' (tools/sphfraclib/predict_flaw.py): LEFM
+(MTS), the disc average of failure nonlocal / nonlocal/shear and the directional window of
+nonlocal/gmts and nonlocal/gmts/shear (window_initiation: initiation and kink), each on the
+flaw's exact elastic field.  Writes WORK/<tag>.csv and WORK/<tag>.md (table) and prints the table.
+
+--cost BETA,MU: the cost per particle-step of the toughness mode against the paper mode on that
+case's deck (run first), measured in ONE process: the deck of the case is set up in three LAMMPS
+instances (paper mode: KIc none, crackcut no; failure nonlocal/shear and the study's criterion,
+both with the case's crackcut, faces and friction), advanced alternately in chunks of --cost-chunk
+steps, each chunk timed, all for the same number of steps (default: up to the case's peak; the
+deck's stop is switched off), so that the load of a shared machine hits all alike.
 """
 
 import argparse
@@ -28,6 +42,8 @@ import math
 import os
 import subprocess
 import sys
+import tempfile
+import time
 
 import numpy as np
 
@@ -109,6 +125,18 @@ def measure(out):
             p = x0[wing] * axw[0] + y0[wing] * axw[1]
             length = (p.max() - p.min()) / dx + 1.0
             tip["width"] = float(wing.sum() / length)
+        # growth: the running farthest distance of the tensile failures of this tip
+        grow = (mode == an.MODE_TENSILE) & (r <= 2.0 * L) & (r < ro)
+        order = np.argsort(tf[grow], kind="stable")
+        tg, rg = tf[grow][order], np.maximum.accumulate(r[grow][order]) if grow.any() else np.array([])
+        tip["growth_MPa"] = []
+        for reach in (2.0 * dx, 0.5 * L, L, 2.0 * L - dx):
+            hit = np.nonzero(rg >= reach)[0]
+            if hit.size == 0:
+                tip["growth_MPa"].append(None)
+                continue
+            t_hit = float(tg[hit[0]])
+            tip["growth_MPa"].append((float(np.interp(t_hit, load["time"], load["stress"])) / 1e6, t_hit > t_peak))
         res["tips"].append(tip)
     # first failure of any mode and the mode of the failures up to the peak
     failed = (mode == an.MODE_TENSILE) | (mode == an.MODE_SHEAR)
@@ -126,6 +154,82 @@ def fmt(v, f="%.2f"):
     return "-" if v is None else f % v
 
 
+def growth_text(g):
+    """'s1 / s2 / ...' of the growth stresses, '*' after the peak."""
+    return " / ".join("-" if v is None else ("%.2f%s" % (v[0], "*" if v[1] else "")) for v in g)
+
+
+def deck_vars(out):
+    """the -var NAME VALUE pairs of a case's LAMMPS command line (summary.json)"""
+    cmd = json.load(open(os.path.join(out, "summary.json")))["lammps"]["command"]
+    v = {}
+    for k in range(len(cmd) - 2):
+        if cmd[k] == "-var":
+            v[cmd[k + 1]] = cmd[k + 2]
+    return v
+
+
+def cost(out, failure, steps, chunk):
+    """Time per particle-step of the paper mode, nonlocal/shear and the study's criterion on the
+    deck of case out, in one process (see the module doc); prints and returns the table."""
+    sys.path.insert(0, os.path.join(ROOT, "build", "python"))
+    from lammps import lammps
+    base = deck_vars(out)
+    base["data"] = os.path.join(out, base["data"])
+    base.update({"dumpevery": "0", "thermoevery": "1000000"})
+    if steps is None:
+        load = np.genfromtxt(os.path.join(out, "load.csv"), delimiter=",", names=True)
+        steps = int(load["step"][int(np.argmax(load["stress"]))])
+    modes = [("paper", {"KIc": "none", "crackcut": "no"}), ("nonlocal/shear", {"failmodel": "nonlocal/shear"})]
+    if failure != "nonlocal/shear":
+        modes.append((failure, {"failmodel": failure}))
+    src = open(os.path.join(HERE, "in.ucs")).read().splitlines()
+    setup = []
+    for line in src:
+        if line.startswith("run ") and "nmax" in line:
+            break
+        setup.append(line)
+    tmp = tempfile.mkdtemp(prefix="wing_cost_")
+    deck = os.path.join(tmp, "in.setup")
+    with open(deck, "w") as fh:
+        fh.write("\n".join(setup) + "\n")
+    inst = []
+    for name, over in modes:
+        d = os.path.join(tmp, name.replace("/", "_"))
+        os.makedirs(d)
+        os.chdir(d)
+        v = dict(base, **over)
+        args = ["-log", "none", "-screen", "none", "-nocite"]
+        for k, val in v.items():
+            args += ["-var", k, val]
+        lmp = lammps(name="sphfrac", cmdargs=args)
+        lmp.command("include %s" % deck)
+        lmp.command("unfix stop")
+        lmp.command("run 0")
+        inst.append((name, lmp))
+    natoms = int(inst[0][1].get_natoms())
+    t = {name: 0.0 for name, _ in inst}
+    done = 0
+    while done < steps:
+        n = min(chunk, steps - done)
+        for name, lmp in inst:
+            t0 = time.perf_counter()
+            lmp.command("run %d pre no post no" % n)
+            t[name] += time.perf_counter() - t0
+        done += n
+    lines = ["case %s, %d atoms, %d steps per mode (chunks of %d, alternating)" % (os.path.basename(out), natoms, steps, chunk),
+             "", "| mode | us per particle-step | ratio to paper | failed at the end |", "|---|---|---|---|"]
+    for name, lmp in inst:
+        lines.append("| %s | %.3f | %.2f | %d |" % (name, 1e6 * t[name] / (steps * natoms), t[name] / t["paper"],
+                                                   int(lmp.extract_variable("nf"))))
+    for _, lmp in inst:
+        lmp.close()
+    os.chdir(HERE)
+    text = "\n".join(lines)
+    print(text)
+    return text
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--nx", type=int, default=48)
@@ -136,8 +240,19 @@ def main():
     p.add_argument("--failure", default="nonlocal/shear")
     p.add_argument("--work", default=os.path.join(HERE, "wing_runs"))
     p.add_argument("--tag", default="wing")
+    p.add_argument("--cost", metavar="BETA,MU", help="measure the cost on this case instead of the study")
+    p.add_argument("--cost-steps", type=int, help="steps per mode (default: up to the case's peak)")
+    p.add_argument("--cost-chunk", type=int, default=500)
     a = p.parse_args()
     os.makedirs(a.work, exist_ok=True)
+    if a.cost:
+        beta, mu = (float(v) for v in a.cost.split(","))
+        out = run_case(a.work, a.failure, a.nx, a.KIc, a.two_a, beta, mu)
+        text = cost(out, a.failure, a.cost_steps, a.cost_chunk)
+        with open(os.path.join(a.work, a.tag + "_cost.md"), "w") as fh:
+            fh.write(text + "\n")
+        return
+    window = "gmts" in a.failure
     rows = []
     for beta in [float(b) for b in a.beta.split(",")]:
         for mu in [float(m) for m in a.mu.split(",")]:
@@ -145,22 +260,30 @@ def main():
             m = measure(out)
             pr = pf.predictions(a.KIc, 1e6, 0.5 * a.two_a, math.radians(beta), mu)
             init = [t["init_MPa"] for t in m["tips"] if t["init_MPa"] is not None]
+            # the criterion's own prediction: the window for the gmts criteria, else the disc
+            own = pr["window"] if window else pr["nonlocal"]
+            own_kink = pr["window_kink_deg"] if window else pr["nonlocal_crack_deg"]
             row = {"beta": beta, "mu": mu, "nx": a.nx, "dx_mm": 1e3 * m["dx"],
                    "l_over_dx": pr["l"] / m["dx"], "a_over_l": pr["a_over_l"],
                    "init_MPa": min(init) if init else None,
                    "lefm_MPa": pr["lefm"] / 1e6 if pr["lefm"] else None,
                    "nonlocal_MPa": pr["nonlocal"] / 1e6 if pr["nonlocal"] else None,
+                   "window_MPa": pr["window"] / 1e6 if pr["window"] else None,
+                   "model_MPa": own / 1e6 if own else None,
                    "first_failure": "%s %.2f" % (m.get("first_failure_mode", "-"), m.get("first_failure_MPa", float("nan"))),
                    "peak_MPa": m["peak_MPa"],
                    "kink_deg": [t["kink_deg"] for t in m["tips"]],
                    "nl_kink_deg": pr["nonlocal_crack_deg"],
+                   "window_kink_deg": pr["window_kink_deg"],
+                   "model_kink_deg": own_kink,
                    "wing_from_axis_deg": [t["wing_from_axis_deg"] for t in m["tips"]],
                    "width": [t["width"] for t in m["tips"]],
                    "n_wing": [t["n_wing"] for t in m["tips"]],
+                   "growth_MPa": [t["growth_MPa"] for t in m["tips"]],
                    "n_tensile_to_peak": m["n_tensile_to_peak"], "n_shear_to_peak": m["n_shear_to_peak"],
                    "case": m["case"]}
             row["init_over_peak"] = (row["init_MPa"] / row["peak_MPa"]) if row["init_MPa"] else None
-            row["init_over_nonlocal"] = (row["init_MPa"] / row["nonlocal_MPa"]) if (row["init_MPa"] and row["nonlocal_MPa"]) else None
+            row["init_over_model"] = (row["init_MPa"] / row["model_MPa"]) if (row["init_MPa"] and row["model_MPa"]) else None
             row["init_over_lefm"] = (row["init_MPa"] / row["lefm_MPa"]) if (row["init_MPa"] and row["lefm_MPa"]) else None
             rows.append(row)
     two = lambda v, f="%.0f": "/".join(fmt(x, f) for x in v)
@@ -170,10 +293,17 @@ def main():
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
         lines.append("| %g | %g | %.1f | %.2f | %s | %s | %s | %s | %s | %s | %.2f | %s | %s | %s | %s | %s | %d/%d |" % (
-            r["beta"], r["mu"], r["l_over_dx"], r["a_over_l"], fmt(r["init_MPa"]), fmt(r["nonlocal_MPa"]),
-            fmt(r["init_over_nonlocal"]), fmt(r["lefm_MPa"]), fmt(r["init_over_lefm"]), r["first_failure"],
-            r["peak_MPa"], fmt(r["init_over_peak"]), two(r["kink_deg"]), fmt(r["nl_kink_deg"], "%.0f"),
+            r["beta"], r["mu"], r["l_over_dx"], r["a_over_l"], fmt(r["init_MPa"]), fmt(r["model_MPa"]),
+            fmt(r["init_over_model"]), fmt(r["lefm_MPa"]), fmt(r["init_over_lefm"]), r["first_failure"],
+            r["peak_MPa"], fmt(r["init_over_peak"]), two(r["kink_deg"]), fmt(r["model_kink_deg"], "%.0f"),
             two(r["wing_from_axis_deg"]), two(r["width"], "%.2f"), r["n_tensile_to_peak"], r["n_shear_to_peak"]))
+    lines += ["", "model pred. / model kink: %s; growth (applied stress [MPa] when a tip's farthest tensile "
+              "failure is 2 dx / a / 2a / 4a from it, '*' after the peak; tip 1 | tip 2):" %
+              ("the window of nonlocal/gmts (predict_flaw.window_initiation)" if window else
+               "the disc average (predict_flaw.nonlocal_initiation)"), ""]
+    for r in rows:
+        lines.append("- beta %g mu %g: %s | %s" % (r["beta"], r["mu"], growth_text(r["growth_MPa"][0]),
+                                                  growth_text(r["growth_MPa"][1])))
     table = "\n".join(lines)
     print(table)
     with open(os.path.join(a.work, a.tag + ".md"), "w") as fh:

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import run_tool
+from sphfraclib import mixedmode as mm
 from sphfraclib import predict_flaw as pf
 from sphfraclib import toughness as tg
 
@@ -142,9 +143,49 @@ def test_cli_closed_flaw():
     assert float(row["lefm"]) == pytest.approx(pf.lefm_initiation(KIC, A, math.radians(45), 0.5),
                                                rel=1e-5)
     assert float(row["lefm_kink_deg"]) == pytest.approx(70.5288, rel=1e-5)
+    w = pf.window_initiation(KIC, SIGT, A, math.radians(45), 0.5)
+    assert float(row["window"]) == pytest.approx(w["strength"], rel=1e-5)
+    assert float(row["window_kink_deg"]) == pytest.approx(math.degrees(w["kink"]), rel=1e-5)
     stuck = dict(zip(head, lines[2].split(",")))
-    assert stuck["lefm"] == "" and stuck["nonlocal"] == ""
+    assert stuck["lefm"] == "" and stuck["nonlocal"] == "" and stuck["window"] == ""
     for bad, msg in ((["--beta", "90"], "between 0 and 90"), (["--mu", "-1"], ">= 0"),
                      (["--beta", "x"], "comma-separated"), (["--two-a", "0.002"], "exceed 3R")):
         p = run_tool("predict", "--closed-flaw", "--KIc", KIC, *bad)
         assert p.returncode == 2 and msg in p.stderr, (bad, p.stderr)
+
+
+def test_window_tends_to_the_k_field_window():
+    """The directional window of failure nonlocal/gmts on the flaw's exact field: for a >> l it
+    tends to the window on the mode-II K field (mixedmode.window_max: kink 71.7 deg, K_IIc/K_Ic
+    0.902); the far-field compression over R_w adds a term of relative size sqrt(l/a), removed by
+    extrapolating from a/l = 256 and 1024."""
+    th, v = mm.window_max(0.0, -1.0, 0.0, 1.0)
+    k_only = (1.0 / math.sqrt(math.pi)) / v          # K_IIc / K_Ic of the K-field window
+    ell = tg.material_length(KIC, SIGT)
+    b = math.radians(45.0)
+    ratio = {}
+    for aol in (256, 1024):
+        a = aol * ell
+        w = pf.window_initiation(KIC, SIGT, a, b, 0.0, n_dir=181)
+        ratio[aol] = pf.mode_ii_sif(w["strength"], b, 0.0, a) / KIC
+        if aol == 1024:
+            assert math.degrees(w["kink"]) == pytest.approx(math.degrees(th), abs=0.5)
+    assert ratio[256] > ratio[1024] > k_only
+    assert 2.0 * ratio[1024] - ratio[256] == pytest.approx(k_only, rel=0.01)
+
+
+def test_window_at_finite_flaw_and_sticking_faces():
+    """At a/l = 4 the compression that the closed faces transmit lowers the window's kink below
+    the K-field value and raises the strength above LEFM (more so with friction, which leaves
+    less shear to shed); faces that stick (mu >= tan beta) give no initiation."""
+    ell = tg.material_length(KIC, SIGT)
+    a = 4.0 * ell
+    b = math.radians(45.0)
+    w0 = pf.window_initiation(KIC, SIGT, a, b, 0.0, n_dir=181)
+    w5 = pf.window_initiation(KIC, SIGT, a, b, 0.5, n_dir=181)
+    assert 50.0 < math.degrees(w5["kink"]) < math.degrees(w0["kink"]) < 70.0
+    assert w0["strength"] > pf.lefm_initiation(KIC, a, b, 0.0)
+    assert w5["strength"] / pf.lefm_initiation(KIC, a, b, 0.5) > w0["strength"] / pf.lefm_initiation(KIC, a, b, 0.0)
+    assert pf.window_initiation(KIC, SIGT, a, b, 1.0)["strength"] is None
+    with pytest.raises(ValueError):
+        pf.window_initiation(KIC, SIGT, 0.5 * ell, b, 0.0)

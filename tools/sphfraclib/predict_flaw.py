@@ -291,11 +291,62 @@ def nonlocal_initiation(KIc, sigt, a, beta, mu, kind="bell", c=None, n_theta=240
     return out
 
 
+def window_initiation(KIc, sigt, a, beta, mu, n_phi=160, n_r=40, n_dir=181):
+    """The initiation stress of the closed flaw under the directional criterion of ``failure
+    nonlocal/gmts`` (and nonlocal/gmts/shear), its vertex at the tip (dict): l, R_w, the largest
+    window average of the normal stress per unit applied compression, its direction theta0 (polar
+    angle from the flaw plane ahead of the tip, the kink) and the strength (None when the faces
+    stick).  The window of the pair style on the flaw's exact elastic field (flaw_stress): for a
+    direction theta, the stress normal to it, n.sigma.n with n = (-sin theta, cos theta), averaged
+    with the weight (1 - r^2/R_w^2)^2 cos^6(phi - theta) r dr dphi over |phi - theta| < pi/2,
+    r < R_w = mixedmode.window_radius_factor() l (r = R_w u^2: the r^(-1/2) singularity is
+    integrated exactly); maximised over theta (n_dir directions, then a parabola).  Unlike the
+    K + T near-tip form (mixedmode.window_max) it keeps the compression normal to the flaw that
+    the closed faces transmit."""
+    from . import mixedmode as mm
+    L = tg.material_length(KIc, sigt)
+    Rw = mm.window_radius_factor() * L
+    out = {"l": L, "Rw": Rw, "strength": None, "avg_max": None, "kink": None}
+    if 2.0 * Rw >= 2.0 * a:
+        raise ValueError("the window (R_w = %.4g m) reaches the other tip of the flaw: its length "
+                         "2a = %.4g m must exceed 2 R_w" % (Rw, 2 * a))
+    if not effective_shear_factor(beta, mu) > 0.0:
+        return out
+    gd, wd = tg._gauss(n_phi)
+    d = 0.5 * math.pi * gd
+    wphi = 0.5 * math.pi * wd * np.cos(d) ** mm.WINDOW_POWER
+    gu, wu = tg._gauss(n_r)
+    u = 0.5 * (gu + 1.0)
+    r = Rw * u * u
+    wr = 0.5 * wu * (1.0 - u ** 4) ** 2 * r * (2.0 * Rw * u)
+    W = wphi[:, None] * wr[None, :]
+    wsum = float(np.sum(W))
+
+    def avg(theta):
+        phi = theta + d[:, None]
+        sxx, syy, sxy = flaw_stress(a + r[None, :] * np.cos(phi), r[None, :] * np.sin(phi), a, beta, mu, 1.0)
+        return float(np.sum(W * mm.normal_stress(sxx, syy, sxy, theta))) / wsum
+
+    ths = np.linspace(-math.pi, math.pi, n_dir, endpoint=False)
+    vals = np.array([avg(t) for t in ths])
+    k = int(np.argmax(vals))
+    vm, v0, vp = vals[(k - 1) % n_dir], vals[k], vals[(k + 1) % n_dir]
+    h = ths[1] - ths[0]
+    curv = vm - 2.0 * v0 + vp
+    off = 0.5 * (vm - vp) / curv if curv < 0.0 else 0.0
+    theta0 = ths[k] + off * h
+    v = avg(theta0)
+    out.update(avg_max=v, kink=math.atan2(math.sin(theta0), math.cos(theta0)),
+               strength=(sigt / v) if v > 0.0 else None)
+    return out
+
+
 def predictions(KIc, sigt, a, beta, mu, kind="bell", c=None):
     """LEFM and non-local predictions for one flaw (dict; angles in degrees)."""
     nl = nonlocal_initiation(KIc, sigt, a, beta, mu, kind, c)
     lefm = lefm_initiation(KIc, a, beta, mu)
     deg = lambda v: None if v is None else math.degrees(v)
+    win = window_initiation(KIc, sigt, a, beta, mu)
     out = {"a": a, "two_a": 2 * a, "beta_deg": math.degrees(beta), "mu": mu, "KIc": KIc,
            "sigt": sigt, "l": nl["l"], "a_over_l": a / nl["l"], "R": nl["R"], "c": nl["c"],
            "tau_eff_factor": effective_shear_factor(beta, mu),
@@ -304,5 +355,7 @@ def predictions(KIc, sigt, a, beta, mu, kind="bell", c=None):
                                        if lefm else None),
            "nonlocal": nl["strength"], "nonlocal_centre_deg": deg(nl["psi"]),
            "nonlocal_centre_rho_over_R": nl["rho"], "nonlocal_crack_deg": deg(nl["crack_dir"]),
-           "nonlocal_over_lefm": (nl["strength"] / lefm) if (lefm and nl["strength"]) else None}
+           "nonlocal_over_lefm": (nl["strength"] / lefm) if (lefm and nl["strength"]) else None,
+           "window": win["strength"], "window_kink_deg": deg(win["kink"]), "Rw": win["Rw"],
+           "window_over_lefm": (win["strength"] / lefm) if (lefm and win["strength"]) else None}
     return out

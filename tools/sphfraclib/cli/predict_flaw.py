@@ -62,7 +62,7 @@ def handle(args, parser, lengths):
     out = sys.stdout
     keys = ["two_a", "a_over_l", "beta_deg", "mu", "tau_eff_factor", "lefm", "lefm_kink_deg",
             "lefm_wing_from_axis_deg", "nonlocal", "nonlocal_over_lefm", "nonlocal_crack_deg",
-            "nonlocal_centre_deg", "l", "c", "R"]
+            "nonlocal_centre_deg", "window", "window_over_lefm", "window_kink_deg", "l", "c", "R", "Rw"]
     if args.csv:
         out.write(",".join(keys) + "\n")
         for r in rows:
@@ -72,20 +72,23 @@ def handle(args, parser, lengths):
     out.write("closed flaw in uniaxial compression, infinite plate: K_Ic = %.4g Pa sqrt(m), "
               "sigma_t = %.4g Pa, l = %.4g m; non-local %s average over R = %.4f l = %.4g m\n"
               % (args.KIc, args.sigt, r0["l"], args.weight, r0["c"], r0["R"]))
-    out.write("%8s %7s %6s %5s %8s %11s %6s %6s %11s %7s %8s\n"
+    out.write("%8s %7s %6s %5s %8s %11s %6s %6s %11s %7s %8s %9s %7s %7s\n"
               % ("2a [m]", "a/l", "beta", "mu", "tau_eff", "LEFM [MPa]", "kink", "wing",
-                 "non-local", "NL/LEFM", "NL kink"))
+                 "non-local", "NL/LEFM", "NL kink", "window", "W/LEFM", "W kink"))
     for r in rows:
         if r["lefm"] is None:
             out.write("%8.4g %7.3f %6.1f %5.2f %8.4f   no initiation: mu >= tan(beta), the faces "
                       "stick\n" % (r["two_a"], r["a_over_l"], r["beta_deg"], r["mu"],
                                    r["tau_eff_factor"]))
             continue
-        out.write("%8.4g %7.3f %6.1f %5.2f %8.4f %11.4f %6.1f %6.1f %11.4f %7.3f %8.1f\n"
+        out.write("%8.4g %7.3f %6.1f %5.2f %8.4f %11.4f %6.1f %6.1f %11.4f %7.3f %8.1f %9.4f %7.3f %7.1f\n"
                   % (r["two_a"], r["a_over_l"], r["beta_deg"], r["mu"], r["tau_eff_factor"],
                      r["lefm"] * 1e-6, r["lefm_kink_deg"], r["lefm_wing_from_axis_deg"],
-                     r["nonlocal"] * 1e-6, r["nonlocal_over_lefm"], r["nonlocal_crack_deg"]))
+                     r["nonlocal"] * 1e-6, r["nonlocal_over_lefm"], r["nonlocal_crack_deg"],
+                     r["window"] * 1e-6, r["window_over_lefm"], r["window_kink_deg"]))
     out.write("tau_eff = (tau - mu sigma_n)/sigma; kink: MTS angle from the flaw plane; wing: "
               "that direction from the loading axis; NL kink: normal to the averaged s1 at the "
-              "most loaded disc, from the flaw plane\n")
+              "most loaded disc, from the flaw plane; window: the directional criterion of failure "
+              "nonlocal/gmts and nonlocal/gmts/shear (R_w = %.4g m), vertex at the tip, W kink: its "
+              "direction from the flaw plane\n" % r0["Rw"])
     return 0
