@@ -230,6 +230,133 @@ def cost(out, failure, steps, chunk):
     return text
 
 
+def window_values(px, py, pv, sxx, syy, sxy, Rw, n_dir=360):
+    """(largest window average, its direction [rad]) at the particle at the origin of the
+    samples px, py (relative positions, the particle itself left out), volumes pv and stresses, with
+    the weights of the pair style (bell over R_w, cos^6 about the direction, the half disc ahead)."""
+    r2 = px * px + py * py
+    keep = (r2 > 0.0) & (r2 < Rw * Rw)
+    px, py, pv, sxx, syy, sxy = px[keep], py[keep], pv[keep], sxx[keep], syy[keep], sxy[keep]
+    wr = (1.0 - (px * px + py * py) / (Rw * Rw)) ** 2 * pv
+    ang = np.arctan2(py, px)
+    best = (-np.inf, 0.0)
+    for th in np.linspace(-math.pi, math.pi, n_dir, endpoint=False):
+        c = np.cos(ang - th)
+        w = np.where(c > 0.0, c, 0.0) ** 6 * wr
+        if w.sum() <= 0.0:
+            continue
+        sn, cs = math.sin(th), math.cos(th)
+        v = float(np.sum(w * (sxx * sn * sn + syy * cs * cs - 2.0 * sxy * sn * cs)) / w.sum())
+        if v > best[0]:
+            best = (v, th)
+    return best
+
+
+def diagnose(out, kic, sigt=1e6):
+    """The directional window at the particles next to the flaw tips in the last dump before the
+    first tensile failure, three ways: (a) predicted (window_initiation, exact field, continuous
+    quadrature, vertex at the tip), (b) the exact field sampled at the particles (vertex at the
+    particle), (c) the SPH stress of the dump; per unit applied stress, with the directions from
+    the flaw plane.  (b)/(a) is the sampling by the lattice and the offset of the tip particle,
+    (c)/(b) the error of the SPH field; prints and returns the text."""
+    import glob
+    import gzip
+    s = json.load(open(os.path.join(out, "summary.json")))
+    spec = s["specimen"]
+    dx = spec["dx"]
+    x1, y1, x2, y2 = spec["flaw"]
+    L = math.hypot(x2 - x1, y2 - y1)
+    a = 0.5 * L
+    beta = math.atan2(y2 - y1, x2 - x1)
+    if beta > 0.5 * math.pi:
+        beta -= math.pi
+    elif beta < -0.5 * math.pi:
+        beta += math.pi
+    mu = float(s.get("flaw_friction") or 0.0)
+    load = np.genfromtxt(os.path.join(out, "load.csv"), delimiter=",", names=True)
+    pr = pf.window_initiation(kic, sigt, a, abs(beta), mu)
+    Rw = pr["Rw"]
+    dumps = []
+    for f in glob.glob(os.path.join(out, "dump.ucs.*.gz")):
+        tag = os.path.basename(f).split(".")[2]
+        if tag.isdigit():
+            dumps.append((int(tag), f))
+    dumps.sort()
+    steps_t = load["step"]
+    chosen = None
+    for step, f in dumps:
+        d = an.read_dump(f)
+        if (d["columns"]["i_mode"].astype(int) == an.MODE_TENSILE).any():
+            break
+        chosen = (step, d)
+    if chosen is None:
+        return "no dump before the first failure"
+    step, d = chosen
+    c = d["columns"]
+    sig = float(np.interp(step, steps_t, load["stress"]))
+    xc, yc = 0.5 * (x1 + x2), 0.5 * (y1 + y2)
+    cb, sb = math.cos(beta), math.sin(beta)
+    # flaw axes: x' along the flaw (right tip at +a), y' normal
+    X = (c["x"] - xc) * cb + (c["y"] - yc) * sb
+    Y = -(c["x"] - xc) * sb + (c["y"] - yc) * cb
+    # stresses into the flaw axes
+    Sxx = c["d_sxx"] * cb * cb + c["d_syy"] * sb * sb + 2 * c["d_sxy"] * sb * cb
+    Syy = c["d_sxx"] * sb * sb + c["d_syy"] * cb * cb - 2 * c["d_sxy"] * sb * cb
+    Sxy = (c["d_syy"] - c["d_sxx"]) * sb * cb + c["d_sxy"] * (cb * cb - sb * sb)
+    intact = c["i_mode"].astype(int) == 1
+    vol = np.full(X.shape, dx * dx)
+    nt = load["n_tensile"]
+    first = float(load["stress"][int(np.argmax(nt > 0))]) if (nt > 0).any() else float("nan")
+    lines = ["%s: dump step %d, applied %.3f MPa (first tensile failure at %.3f MPa); R_w = %.2f mm = %.2f dx" % (
+        os.path.basename(out), step, sig / 1e6, first / 1e6, 1e3 * Rw, Rw / dx),
+        "predicted (a): window max %.4f x sigma at %.1f deg" % (pr["avg_max"], math.degrees(pr["kink"]))]
+    for side in (1.0, -1.0):
+        # the tip at x' = side a; the other tip mirrored (the field is antisymmetric about the centre)
+        Xs, Ys = side * X, side * Y
+        near = intact & (np.hypot(Xs - a, Ys) <= 1.5 * dx)
+        best = None
+        for i in np.nonzero(near)[0]:
+            sel = intact & (np.hypot(Xs - Xs[i], Ys - Ys[i]) < Rw)
+            sel[i] = False
+            px, py = Xs[sel] - Xs[i], Ys[sel] - Ys[i]
+            ex = pf.flaw_stress(Xs[sel], Ys[sel], a, abs(beta), mu, 1.0)
+            vb, tb = window_values(px, py, vol[sel], *ex, Rw)
+            # SPH stress in the mirrored axes: a rotation by pi leaves the tensor unchanged
+            vc, tcc = window_values(px, py, vol[sel], Sxx[sel], Syy[sel], Sxy[sel], Rw)
+            vc /= sig
+            # exact at the particle itself (the gate)
+            s1e = pf.principal_max(*[float(v[0]) for v in pf.flaw_stress(np.array([Xs[i]]), np.array([Ys[i]]), a, abs(beta), mu, 1.0)])[0]
+            rec = (vc, i, vb, tb, tcc, s1e)
+            if best is None or vc > best[0]:
+                best = rec
+        if best is None:
+            continue
+        vc, i, vb, tb, tcc, s1e = best
+        # sense of the polar angles: the mirrored tip's wing leaves at positive angles too
+        lines.append("tip %s, particle at (%.2f, %.2f) dx from it: (b) exact field sampled %.4f x sigma at %.1f deg, "
+                     "(c) SPH stress %.4f x sigma at %.1f deg; (b)/(a) %.3f, (c)/(b) %.3f" % (
+                         "+a" if side > 0 else "-a", (Xs[i] - a) / dx, Ys[i] / dx, vb, math.degrees(tb), vc,
+                         math.degrees(tcc), vb / pr["avg_max"], vc / vb))
+        # the SPH stress against the exact one away from the tip: the stress normal to the predicted
+        # kink direction, mean over the particles of rings about the tip within 30 deg of that direction
+        th = pr["kink"]
+        sn, cs = math.sin(th), math.cos(th)
+        rr = np.hypot(Xs - a, Ys)
+        ang = np.arctan2(Ys, Xs - a)
+        ex = pf.flaw_stress(Xs, Ys, a, abs(beta), mu, sig)
+        nn_ex = ex[0] * sn * sn + ex[1] * cs * cs - 2.0 * ex[2] * sn * cs
+        nn_sph = Sxx * sn * sn + Syy * cs * cs - 2.0 * Sxy * sn * cs
+        ring = []
+        for r0, r1 in ((0.0, 1.5), (1.5, 3.0), (3.0, 6.0), (6.0, 10.0)):
+            m = intact & (rr >= r0 * dx) & (rr < r1 * dx) & (np.abs(np.angle(np.exp(1j * (ang - th)))) < math.radians(30))
+            if m.any():
+                ring.append("%g-%g dx: SPH %.3f, exact %.3f MPa" % (r0, r1, nn_sph[m].mean() / 1e6, nn_ex[m].mean() / 1e6))
+        lines.append("  stress normal to the predicted kink direction, ahead of the tip within 30 deg of it: " + "; ".join(ring))
+    text = "\n".join(lines)
+    print(text)
+    return text
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--nx", type=int, default=48)
@@ -243,7 +370,12 @@ def main():
     p.add_argument("--cost", metavar="BETA,MU", help="measure the cost on this case instead of the study")
     p.add_argument("--cost-steps", type=int, help="steps per mode (default: up to the case's peak)")
     p.add_argument("--cost-chunk", type=int, default=500)
+    p.add_argument("--diagnose", metavar="CASE_DIR", help="the window at the tips before initiation "
+                   "of a case run with --dumpevery (predicted, exact field on the particles, SPH stress)")
     a = p.parse_args()
+    if a.diagnose:
+        diagnose(a.diagnose, a.KIc)
+        return
     os.makedirs(a.work, exist_ok=True)
     if a.cost:
         beta, mu = (float(v) for v in a.cost.split(","))
