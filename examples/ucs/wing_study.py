@@ -61,13 +61,13 @@ def case_name(failure, nx, kic, two_a, beta, mu):
     return "%s_nx%d_K%g_2a%g_b%g_mu%g" % (failure.replace("/", "_"), nx, kic, two_a, beta, mu)
 
 
-def run_case(work, failure, nx, kic, two_a, beta, mu, extra=()):
+def run_case(work, failure, nx, kic, two_a, beta, mu, extra=(), stopfrac=0.7):
     out = os.path.join(work, case_name(failure, nx, kic, two_a, beta, mu))
     if not os.path.isfile(os.path.join(out, "summary.json")):
         cmd = [sys.executable, TOOL, "run", "--test", "ucs", "--nx", str(nx), "--width", "0.076",
                "--height", "0.152", "--flaw", "%g" % two_a, "%g" % beta, "--flaw-friction", "%g" % mu,
                "--var", "KIc", "%g" % kic, "--var", "failmodel", failure, "--var", "crackcut", "yes",
-               "--var", "stopfrac", "0.7", "--out", out, "-q"] + list(extra)
+               "--var", "stopfrac", "%g" % stopfrac, "--out", out, "-q"] + list(extra)
         subprocess.run(cmd, check=True)
     return out
 
@@ -116,6 +116,16 @@ def measure(out):
         if k4.any():
             d = np.array([x0[k4].mean() - tx, y0[k4].mean() - ty])
             tip["kink_deg"] = math.degrees(math.acos(max(-1.0, min(1.0, float(d @ u) / np.linalg.norm(d)))))
+        # the same from the first failed particle of the tip (the tip particle lies up to a spacing
+        # behind or beside the geometric tip, which biases the centroid direction from the tip)
+        tip["kink_from_first_deg"] = None
+        if near.any():
+            i0 = np.nonzero(near)[0][np.argmin(tf[near])]
+            r0 = np.hypot(x0 - x0[i0], y0 - y0[i0])
+            k0 = wing & (r0 >= 1.5 * dx) & (r0 <= 4.0 * dx)
+            if k0.any():
+                d = np.array([x0[k0].mean() - x0[i0], y0[k0].mean() - y0[i0]])
+                tip["kink_from_first_deg"] = math.degrees(math.acos(max(-1.0, min(1.0, float(d @ u) / np.linalg.norm(d)))))
         far = wing & (r >= 0.5 * L)
         ax = principal_axis(x0[far], y0[far])
         if ax is not None:
@@ -205,7 +215,8 @@ def cost(out, failure, steps, chunk):
         lmp = lammps(name="sphfrac", cmdargs=args)
         lmp.command("include %s" % deck)
         lmp.command("unfix stop")
-        lmp.command("run 0")
+        # the whole range up front: fix vector (the deck's peak) sizes its storage at setup
+        lmp.command("run 0 start 0 stop %d" % steps)
         inst.append((name, lmp))
     natoms = int(inst[0][1].get_natoms())
     t = {name: 0.0 for name, _ in inst}
@@ -214,7 +225,7 @@ def cost(out, failure, steps, chunk):
         n = min(chunk, steps - done)
         for name, lmp in inst:
             t0 = time.perf_counter()
-            lmp.command("run %d pre no post no" % n)
+            lmp.command("run %d start 0 stop %d pre no post no" % (n, steps))
             t[name] += time.perf_counter() - t0
         done += n
     lines = ["case %s, %d atoms, %d steps per mode (chunks of %d, alternating)" % (os.path.basename(out), natoms, steps, chunk),
@@ -367,6 +378,8 @@ def main():
     p.add_argument("--failure", default="nonlocal/shear")
     p.add_argument("--work", default=os.path.join(HERE, "wing_runs"))
     p.add_argument("--tag", default="wing")
+    p.add_argument("--stopfrac", type=float, default=0.7, help="stop after the load fell below this fraction of "
+                   "its peak (default 0.7; the measures are up to the peak)")
     p.add_argument("--cost", metavar="BETA,MU", help="measure the cost on this case instead of the study")
     p.add_argument("--cost-steps", type=int, help="steps per mode (default: up to the case's peak)")
     p.add_argument("--cost-chunk", type=int, default=500)
@@ -388,7 +401,7 @@ def main():
     rows = []
     for beta in [float(b) for b in a.beta.split(",")]:
         for mu in [float(m) for m in a.mu.split(",")]:
-            out = run_case(a.work, a.failure, a.nx, a.KIc, a.two_a, beta, mu)
+            out = run_case(a.work, a.failure, a.nx, a.KIc, a.two_a, beta, mu, stopfrac=a.stopfrac)
             m = measure(out)
             pr = pf.predictions(a.KIc, 1e6, 0.5 * a.two_a, math.radians(beta), mu)
             init = [t["init_MPa"] for t in m["tips"] if t["init_MPa"] is not None]
@@ -405,6 +418,8 @@ def main():
                    "first_failure": "%s %.2f" % (m.get("first_failure_mode", "-"), m.get("first_failure_MPa", float("nan"))),
                    "peak_MPa": m["peak_MPa"],
                    "kink_deg": [t["kink_deg"] for t in m["tips"]],
+                   "kink_from_first_deg": [t["kink_from_first_deg"] for t in m["tips"]],
+                   "axis_from_flaw_deg": 90.0 - beta,
                    "nl_kink_deg": pr["nonlocal_crack_deg"],
                    "window_kink_deg": pr["window_kink_deg"],
                    "model_kink_deg": own_kink,
@@ -429,6 +444,11 @@ def main():
             fmt(r["init_over_model"]), fmt(r["lefm_MPa"]), fmt(r["init_over_lefm"]), r["first_failure"],
             r["peak_MPa"], fmt(r["init_over_peak"]), two(r["kink_deg"]), fmt(r["model_kink_deg"], "%.0f"),
             two(r["wing_from_axis_deg"]), two(r["width"], "%.2f"), r["n_tensile_to_peak"], r["n_shear_to_peak"]))
+    lines += ["", "kink measured from the first failed particle of each tip (to the centroid of the wing's "
+              "failures 1.5-4 dx from it), against the loading axis's angle from the flaw plane (90 - beta):", ""]
+    for r in rows:
+        lines.append("- beta %g mu %g: %s (axis %.0f, model %s)" % (r["beta"], r["mu"], two(r["kink_from_first_deg"]),
+                                                              r["axis_from_flaw_deg"], fmt(r["model_kink_deg"], "%.0f")))
     lines += ["", "model pred. / model kink: %s; growth (applied stress [MPa] when a tip's farthest tensile "
               "failure is 2 dx / a / 2a / 4a from it, '*' after the peak; tip 1 | tip 2):" %
               ("the window of nonlocal/gmts (predict_flaw.window_initiation)" if window else
