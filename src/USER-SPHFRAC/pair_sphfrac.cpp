@@ -70,7 +70,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     fpar(nullptr), prefailed(nullptr), friction(nullptr), cohesion(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), w_spacing(nullptr), inv_w_spacing(nullptr), alpha_c_mean(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
-    rstore_ok(nullptr), rstore_on(0), face_history(nullptr), fluid(nullptr), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
+    rstore_ok(nullptr), rstore_on(0), face_history(nullptr), fluid(nullptr), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_cuts(0), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
     clock_restored(0), restart_check(0), restart_format(0), spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
@@ -813,6 +813,7 @@ int PairSPHFrac::stale_bonds_in(int from, int to) const
 void PairSPHFrac::ensure_kernel_cache()
 {
   if (cache_valid) return;
+  update_near_list();    // (the crack cuts may have changed since this step's build)
   rate_prepare();
   rate_pack_range(0, atom->nlocal + atom->nghost);
   rate_range(0, list->inum, nullptr, false);

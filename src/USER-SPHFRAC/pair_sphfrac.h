@@ -194,10 +194,14 @@ class PairSPHFrac : public Pair {
   // the last build, near_j (index) and near_pos (list position) at near_off[ii] ..; built again
   // with the neighbor list and when an intact particle moved more than half the margin since
   // (then no entry left out can have come inside the support).  Where the margin leaves nothing
-  // out (near_all) it is the list itself and the positions are not watched.
+  // out (near_all) the positions are not watched.  The pairs cut by a fissure or crack are left
+  // out too (the rate loop's test, once per build instead of every step; built again when the
+  // crack cuts change); the whole list (SPHFRAC_NEARLIST=off) keeps them, and the rate loop
+  // tests them there.
   std::vector<int> near_off, near_j, near_pos;
   std::vector<double> near_x0;
   int near_epoch, near_all, near_enabled;    // near_enabled 0: environment SPHFRAC_NEARLIST=off
+  int near_cuts;                             // the near list leaves out the cut pairs
   double near_builds;    // (count; extract("near_builds"))
   // (pair_sphfrac_nearlist.cpp)
   void update_near_list();

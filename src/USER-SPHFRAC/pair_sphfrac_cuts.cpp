@@ -149,6 +149,7 @@ void PairSPHFrac::build_pair_cuts()
     }
 
   paircut.assign(pairoff[inum], 0);
+  if (near_cuts) near_epoch = -1;    // (the near list leaves out the cut pairs)
   if (faces_on()) facewho.assign(pairoff[inum], FACE_NONE);
   else facewho.clear();
   for (int ii = 0; ii < inum; ii++) {
@@ -207,6 +208,8 @@ void PairSPHFrac::build_crack_cuts()
 
   if ((int) paircut.size() != pairoff[inum]) paircut.assign(pairoff[inum], 0);
   for (auto &c : paircut) c &= ~2;
+  // where the near list leaves out the cut pairs: built again before the next rate loop
+  if (near_cuts) near_epoch = -1;
   // the face pairs of crack cuts are found again (those of fissures stay)
   if (!faces_on()) facewho.clear();
   else if ((int) facewho.size() != pairoff[inum]) facewho.assign(pairoff[inum], FACE_NONE);

@@ -93,7 +93,8 @@ void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double norm
 }
 }    // namespace
 
-// pairs of list entries iifrom .. iito-1: the interacting pairs of each i compacted in list order
+// pairs of list entries iifrom .. iito-1 (the near list's entries, update_near_list; CUTS: it may
+// hold cut pairs, the whole list, and the loop tests them): the interacting pairs of each i compacted in list order
 // (pair_count[ii] of them at pair_start[ii] ..: neighbour pair_j, list position pair_list_pos, W pair_w, (dW/dr)/r pair_dw_over_r) and,
 // with ACC, the sums of L, M and drho into a (stride AccRec<DIM>::N, i's own sums in registers,
 // j's scattered; with NEWTON also into ghost atoms)
@@ -116,7 +117,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
   int *_noalias cj = pair_j.data(), *_noalias cpos = pair_list_pos.data(), *_noalias nb = pair_count.data();
   int *_noalias cstart = pair_start.data();
   // list positions are read only with fissure/crack cuts (rechecked in the force loop) or contact
-  const bool need_pos = CUTS || contact > 0.0;
+  const bool need_pos = !seg.empty() || crackcut > 0.0 || contact > 0.0;
 
   for (int ib = iifrom; ib < iito; ib += KBLOCK) {
     const int ie = (iito - ib < KBLOCK) ? iito : ib + KBLOCK;
@@ -127,8 +128,9 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
     // the list is read, not these arrays); then the kernel on all pairs of the block in one loop
     // without branches that the compiler vectorises (square roots and divisions of several pairs
     // at once).  Not kept: outside the support (also every pair with a failed particle, FAR_AWAY,
-    // and every pair of a failed i) or cut by a fissure/crack.  (A pair at the rim, r^2 < 4h^2
-    // with W rounded to 0, is kept: it adds exact zeros.)
+    // and every pair of a failed i) or cut by a fissure/crack (left out of the near list, or with
+    // CUTS tested here).  (A pair at the rim, r^2 < 4h^2 with W rounded to 0, is kept: it adds
+    // exact zeros.)
     int cur = pairoff[ib];
     for (int ii = ib; ii < ie; ii++) {
       const int i = ilist[ii];
@@ -186,7 +188,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
 
 template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double *a, bool accumulate)
 {
-  const bool cuts = !seg.empty() || crackcut > 0.0;
+  // cut pairs to test: only where the near list holds them (SPHFRAC_NEARLIST=off)
+  const bool cuts = (!seg.empty() || crackcut > 0.0) && !near_cuts;
   const bool newton = force->newton_pair;
 #define SPHFRAC_RATE(D, N, C)                                                 \
   (accumulate ? rate_pairs<D, N, C, 1, ISA>(iifrom, iito, a) : rate_pairs<D, N, C, 0, ISA>(iifrom, iito, a))
@@ -252,6 +255,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   using FR = ForceRec<DIM, FULL>;
   const double *_noalias P = force_records;
   const int *type = atom->type;
+  const double *mass = atom->mass;    // (per type: not in the force records)
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
   const double cut2 = 4.0 * h * h;
@@ -279,7 +283,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     const bool intact_i = (mode[i] == MODE_INTACT);
     if (!intact_i && !use_contact) continue;
     const double *pi = P + (size_t) FR::N * i;
-    const ForceSide<DIM, FULL> side_i(pi);
+    const ForceSide<DIM, FULL> side_i(pi, mass[itype]);
     const PairVec<DIM> xi = vec_load<DIM>(pi + FR::X), vi = vec_load<DIM>(pi + FR::V);
     const double rhoi = pi[FR::RHO];
     const double *w_spacing_i = w_spacing[itype], *inv_w_spacing_i = inv_w_spacing[itype];
@@ -295,7 +299,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
                           double pv) SPHFRAC_LAMBDA_INLINE {
       double fw = 0.0;
       const bool has_fw = AS && artificial_stress_weight(w, w_spacing_i[jtype], inv_w_spacing_i[jtype], npow4, np, fw);
-      return pair_force<DIM, FULL>(side_i, pj, fr * d, has_fw, fw, pv);
+      return pair_force<DIM, FULL>(side_i, pj, mass[jtype], fr * d, has_fw, fw, pv);
     };
     auto apply = [&](int j, const PairVec<DIM> &fp, const PairVec<DIM> &d) SPHFRAC_LAMBDA_INLINE {
       if (TALLY) {
@@ -362,7 +366,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
             // the crack faces of a cut pair (pair_sphfrac_faces.h)
             const double dv[3] = {d[0], d[1], (DIM == 3) ? d[DIM - 1] : 0.0};
             double fv[3] = {0.0, 0.0, 0.0};
-            face_pair_force<DIM>(i, j, ii, jj, dv, r2, side_i.m / rhoi, pj[FR::M] / pj[FR::RHO], itype, jtype, fv);
+            face_pair_force<DIM>(i, j, ii, jj, dv, r2, side_i.m / rhoi, mass[jtype] / pj[FR::RHO], itype, jtype, fv);
             fp = vec_load<DIM>(fv);
           } else {
             // compression-only contact
@@ -612,7 +616,6 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
       p[FR::V + a] = v[i][a];
     }
     p[FR::RHO] = rho[i];
-    p[FR::M] = mass[type[i]];
     double A[6] = {0, 0, 0, 0, 0, 0}, R[6] = {0, 0, 0, 0, 0, 0}, T[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const bool intact = (mode[i] == MODE_INTACT);
     // 2D: xz and yz enter only the energy sums (the records take xx yy zz xy)

@@ -54,23 +54,32 @@ void PairSPHFrac::update_near_list()
   double **x = atom->x;
   const int nall = atom->nlocal + atom->nghost;
   const double rn = 2.0 * h * (1.0 + NEAR_MARGIN), rn2 = near_enabled ? rn * rn : INFINITY;
+  // the pairs cut by a fissure or crack (paircut, list-aligned) are left out of the near list, not
+  // of the whole list (SPHFRAC_NEARLIST=off: the rate loop tests them)
+  const bool cuts = !seg.empty() || crackcut > 0.0;
+  const unsigned char *cut = (near_enabled && cuts) ? paircut.data() : nullptr;
   near_off.assign(inum + 1, 0);
   near_j.resize(pairoff[inum]);
   near_pos.resize(pairoff[inum]);
-  int n = 0;
+  int n = 0, nclose = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int *jlist = firstneigh[i];
+    const unsigned char *cut_i = cut ? cut + pairoff[ii] : nullptr;
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const bool close = (dx * dx + dy * dy + dz * dz < rn2);
       near_j[n] = j;
       near_pos[n] = jj;
-      n += (dx * dx + dy * dy + dz * dz < rn2);
+      nclose += close;
+      n += close && !(cut_i && cut_i[jj]);
     }
     near_off[ii + 1] = n;
   }
-  near_all = (n == pairoff[inum]);
+  // (positions need no watch where the margin left nothing out)
+  near_all = (nclose == pairoff[inum]);
+  near_cuts = (cut != nullptr);
   if (!near_all) {
     near_x0.resize(3 * (size_t) nall);
     for (int i = 0; i < nall; i++)

@@ -21,8 +21,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -96,10 +98,11 @@ TEST(PairLoops, FusedLoopsAgreeWithGenericLoopsWithinRoundoff)
          decks.size(), nfailed, avx512 ? " and AVX-512 loops" : "", avx512 ? "AVX-512" : "AVX2 + FMA");
 }
 
-// the rate loop reads a near list (the list entries within the support plus a 2 % margin), built
-// again when an intact particle has moved half the margin: the same bits as the whole list
-// (SPHFRAC_NEARLIST=off), with builds between neighbor list builds (a block pulled fast, no
-// reneighboring) and across a crack
+// the rate loop reads a near list (the list entries within the support plus a 2 % margin, less the
+// pairs cut by fissures and cracks), built again when an intact particle has moved half the margin
+// or the crack cuts changed: the same bits as the whole list (SPHFRAC_NEARLIST=off, where the loop
+// tests the cuts), with builds between neighbor list builds (a block pulled fast, no
+// reneighboring), across a crack and in a 3D block with a disc fissure and crack cuts
 TEST(PairLoops, NearListGivesTheSameBitsAsTheWholeList)
 {
   const auto run = [](bool near, const std::string &deck, double *builds) {
@@ -120,10 +123,20 @@ TEST(PairLoops, NearListGivesTheSameBitsAsTheWholeList)
     for (const auto &sp : speeds) deck.replace(deck.find(sp.first), sp.first.size(), sp.second);
     return deck + "neigh_modify every 1000 delay 1000 check no\n";
   };
+  // a penny-shaped disc fissure across the middle of the 3D block (normal along the load)
+  const std::string disc = tmp_path("near_list_penny.discs");
+  {
+    std::ofstream out(disc);
+    out << "# sphfrac fissures: 3D discs (dim=3)\n0.015 0.025 0.0125 0 1 0 0.009\n";
+  }
+  std::string fissured = block_3d("sphfrac", true);
+  fissured.replace(fissured.find("failgroup body"), strlen("failgroup body"),
+                   "failgroup body correct full crackcut yes fissures " + disc);
   const std::vector<std::string> decks = {fast(block_3d("sphfrac", true)) + "run 300\n",
                                           fast(block_3d("sphfrac", false)) + "run 300\n",
-                                          plate_2d("sphfrac", "crackcut yes") + "run 300\n"};
-  double built_3d = 0.0;
+                                          plate_2d("sphfrac", "crackcut yes") + "run 300\n",
+                                          fast(fissured) + "run 300\n"};
+  double built_3d = 0.0, fissured_builds = 0.0;
   for (size_t d = 0; d < decks.size(); d++) {
     double bn = 0.0, bf = 0.0;
     const State a = run(true, decks[d], &bn), b = run(false, decks[d], &bf);
@@ -134,9 +147,15 @@ TEST(PairLoops, NearListGivesTheSameBitsAsTheWholeList)
       EXPECT_GE(bn, 3.0);
       built_3d = bn;
     }
+    if (d == 3) {
+      EXPECT_GT(count_failed(a.mode), 0);
+      fissured_builds = bn;
+    }
   }
-  printf("[ measured ] 3D block pulled fast (near list built %.0f times in 300 steps, one neighbor list) and 2D "
-         "plate with crack cuts: near list and whole list identical\n", built_3d);
+  std::remove(disc.c_str());
+  printf("[ measured ] 3D block pulled fast (near list built %.0f times in 300 steps, one neighbor list), 2D "
+         "plate with crack cuts, 3D block with a disc fissure and crack cuts (near list built %.0f times): near "
+         "list and whole list identical\n", built_3d, fissured_builds);
 }
 
 // the forces of every step come from the force pass; on steps that tally the virial (thermo with
