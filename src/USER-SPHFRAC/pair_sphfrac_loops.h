@@ -255,7 +255,6 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
   using FR = ForceRec<DIM, FULL>;
   const double *_noalias P = force_records;
   const int *type = atom->type;
-  const double *mass = atom->mass;    // (per type: not in the force records)
   const int *mode = atom->ivector[idx_mode];
   const int nlocal = atom->nlocal;
   const double cut2 = 4.0 * h * h;
@@ -283,7 +282,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
     const bool intact_i = (mode[i] == MODE_INTACT);
     if (!intact_i && !use_contact) continue;
     const double *pi = P + (size_t) FR::N * i;
-    const ForceSide<DIM, FULL> side_i(pi, mass[itype]);
+    const ForceSide<DIM, FULL> side_i(pi);
     const PairVec<DIM> xi = vec_load<DIM>(pi + FR::X), vi = vec_load<DIM>(pi + FR::V);
     const double rhoi = pi[FR::RHO];
     const double *w_spacing_i = w_spacing[itype], *inv_w_spacing_i = inv_w_spacing[itype];
@@ -299,7 +298,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
                           double pv) SPHFRAC_LAMBDA_INLINE {
       double fw = 0.0;
       const bool has_fw = AS && artificial_stress_weight(w, w_spacing_i[jtype], inv_w_spacing_i[jtype], npow4, np, fw);
-      return pair_force<DIM, FULL>(side_i, pj, mass[jtype], fr * d, has_fw, fw, pv);
+      return pair_force<DIM, FULL>(side_i, pj, fr * d, has_fw, fw, pv);
     };
     auto apply = [&](int j, const PairVec<DIM> &fp, const PairVec<DIM> &d) SPHFRAC_LAMBDA_INLINE {
       if (TALLY) {
@@ -366,7 +365,7 @@ int PairSPHFrac::force_pairs(int iifrom, int iito, double *_noalias f, void *thr
             // the crack faces of a cut pair (pair_sphfrac_faces.h)
             const double dv[3] = {d[0], d[1], (DIM == 3) ? d[DIM - 1] : 0.0};
             double fv[3] = {0.0, 0.0, 0.0};
-            face_pair_force<DIM>(i, j, ii, jj, dv, r2, side_i.m / rhoi, mass[jtype] / pj[FR::RHO], itype, jtype, fv);
+            face_pair_force<DIM>(i, j, ii, jj, dv, r2, side_i.m / rhoi, pj[FR::M] / pj[FR::RHO], itype, jtype, fv);
             fp = vec_load<DIM>(fv);
           } else {
             // compression-only contact
@@ -616,6 +615,7 @@ void PairSPHFrac::force_pack(int from, int to, double **v, double *esum, int esu
       p[FR::V + a] = v[i][a];
     }
     p[FR::RHO] = rho[i];
+    p[FR::M] = mass[type[i]];
     double A[6] = {0, 0, 0, 0, 0, 0}, R[6] = {0, 0, 0, 0, 0, 0}, T[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const bool intact = (mode[i] == MODE_INTACT);
     // 2D: xz and yz enter only the energy sums (the records take xx yy zz xy)

@@ -647,14 +647,14 @@ template <int DIM, int FULL> SPHFRAC_SIMD_INLINE PairVec<DIM> full_column(const 
   return vec_load<DIM>(p + ForceRec<DIM, FULL>::A + DIM * c);
 }
 
-// What the force term needs of particle i, taken once per i (its force record pi, its mass mi)
+// What the force term needs of particle i, taken once per i (its force record pi)
 template <int DIM, int FULL> struct ForceSide {
   using FR = ForceRec<DIM, FULL>;
   SymLanes<DIM> A, R;    // A: s/rho^2 (FULL: not used, see T), R: artificial stress
   PairVec<DIM> T[DIM];   // FULL: the columns of T (else not used)
   double m;
-  SPHFRAC_SIMD_INLINE ForceSide(const double *pi, double mi) :
-      A(FULL ? sym_zero<DIM>() : sym_load<DIM>(pi + FR::A)), R(sym_load<DIM>(pi + FR::R)), m(mi)
+  explicit SPHFRAC_SIMD_INLINE ForceSide(const double *pi) :
+      A(FULL ? sym_zero<DIM>() : sym_load<DIM>(pi + FR::A)), R(sym_load<DIM>(pi + FR::R)), m(pi[FR::M])
   {
     for (int c = 0; c < DIM; c++) T[c] = FULL ? full_column<DIM, FULL>(pi, c) : PairVec<DIM>{splat2(0.0), 0.0};
   }
@@ -663,17 +663,17 @@ template <int DIM, int FULL> struct ForceSide {
 // F_ij = m_i m_j (A_i + A_j + f(w) (R_i + R_j) - Pi_ij 1) . g   (correct full: A_i + A_j replaced
 // by (T_i + T_j) . g with T = (s/rho^2) B^T, general, summed by columns on the lanes of PairVec:
 // row a of the product is ((0 + t_a0 g_0) + t_a1 g_1) + t_a2 g_2, added to the rest times m_i m_j);
-// the force on i, -F_ij on j.  pj: j's force record, mj: j's mass, has_fw: whether the artificial
-// stress acts (weight fw), pv = Pi_ij.
+// the force on i, -F_ij on j.  pj: j's force record, has_fw: whether the artificial stress acts
+// (weight fw), pv = Pi_ij.
 template <int DIM, int FULL>
-SPHFRAC_SIMD_INLINE PairVec<DIM> pair_force(const ForceSide<DIM, FULL> &I, const double *pj, double mj,
+SPHFRAC_SIMD_INLINE PairVec<DIM> pair_force(const ForceSide<DIM, FULL> &I, const double *pj,
                                             const PairVec<DIM> &g, bool has_fw, double fw, double pv)
 {
   using FR = ForceRec<DIM, FULL>;
   SymLanes<DIM> A = FULL ? sym_zero<DIM>() : I.A + sym_load<DIM>(pj + FR::A);
   if (has_fw) sym_add_scaled(A, fw, I.R + sym_load<DIM>(pj + FR::R));
   sym_sub_diagonal(A, pv);
-  const double mm = I.m * mj;
+  const double mm = I.m * pj[FR::M];
   PairVec<DIM> f = sym_times_scaled(mm, A, g);
   if (FULL) {
     v2d sxy = splat2(0.0);

@@ -47,19 +47,17 @@ struct CorrRec {
 template <int DIM> struct CorrAcc {
   static constexpr int M = 0, N = (DIM == 3) ? 8 : 4;
 };
-// force loop: position, velocity, rho, the per-atom tensor A (s/rho^2, symmetric: 2D xx yy xy,
-// 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM by columns) and the
-// artificial stress (symmetric).  The mass is the type's (the loops read type[j] anyway), not in
-// the record: so x to A of correct full fit the first two cache lines in 3D too
+// force loop: position, velocity, rho, mass, the per-atom tensor A (s/rho^2, symmetric: 2D xx yy
+// xy, 3D xx yy zz xy xz yz; correct full: (s/rho^2) B^T, general DIM x DIM by columns) and the
+// artificial stress (symmetric)
 template <int DIM, int FULL = 0> struct ForceRec {
   static constexpr int NT = (DIM == 2) ? 3 : 6;
   static constexpr int NA = FULL ? DIM * DIM : NT;
-  // 3D: records padded to a multiple of 64 bytes, so that x to A (the force loop's fields of every
-  // pair) lie in the first two cache lines of each (the arrays are 64-byte aligned), the artificial
-  // stress (read for compressed pairs only) after them
-  static constexpr int X = 0, V = DIM, RHO = 2 * DIM, A = 2 * DIM + 1, R = A + NA,
+  // 3D: records padded to a multiple of 64 bytes, so that x to A (the force loop's fields) lie in
+  // the first two cache lines of each (the arrays are 64-byte aligned; correct full: T's last
+  // value in the third)
+  static constexpr int X = 0, V = DIM, RHO = 2 * DIM, M = 2 * DIM + 1, A = 2 * DIM + 2, R = A + NA,
                        N = (DIM == 3) ? (R + NT + 7) / 8 * 8 : R + NT;
-  static_assert(DIM == 2 || A + NA <= 16, "3D: x to A in two cache lines");
 };
 // the first element at or after p on a 64-byte boundary (the packed records start there: a 64-byte
 // rate record is one cache line, a 128-byte accumulator record two; the array has 8 spare

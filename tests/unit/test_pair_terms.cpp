@@ -174,14 +174,17 @@ template <int DIM, int W> void check_correction_sums_agree()
     EXPECT_EQ(got[k], one[k]) << W << " lanes, field " << field << " of atom " << atom;
   }
 }
-// two force records of layout FR with random entries
-template <class FR> void random_force_records(std::mt19937 &gen, double *pi, double *pj)
+// two force records of layout FR with random entries and masses mi, mj
+template <class FR>
+void random_force_records(std::mt19937 &gen, double *pi, double *pj, double mi, double mj)
 {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < FR::N; k++) {
     pi[k] = u(gen);
     pj[k] = u(gen);
   }
+  pi[FR::M] = mi;
+  pj[FR::M] = mj;
 }
 }    // namespace
 
@@ -202,11 +205,11 @@ TEST(PairTerms, FullCorrectionForceTermFollowsTheFormula)
   std::mt19937 gen(5);
   using FR = ForceRec<3, 1>;
   double pi[FR::N], pj[FR::N];
-  random_force_records<FR>(gen, pi, pj);
-  const ForceSide<3, 1> side(pi, 2.0);
+  random_force_records<FR>(gen, pi, pj, 2.0, 3.0);
+  const ForceSide<3, 1> side(pi);
   const PairVec<3> g = vec_load<3>(pi + FR::X) - vec_load<3>(pj + FR::X);
   const double fw = 0.7, pv = 0.3;
-  const PairVec<3> f = pair_force<3, 1>(side, pj, 3.0, g, true, fw, pv);
+  const PairVec<3> f = pair_force<3, 1>(side, pj, g, true, fw, pv);
   const int idx[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
   for (int a = 0; a < 3; a++) {
     double sum = 0.0;
@@ -222,10 +225,10 @@ TEST(PairTerms, FullCorrectionForceTermFollowsTheFormula)
   // 2D: T 2 x 2 by columns
   using F2 = ForceRec<2, 1>;
   double qi[F2::N], qj[F2::N];
-  random_force_records<F2>(gen, qi, qj);
-  const ForceSide<2, 1> side2(qi, 1.5);
+  random_force_records<F2>(gen, qi, qj, 1.5, 0.5);
+  const ForceSide<2, 1> side2(qi);
   const PairVec<2> g2 = vec_load<2>(qi + F2::X) - vec_load<2>(qj + F2::X);
-  const PairVec<2> f2 = pair_force<2, 1>(side2, qj, 0.5, g2, false, 0.0, pv);
+  const PairVec<2> f2 = pair_force<2, 1>(side2, qj, g2, false, 0.0, pv);
   for (int a = 0; a < 2; a++) {
     double sum = 0.0;
     for (int c = 0; c < 2; c++)
@@ -259,11 +262,11 @@ TEST(PairTerms, ForceTermFollowsTheFormula)
   std::mt19937 gen(3);
   using FR = ForceRec<3, 0>;
   double pi[FR::N], pj[FR::N];
-  random_force_records<FR>(gen, pi, pj);
-  const ForceSide<3, 0> side(pi, 2.0);
+  random_force_records<FR>(gen, pi, pj, 2.0, 3.0);
+  const ForceSide<3, 0> side(pi);
   const PairVec<3> g = vec_load<3>(pi + FR::X) - vec_load<3>(pj + FR::X);
   const double fw = 0.7, pv = 0.3;
-  const PairVec<3> f = pair_force<3, 0>(side, pj, 3.0, g, true, fw, pv);
+  const PairVec<3> f = pair_force<3, 0>(side, pj, g, true, fw, pv);
   // the symmetric tensor (layout xx yy zz xy xz yz) as a matrix
   const int idx[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
   for (int a = 0; a < 3; a++) {
@@ -276,7 +279,7 @@ TEST(PairTerms, ForceTermFollowsTheFormula)
     EXPECT_NEAR(f[a], 6.0 * sum, 1e-14 * 6.0 * 10.0) << "component " << a;
   }
   // without the artificial stress the weight is not used
-  const PairVec<3> f0 = pair_force<3, 0>(side, pj, 3.0, g, false, 1e300, pv);
+  const PairVec<3> f0 = pair_force<3, 0>(side, pj, g, false, 1e300, pv);
   EXPECT_TRUE(std::isfinite(f0[0]) && std::isfinite(f0[1]) && std::isfinite(f0[2]));
 }
 
