@@ -89,7 +89,9 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   bonds_stale = 1;
   rate_records = force_records = corr_pk = nullptr;    // (rate_prepare, force_prepare, correction_pass)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
-  for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
+  for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = idx_x0[k] = -1;
+  idx_x0set = -1;
+  comm_crackscale = 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -860,6 +862,10 @@ int PairSPHFrac::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_fla
     for (int ii = 0; ii < n; ii++) buf[m++] = f[list_[ii]];
     return m;
   }
+  if (comm_crackscale) {
+    for (int ii = 0; ii < n; ii++) buf[m++] = crack_scale[list_[ii]];
+    return m;
+  }
   for (int ii = 0; ii < n; ii++) {
     const int j = list_[ii];
     buf[m++] = mode[j];
@@ -889,6 +895,10 @@ void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
     for (int i = first; i < last; i++) f[i] = buf[m++];
     return;
   }
+  if (comm_crackscale) {
+    for (int i = first; i < last; i++) crack_scale[i] = buf[m++];
+    return;
+  }
   for (int i = first; i < last; i++) {
     mode[i] = (int) buf[m++];
     rho[i] = buf[m++];
@@ -906,6 +916,10 @@ int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
   const int st = acc_stride();
   int m = 0;
   const int last = first + n;
+  if (comm_crackscale) {
+    for (int i = first; i < last; i++) buf[m++] = crack_scale[i];
+    return m;
+  }
   if (comm_chosen) {
     for (int i = first; i < last; i++) {
       buf[m++] = chosen[i];
@@ -933,6 +947,10 @@ void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
 {
   const int st = acc_stride();
   int m = 0;
+  if (comm_crackscale) {
+    for (int ii = 0; ii < n; ii++) crack_scale[list_[ii]] += buf[m++];
+    return;
+  }
   if (comm_chosen) {
     for (int ii = 0; ii < n; ii++) {
       chosen[list_[ii]] += buf[m++];

@@ -163,6 +163,21 @@ class PairSPHFrac : public Pair {
   class FixSPHFracFluid *fluid;
   bool faces_on() const { return faces > 0.0 || fluid != nullptr; }
   void faces_init();
+  // the initial positions of the atoms (fix property/atom of its own, restored from a restart file;
+  // set at the first init that finds an atom without them): the reference of the opening that
+  // the volume of a wet crack cut counts (sphfrac_crackface.h); only with fix sphfrac/fluid
+  // inject, failure and crack cuts (idx_x0[0] < 0 otherwise)
+  static constexpr const char *INITIAL_FIX_ID = "SPHFRAC_INITIAL";
+  int idx_x0[3], idx_x0set;
+  void initial_positions_init();
+  // per atom (local + ghost): the sum of the area shares of the face pairs of its crack cut, then
+  // the factor crack_face_scale() of the fluid's force and volume on them (set by faces_prepare
+  // with fix sphfrac/fluid inject and crack cuts, empty otherwise)
+  std::vector<double> crack_scale;
+  int comm_crackscale;    // forward / reverse comm of crack_scale only
+  void crack_face_scales();
+  bool face_pair_area(int i, int j, const double *d, double r2, const double *hv, const double *nraw, double *n,
+                      double &a) const;
   void build_face_list();
   void faces_prepare(int setup);
   void faces_measure();

@@ -53,7 +53,8 @@ void PairSPHFrac::face_pair_force(int i, int j, int ii, int jj, const double *d,
     const double p = (who >= 0) ? fluid->pressure_of(who)
                                 : (fluid->injecting() && fluid->particle_wet(-(who + 2))) ? fluid->cluster_pressure()
                                                                                           : 0.0;
-    if (p != 0.0) face_pressure(DIM, n, p, a, f);
+    // on a crack cut over the area shares scaled to the crack's area (crack_face_scales)
+    if (p != 0.0) face_pressure(DIM, n, p, (who >= 0 || crack_scale.empty()) ? a : a * crack_scale[-(who + 2)], f);
   }
   for (int k = 0; k < DIM; k++) fp[k] = f[k];
 }

@@ -19,7 +19,17 @@
    kernel's half-space fraction is 1/2 on the plane), so sum a_ij = A
    (square lattice, cubic spline: 0.991 A at h = 1.2 dx, 1.011 A at 1.3 dx).
    The same a weights the volume of the opening, V = sum a_ij max(u_n, 0),
-   the work conjugate of p (the pressure's work is p dV).
+   the work conjugate of p (the pressure's work is p dV).  The opening of
+   the volume of a crack cut (a pair cut because a particle failed) is
+   measured from the pair's relative position in the initial configuration,
+   not from the one at cutting: the stretch the pair had reached as an
+   intact bond before its particle failed is part of the crack's opening
+   (a preset fissure's pairs take their reference in the initial
+   configuration too).  The fluid's pressure force and volume of a crack
+   cut use the area shares scaled per failed particle to sum to the crack
+   plane's area in its cell (crack_face_scale).  The contact keeps the reference at cutting, so that
+   a cut under compression starts from the force it carried, not from a
+   penalty closure of its elastic strain.
    Every force here is f on i, -f on j (antisymmetric under i <-> j, since
    n, u and the slip change sign with the pair's orientation): momentum is
    conserved exactly; the penalty is elastic (conservative) and the
@@ -88,6 +98,44 @@ inline double face_opening(int dim, const double *n, const double *u)
   double un = 0.0;
   for (int k = 0; k < dim; k++) un += u[k] * n[k];
   return un;
+}
+
+// the normal opening (d - X0) . n of a pair with the current separation d = x_i - x_j since the
+// relative position X0 = x0_i - x0_j of its ends in another configuration (x0: their positions
+// there); along a periodic dimension (periodic[k] != 0, period prd[k]) X0 is taken as the image
+// nearest to d, since a ghost's x0 is its owner's, not shifted with the ghost
+inline double face_opening_since(int dim, const double *n, const double *d, const double *x0i, const double *x0j,
+                                 const double *prd, const int *periodic)
+{
+  double un = 0.0;
+  for (int k = 0; k < dim; k++) {
+    double X0 = x0i[k] - x0j[k];
+    if (periodic[k] && prd[k] > 0.0) X0 += prd[k] * std::round((d[k] - X0) / prd[k]);
+    un += (d[k] - X0) * n[k];
+  }
+  return un;
+}
+
+// the area of the crack plane (unit normal n) through the centre of a failed particle's cell, a
+// square (2D: length per unit thickness) or cube of side dp: dp / max|n_k| in 2D (exact), and
+// dp^2 / max|n_k| in 3D (exact where the section is a parallelogram, i.e. the plane meets only
+// the four faces parallel to the largest normal component's axis)
+inline double crack_cell_area(int dim, const double *n, double dp)
+{
+  double nmax = 0.0;
+  for (int k = 0; k < dim; k++) nmax = std::fmax(nmax, std::fabs(n[k]));
+  if (!(nmax > 0.0)) return 0.0;
+  return ((dim == 3) ? dp * dp : dp) / nmax;
+}
+
+// the factor of the area shares of the face pairs of one failed particle's crack cut, so that they
+// sum to the crack's area in its cell: A_cell / sum a_ij (0 where no pair is cut).  The cut pairs
+// of a crack through a failed particle skip its row, so they have a longer reach than the pairs
+// across a fissure between two rows and their kernel shares sum to a fraction of the area only
+// (cubic spline, square lattice, h = 1.2 dx: 0.057 A, against 0.991 A across a fissure)
+inline double crack_face_scale(double cell_area, double area_sum)
+{
+  return (area_sum > 0.0) ? cell_area / area_sum : 0.0;
 }
 
 // the contact force on i of a cut pair (area share a, normal n, relative displacement u since the

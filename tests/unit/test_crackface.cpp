@@ -170,6 +170,64 @@ TEST(FaceGeometry, OrientAlongReference)
   EXPECT_FALSE(face_orient(2, zero, x0, n));
 }
 
+TEST(FaceGeometry, OpeningSinceTheInitialConfiguration)
+{
+  // a pair 2 spacings apart across a horizontal cut, stretched by 1e-6 since x0
+  const double n[3] = {0, 1, 0}, d[3] = {0.001, 0.010001, 0};
+  const double x0i[3] = {0.05, 0.005, 0}, x0j[3] = {0.049, -0.005, 0};
+  const double prd[3] = {1.0, 1.0, 0.01};
+  const int none[3] = {0, 0, 0}, all[3] = {1, 1, 1};
+  EXPECT_NEAR(face_opening_since(2, n, d, x0i, x0j, prd, none), 1e-6, 1e-15);
+  EXPECT_NEAR(face_opening_since(2, n, d, x0i, x0j, prd, all), 1e-6, 1e-15);
+  // j is a periodic image across y: its x0 is its owner's, one period away
+  const double x0j_image[3] = {0.049, -0.005 + 1.0, 0};
+  EXPECT_NEAR(face_opening_since(2, n, d, x0i, x0j_image, prd, all), 1e-6, 1e-12);
+  EXPECT_NEAR(face_opening_since(2, n, d, x0i, x0j_image, prd, none), 1.0 + 1e-6, 1e-12);
+  // 3D: only the normal component counts
+  const double n3[3] = {0, 0, 1}, d3[3] = {0.3, -0.2, 0.0102};
+  const double a3[3] = {0.1, 0.1, 0.01}, b3[3] = {0.0, 0.2, 0.0};
+  EXPECT_NEAR(face_opening_since(3, n3, d3, a3, b3, prd, none), 0.0002, 1e-15);
+}
+
+TEST(FaceGeometry, CrackCellAreaAndFaceScale)
+{
+  const double dp = 0.006;
+  const double ny[3] = {0, 1, 0}, diag[3] = {M_SQRT1_2, M_SQRT1_2, 0};
+  EXPECT_DOUBLE_EQ(crack_cell_area(2, ny, dp), dp);
+  // a 45-degree crack crosses the square cell along its diagonal
+  EXPECT_NEAR(crack_cell_area(2, diag, dp), std::sqrt(2.0) * dp, 1e-15);
+  const double nz[3] = {0, 0, -1}, tilt[3] = {0.6, 0, 0.8};
+  EXPECT_DOUBLE_EQ(crack_cell_area(3, nz, dp), dp * dp);
+  // a plane tilted about y meets the cube in a rectangle dp x dp / 0.8
+  EXPECT_NEAR(crack_cell_area(3, tilt, dp), dp * dp / 0.8, 1e-18);
+  const double zero[3] = {0, 0, 0};
+  EXPECT_EQ(crack_cell_area(2, zero, dp), 0.0);
+  EXPECT_DOUBLE_EQ(crack_face_scale(dp, 0.25 * dp), 4.0);
+  EXPECT_EQ(crack_face_scale(dp, 0.0), 0.0);
+}
+
+// the face-area weights of the pairs across a straight crack through a removed lattice row (the
+// crack cut of a line of failed particles), per unit length
+TEST(FacePressure, CutThroughAFailedRowHasAFractionOfTheArea)
+{
+  const double dx = 1.0, h = 1.2 * dx, norm = kernel_norm(KERNEL_CUBIC, 2, h);
+  double sum = 0.0;
+  for (int a = 1; a <= 4; a++)
+    for (int b = 1; b <= 4; b++)
+      for (int c = -5; c <= 5; c++) {
+        const double dy = a + b, r = std::hypot(dy, (double) c);
+        double w, dw;
+        kernel_eval(KERNEL_CUBIC, r / h, norm, 1.0 / h, w, dw);
+        sum += face_area_weight(dx * dx, dx * dx, dw, r, dy);
+      }
+  printf("[ measured ] face area weights across a failed row, cubic spline, h = 1.2 dx: %.4f of the length\n", sum);
+  EXPECT_LT(sum, 0.1);
+  EXPECT_GT(sum, 0.0);
+  // scaled to the cell's crack area, the pressure force of each failed particle is p dx
+  const double ny[3] = {0, 1, 0};
+  EXPECT_NEAR(crack_face_scale(crack_cell_area(2, ny, dx), sum) * sum, dx, 1e-15);
+}
+
 // ---- decks -------------------------------------------------------------------------------
 
 static std::string write_fissure(const std::string &name, const std::string &line)

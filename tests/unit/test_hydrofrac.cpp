@@ -182,6 +182,53 @@ TEST(Inject, PressureFollowsTheVolumeBalanceAndTheCrackGrows)
   close_lammps(lmp);
 }
 
+// a crack of failed particles (a row, their crack cuts) carries the fluid's pressure on the area of
+// its cells: the notch of half-length 10 spacings extended by 4 failed particles on each side (on the
+// row just above the notch, strength out of reach so that nothing else fails) takes the same injected
+// volume at about the pressure of a preset notch of half-length 14 spacings.  The pairs across a
+// failed row skip the row: their kernel shares sum to 6 % of the crack's area (cubic spline, h =
+// 1.2 dx), and without the scaling of crack_face_scale the row crack is stiffer (measured: pressure
+// +19.6 %, volume -6.0 %, against -6.6 % and +2.0 % with it)
+static double pressure_after_injection(const std::string &fissure, bool failed_row, double &V)
+{
+  const std::string file = tmp_path(failed_row ? "hydro_row_notch.fissures" : "hydro_row_long.fissures");
+  FILE *fp = fopen(file.c_str(), "w");
+  fprintf(fp, "%s\n", fissure.c_str());
+  fclose(fp);
+  LAMMPS *lmp = open_lammps();
+  std::string deck = "units si\ndimension 2\nboundary f f p\natom_style atomic\natom_modify map array\n"
+                     "comm_modify vel yes\nnewton on\nlattice sq 0.005 origin 0.5 0.5 0\n"
+                     "region box block -20 20 -20 20 -0.5 0.5\ncreate_box 1 box\ncreate_atoms 1 box\n"
+                     "mass 1 0.065\n"
+                     "pair_style sphfrac h 0.006 plane strain failure nonlocal crackcut yes fissures " + file +
+                     " faces 10\npair_coeff 1 1 2600 17e9 0.2 1e9 3e9 30 KIc 0.3e9 friction 0.6\n"
+                     "neighbor 0.0015 bin\ntimestep 5.4e-7\nrun 0\n";
+  if (failed_row)
+    deck += "region ext block -0.0701 0.0701 0.002 0.003 -1 1 units box\n"
+            "region mid block -0.0501 0.0501 0.002 0.003 -1 1 units box\n"
+            "group ext region ext\ngroup mid region mid\ngroup row subtract ext mid\n"
+            "set group row i_mode 3\nset group row d_cny 1.0\n";
+  deck += "fix fluid all sphfrac/fluid inject 1 4e-4 modulus 2.2e9 storage 2e-3\nfix nve all nve\n"
+          "fix damp all sphfrac/viscous 5614\nrun 2500\n";
+  run_commands(lmp, deck);
+  V = evaluate(lmp, "f_fluid[2]");
+  const double p = evaluate(lmp, "f_fluid[1]");
+  if (failed_row) EXPECT_EQ(evaluate(lmp, "f_fluid[4]"), 8.0) << "the 8 failed particles should be wet";
+  close_lammps(lmp);
+  return p;
+}
+
+TEST(Inject, FailedRowCarriesThePressureOfItsLength)
+{
+  double Vrow, Vlong;
+  const double prow = pressure_after_injection("-0.05 0 0.05 0", true, Vrow);
+  const double plong = pressure_after_injection("-0.07 0 0.07 0", false, Vlong);
+  printf("[ measured ] notch + failed rows against the preset notch of that length: p %.4g vs %.4g MPa (%+.1f %%), "
+         "V %.4g vs %.4g m^2\n", prow * 1e-6, plong * 1e-6, 100.0 * (prow / plong - 1.0), Vrow, Vlong);
+  EXPECT_NEAR(prow / plong, 1.0, 0.12);
+  EXPECT_NEAR(Vrow / Vlong, 1.0, 0.04);
+}
+
 TEST(Inject, MomentumIsConserved)
 {
   // the pressure pushes the two faces of each pair apart by equal and opposite forces: a free
