@@ -55,7 +55,10 @@ def test_formulas_are_consistent():
     (["--fluid-modulus", "0"], "--fluid-modulus must be > 0"),
     (["--storage", "-1"], "--storage must be >= 0"),
     (["--insitu", "1e6", "nan"], "compressive in-situ stresses"),
-    (["--scheme", "C2"], "does not apply to --test hydrofrac"),
+    (["--flaw", "0.05", "30"], "does not apply to --test hydrofrac"),
+    (["--face-stiffness", "2", "--friction", "0.5"], "--face-stiffness does not apply to --test hydrofrac"),
+    (["--friction", "-0.1"], "friction coefficient must be a finite number >= 0"),
+    (["--scheme", "Z9"], "Z9"),
     (["--diameter", "0.05"], "does not apply to --test hydrofrac"),
     (["--var", "Q", "1"], "set by sphfrac run --test hydrofrac"),
 ])
@@ -96,3 +99,144 @@ def test_small_injection_run(tmp_path):
                                                  rel=1e-3)
     # breakdown of the right order at this coarse spacing (l = 12.7 mm, dx = 15 mm)
     assert 0.5 < s["breakdown_pressure_Pa"] / s["breakdown_pressure_lefm_Pa"] < 2.0
+
+
+# ---------------------------------------------------------------- natural fissures
+
+
+def _lattice(n=40, dx=0.01):
+    c = (np.arange(n) + 0.5) * dx - 0.5 * n * dx
+    x, y = np.meshgrid(c, c)
+    return x.ravel(), y.ravel()
+
+
+def test_segment_opening_of_a_displacement_jump():
+    # a vertical cut at x = 0.1 (between the lattice columns 0.095 and 0.105) opened by w: every bin
+    # along it reads w; the strain of a uniform field does not add to it beyond its 1-spacing span
+    dx = 0.01
+    x, y = _lattice(dx=dx)
+    w = 3e-6
+    ux = np.where(x > 0.1, 0.5 * w, -0.5 * w) + 1e-5 * x
+    uy = np.zeros_like(x)
+    t, op = hf.segment_opening(x, y, ux, uy, (0.1, -0.1, 0.1, 0.1), dx)
+    assert t.size == 18
+    assert np.allclose(op, w + 1e-5 * dx, rtol=1e-9)
+    # the sign does not depend on the direction of the segment; masked particles do not count
+    _, op2 = hf.segment_opening(x, y, ux, uy, (0.1, 0.1, 0.1, -0.1), dx)
+    assert np.allclose(op2, op)
+    mask = ~((np.abs(x - 0.095) < 1e-9) & (np.abs(y - 0.005) < 1e-9))
+    ux2 = ux.copy()
+    ux2[~mask] = -1e-3
+    _, op3 = hf.segment_opening(x, y, ux2, uy, (0.1, -0.1, 0.1, 0.1), dx, mask)
+    assert op3.size == 17 and np.allclose(op3, w + 1e-5 * dx, rtol=1e-9)   # that bin is left out
+    # too short for a bin
+    assert hf.segment_opening(x, y, ux, uy, (0.1, 0, 0.1, 0.015), dx)[0].size == 0
+
+
+def test_path_intersection():
+    assert hf.path_intersection((0.1, -0.1, 0.1, 0.1), 0.05) == (pytest.approx(0.1), 1)
+    assert hf.path_intersection((-0.2, -0.1, -0.1, 0.1), 0.05) == (pytest.approx(-0.15), -1)
+    assert hf.path_intersection((0.0, -0.1, 0.0, 0.1), 0.05) is None     # across the notch
+    assert hf.path_intersection((0.1, 0.01, 0.2, 0.05), 0.05) is None    # above the path
+    assert hf.path_intersection((0.1, 0.02, 0.2, 0.02), 0.05) is None    # parallel
+
+
+@pytest.mark.parametrize("far,opened,expect", [
+    ("none", False, "arrested"),
+    ("none", True, "turned"),
+    ("straight", False, "crossed"),
+    ("straight", True, "crossed"),
+    ("offset", False, "crossed_offset"),
+    ("offset", True, "turned"),
+    ("short", False, "not_reached"),
+])
+def test_classify_interaction(far, opened, expect):
+    # notch a0 = 0.05, fissure at x = 0.1 at 60 deg (length 0.2), the wing failed along y = -0.005
+    dx = 0.01
+    x, y = _lattice(dx=dx)
+    import sphfraclib.specimen.fissures2d as f2
+    seg = f2.endpoints(0.1, 0.0, 0.2, 60.0)
+    row = np.abs(y + 0.005) < 1e-9
+    xmax = 0.07 if far == "short" else 0.1
+    # distance of each lattice point from the fissure line, positive away from the notch centre
+    n = np.array([math.sin(math.radians(60)), -math.cos(math.radians(60))])
+    s = (x - 0.1) * n[0] + y * n[1]
+    failed = row & (x > 0.05) & (s < 0) & (x < xmax)
+    if far == "straight":
+        failed |= row & (s > 0) & (x < 0.16)
+    elif far == "offset":
+        # a crack from the upper end of the fissure (0.15, 0.087), going on along +x
+        failed |= (np.abs(y - 0.085) < 1e-9) & (x > 0.15) & (x < 0.21)
+    r = hf.classify_interaction(x, y, failed, seg, 0.05, dx, opened)
+    assert r["outcome"] == expect, r
+    assert r["wing"] == 1 and r["intersection"][0] == pytest.approx(0.1)
+    if far == "offset":
+        assert r["tip_branch"] and r["far_offset_m"] > 0.05
+    if far == "straight":
+        assert r["far_offset_m"] <= 3 * dx and r["far_depth_m"] >= 2.5 * dx
+    # a fissure off the path is not classified
+    assert hf.classify_interaction(x, y, failed, (0.1, 0.02, 0.2, 0.1), 0.05, dx, opened) is None
+
+
+def test_natural_fissures_from_a_list_and_a_preset(tmp_path):
+    import argparse
+    f = tmp_path / "nat.csv"
+    f.write_text("xc,yc,length,angle_deg\n0.09,0,0.2,90\n-0.09,0,0.2,120\n")
+    args = argparse.Namespace(scheme=None, seed=1, generator=None, fissure_list=str(f))
+    segs = hf.natural_fissures(args, 0.6, 100)
+    assert len(segs) == 2
+    assert segs[0] == pytest.approx((0.09, -0.1, 0.09, 0.1), abs=1e-12)
+    text = hf.fissure_file_text(0.06, segs)
+    rows = [ln.split() for ln in text.splitlines() if not ln.startswith("#")]
+    assert [float(v) for v in rows[0]] == [-0.06, 0.0, 0.06, 0.0]      # the notch is fissure 1
+    assert len(rows) == 3
+    # a preset: the generator's fissures of the W x W plate, moved to plate-centred coordinates
+    args = argparse.Namespace(scheme="C2", seed=3, generator=None, fissure_list=None)
+    segs = hf.natural_fissures(args, 0.6, 100)
+    assert 10 <= len(segs) <= 18
+    mid = np.array([[(s[0] + s[2]) / 2, (s[1] + s[3]) / 2] for s in segs])
+    assert np.all(np.abs(mid) <= 0.3 + 1e-9) and np.any(mid < 0)
+    assert hf.natural_fissures(argparse.Namespace(scheme="intact", seed=1, generator=None,
+                                                  fissure_list=None), 0.6, 100) == []
+    # a fissure wholly outside the plate, a zero length
+    f.write_text("0.5,0.5,0.1,0\n")
+    with pytest.raises(hf.UsageError, match="completely outside the plate"):
+        hf.natural_fissures(argparse.Namespace(scheme=None, seed=1, generator=None, fissure_list=str(f)),
+                            0.6, 100)
+    f.write_text("0.1,0.1,0,0\n")
+    with pytest.raises(hf.UsageError, match="must be > 0"):
+        hf.natural_fissures(argparse.Namespace(scheme=None, seed=1, generator=None, fissure_list=str(f)),
+                            0.6, 100)
+
+
+def test_friction_given_twice_is_refused(tmp_path):
+    need_lmp()
+    r = run_tool("run", "--test", "hydrofrac", "--out", tmp_path / "c", "--friction", "0.5",
+                 "--var", "friction", "0.3")
+    assert r.returncode != 0 and "--friction and --var friction" in r.stderr, r.stderr
+
+
+def test_injection_reaches_a_natural_fissure(tmp_path):
+    # nx 40 (dx = 15 mm), a notch of 0.06 m, an orthogonal fissure across each wing 2 spacings past
+    # the tips: the fracture reaches both (the cluster takes them in), the tool writes the fissure
+    # file (notch first), classifies each wing and draws the fissures
+    need_lmp()
+    out = tmp_path / "hf"
+    f = tmp_path / "nat.csv"
+    f.write_text("xc,yc,length,angle_deg\n0.09,0,0.2,90\n-0.09,0,0.2,90\n")
+    r = run_tool("run", "--test", "hydrofrac", "--nx", "40", "--notch", "0.06", "--var", "KIc", "0.2e6",
+                 "--var", "sigt", "1e6", "--fissure-list", f, "--friction", "0.5", "--var", "vend", "3e-6",
+                 "--out", out, "-q")
+    assert r.returncode == 0, r.stderr + r.stdout
+    s = json.load(open(out / "summary.json"))
+    assert s["face_friction"] == 0.5 and s["lammps"]["variables"]["friction"] == "0.5"
+    lines = [ln for ln in open(out / "hydrofrac.fissures") if not ln.startswith("#")]
+    assert len(lines) == 3 and [float(v) for v in lines[0].split()] == [-0.06, 0, 0.06, 0]
+    nf = s["natural_fissures"]
+    assert nf["number"] == 2 and len(nf["outcomes"]) == 2
+    assert all(o in hf.OUTCOMES for o in nf["outcomes"])
+    # the wet fissures: the notch and at least one natural fissure; the wings reached them
+    assert s["n_wet_fissures"] >= 2
+    assert any(fi["interaction"]["reached"] for fi in nf["fissures"])
+    ts = hf.read_csv(str(out / "hydrofrac.csv"))
+    assert ts["n_wet_fissures"][0] == 1 and ts["n_wet_fissures"][-1] == s["n_wet_fissures"]

@@ -31,7 +31,8 @@ def add_face_options(p):
         "pair_coeff ... friction MU on every type of the specimen); off by default.")
     g.add_argument("--friction", type=float, metavar="MU",
                    help="tension (fissures of --scheme / --data) and ucs (--fissure-list, --scheme): "
-                        "switch the crack faces on with Coulomb friction MU >= 0 on every cut")
+                        "switch the crack faces on with Coulomb friction MU >= 0 on every cut; "
+                        "hydrofrac (faces always on): the friction MU of every cut (default 0)")
     g.add_argument("--flaw-friction", type=float, metavar="MU",
                    help="ucs --flaw: close the flaw (faces on) with Coulomb friction MU >= 0; "
                         "implies --flaw-aperture closed")
@@ -68,9 +69,14 @@ def face_settings(args):
     flaw = getattr(args, "flaw", None)
     if mu is not None:
         _check_mu("--friction", mu)
+        if test == "hydrofrac":
+            if k is not None:
+                raise UsageError("--face-stiffness does not apply to --test hydrofrac (its deck "
+                                 "keeps the faces of every cut on, faces 10); give --friction MU only")
+            return None, mu
         if test not in ("tension", "ucs"):
-            raise UsageError("--friction applies to --test tension and ucs (their decks take the "
-                             "friction through coeffextra), not to --test %s" % test)
+            raise UsageError("--friction applies to --test tension, ucs and hydrofrac (their decks "
+                             "take the friction), not to --test %s" % test)
         if test == "tension" and not _has_fissures(args):
             raise UsageError("--friction needs fissures: a --scheme other than intact, or --data FILE "
                              "with its FILE.fissures")
@@ -111,6 +117,13 @@ def apply_face_options(args):
         return
     k, mu = face_settings(args)
     args.faces_applied = True
+    if getattr(args, "test", "tension") == "hydrofrac":
+        # the hydrofrac deck has the faces on and takes the friction as its variable 'friction'
+        if mu is not None:
+            if any(n == "friction" for n, _ in args.var):
+                raise UsageError("--friction and --var friction: give one of them")
+            args.var = list(args.var) + [("friction", "%.10g" % mu)]
+        return
     if k is None:
         return
     pextra = [v for n, v in args.var if n == "pairextra"]

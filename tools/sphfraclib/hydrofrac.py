@@ -32,6 +32,7 @@ from .errors import AnalysisError, UsageError
 TEST = "hydrofrac"
 CSV = "hydrofrac.csv"
 DUMP = "dump.hydrofrac.final.gz"
+FISSURES = "hydrofrac.fissures"
 DEFAULTS = {"width": 0.6, "nx": 60, "notch": 0.05}
 #: the default rate fills the notch to its breakdown volume in this many P-wave transits of the plate
 BREAKDOWN_TRANSITS = 10.0
@@ -136,11 +137,56 @@ def check_args(args):
     if args.insitu is not None and not all(math.isfinite(v) and v >= 0 for v in args.insitu):
         raise UsageError("--insitu SXX SYY: compressive in-situ stresses, >= 0 (Pa), got %s %s"
                          % tuple(args.insitu))
-    for k in ("data", "scheme", "flaw", "fissure_list"):
-        if getattr(args, k, None) not in (None, "intact"):
-            raise UsageError("--%s does not apply to --test hydrofrac (the notch is the only fissure)"
+    for k in ("data", "flaw"):
+        if getattr(args, k, None) is not None:
+            raise UsageError("--%s does not apply to --test hydrofrac (the notch is its injected "
+                             "fissure; natural fissures come from --fissure-list or --scheme)"
                              % k.replace("_", "-"))
     return W, nx, a0
+
+
+def notch_segment(a0):
+    return (-a0, 0.0, a0, 0.0)
+
+
+def natural_fissures(args, W, nx):
+    """The natural fissures of a case as segments (x1, y1, x2, y2) in plate-centred coordinates (the
+    notch centre at the origin): a --scheme preset (other than intact) drawn by the fissure
+    generator over the W x W plate with --seed, then the rows xc,yc,length,angle_deg of
+    --fissure-list (plate-centred). Each must reach into the plate; [] without either option."""
+    from .rocktests import preset_segments
+    from .specimen import fissures2d
+    segs = []
+    scheme = getattr(args, "scheme", None)
+    if scheme not in (None, "intact"):
+        segs += [(x1 - 0.5 * W, y1 - 0.5 * W, x2 - 0.5 * W, y2 - 0.5 * W)
+                 for x1, y1, x2, y2 in preset_segments(scheme, getattr(args, "seed", 1), nx, W, W,
+                                                       getattr(args, "generator", None))]
+    flist = getattr(args, "fissure_list", None)
+    if flist:
+        try:
+            rows = fissures2d.read_fissure_list(flist)
+        except fissures2d.UsageError as e:
+            raise UsageError(str(e)) from None
+        for n, xc, yc, length, angle in rows:
+            if not all(math.isfinite(v) for v in (xc, yc, length, angle)) or length <= 0:
+                raise UsageError("--fissure-list %s line %d: the fissure needs finite numbers and a "
+                                 "length > 0, got %s,%s,%s,%s" % (flist, n, xc, yc, length, angle))
+            seg = fissures2d.endpoints(xc, yc, length, angle)
+            if fissures2d.clip_segment(*seg, -0.5 * W, 0.5 * W, -0.5 * W, 0.5 * W) is None:
+                raise UsageError("--fissure-list %s line %d: the fissure (centre %g, %g, length %g) lies "
+                                 "completely outside the plate [-%g, %g]^2 (hydrofrac: coordinates "
+                                 "from the plate centre)" % (flist, n, xc, yc, length, 0.5 * W, 0.5 * W))
+            segs.append(tuple(float(v) for v in seg))
+    return segs
+
+
+def fissure_file_text(a0, segs):
+    """The fissure file of a case: the notch on line 1 (the injected fissure), then the natural ones."""
+    lines = ["# hydrofrac: line 1 the notch (injected), then the natural fissures (x1 y1 x2 y2)"]
+    for seg in [notch_segment(a0)] + list(segs):
+        lines.append(" ".join("%.12g" % v for v in seg))
+    return "\n".join(lines) + "\n"
 
 
 def deck_variables(args, allvars):
@@ -162,8 +208,12 @@ def deck_variables(args, allvars):
     dvars = {"nx": str(nx), "W": repr(W), "a0": repr(a0), "Kf": repr(Kf), "Vs": repr(Vs),
              "Q": repr(Q), "vend": repr(vend), "tmax": repr(tmax), "Sxx": repr(sxx), "Syy": repr(syy),
              "dumpevery": str(args.dumpevery or 0)}
+    segs = natural_fissures(args, W, nx)
+    if segs:
+        dvars["fissfile"] = FISSURES
     derived = {"W": W, "nx": nx, "dx": W / nx, "a0": a0, "Ep": Ep, "Kf": Kf, "Vs": Vs, "Q": Q,
-               "vend": vend, "tmax": tmax, "sxx": sxx, "syy": syy, "cp": cp, "material": m}
+               "vend": vend, "tmax": tmax, "sxx": sxx, "syy": syy, "cp": cp, "material": m,
+               "natural_fissures": segs, "friction": float(allvars.get("friction", 0.0))}
     return dvars, derived
 
 
@@ -241,6 +291,160 @@ def analyze(ts, d, dump=None):
     return res
 
 
+# ---------------------------------------------------------------- natural fissures
+
+#: a crossing: failed particles on the far side of the fissure this far (in spacings) from it
+CROSS_DEPTH_DX = 2.5
+#: a direct crossing starts within this many spacings of the intersection along the fissure
+CROSS_OFFSET_DX = 3.0
+#: reached: a failed particle on the near side within this many spacings of the fissure
+REACH_DX = 2.0
+#: a fissure is dilated (the fluid opened it) where its mean opening is this fraction of the notch's
+OPEN_FRACTION = 0.1
+OUTCOMES = ("crossed", "crossed_offset", "turned", "arrested", "not_reached")
+
+
+def segment_frame(seg):
+    """(p1, unit tangent t, unit normal n, length) of a segment (x1, y1, x2, y2)."""
+    p1 = np.array(seg[:2], float)
+    d = np.array(seg[2:], float) - p1
+    L = float(np.hypot(*d))
+    if not L > 0:
+        raise ValueError("segment %s has zero length" % (seg,))
+    t = d / L
+    return p1, t, np.array([-t[1], t[0]]), L
+
+
+def segment_opening(x0, y0, ux, uy, seg, dx, intact=None):
+    """Opening profile of a cut along a segment from the particle displacements: in bins of one
+    spacing along it (one spacing from its ends excluded), the mean normal displacement of the
+    particles within one spacing on the positive side minus that on the negative side (the opening
+    of the cut plus the strain of about a spacing of rock). Returns (t of the bin centres from p1,
+    opening); bins without particles on both sides are left out. intact: a mask of the particles
+    that count (failed particles carry no stress and may have moved away from the cut on their own).
+    """
+    p1, t, n, L = segment_frame(seg)
+    rx, ry = np.asarray(x0, float) - p1[0], np.asarray(y0, float) - p1[1]
+    tc = rx * t[0] + ry * t[1]
+    sc = rx * n[0] + ry * n[1]
+    un = np.asarray(ux, float) * n[0] + np.asarray(uy, float) * n[1]
+    nb = int(math.floor((L - 2 * dx) / dx))
+    if nb < 1:
+        return np.zeros(0), np.zeros(0)
+    edges = dx + dx * np.arange(nb + 1)
+    near = (np.abs(sc) <= dx) & (tc >= edges[0]) & (tc < edges[-1])
+    if intact is not None:
+        near &= np.asarray(intact, bool)
+    b = np.floor((tc[near] - dx) / dx).astype(int)
+    pos = sc[near] > 0
+    out_t, out_w = [], []
+    for k in range(nb):
+        sel = b == k
+        hi, lo = sel & pos, sel & ~pos
+        if hi.any() and lo.any():
+            out_t.append(0.5 * (edges[k] + edges[k + 1]))
+            out_w.append(float(un[near][hi].mean() - un[near][lo].mean()))
+    return np.array(out_t), np.array(out_w)
+
+
+def path_intersection(seg, a0):
+    """Where a segment crosses the notch's line y = 0 beyond a notch tip (|x| > a0): (x, wing
+    +1 / -1), or None (parallel to it, or crossing it on the notch or not at all)."""
+    x1, y1, x2, y2 = seg
+    if y1 == y2 or (y1 > 0) == (y2 > 0) and y1 != 0 and y2 != 0:
+        return None
+    xi = x1 + (x2 - x1) * (0.0 - y1) / (y2 - y1)
+    if abs(xi) <= a0:
+        return None
+    return xi, (1 if xi > 0 else -1)
+
+
+def classify_interaction(x0, y0, failed, seg, a0, dx, opened):
+    """Outcome of the fracture wing meeting a natural fissure that crosses its path (y = 0 beyond
+    a notch tip), from the failed particles (initial positions) at the end of a run:
+
+    * crossed: failed particles beyond the fissure (on the side away from the notch centre) reach
+      CROSS_DEPTH_DX spacings from it, and the far-side crack starts (its failed particle nearest the
+      fissure) within CROSS_OFFSET_DX spacings of the intersection;
+    * turned: not crossed directly, and the fluid dilated the fissure (opened: the caller's test of
+      its opening); the fracture may go on from a point along the fissure (tip_branch: a far-side
+      crack starts within CROSS_OFFSET_DX spacings of an end of the fissure);
+    * crossed_offset: a far-side crack as for crossed, starting farther along a fissure that the fluid
+      did not dilate;
+    * arrested: not crossed, not dilated, and the wing reached the fissure (a failed particle on the
+      near side within REACH_DX spacings of it);
+    * not_reached: none of these.
+
+    Returns a dict: outcome, wing, intersection [x, 0], far_depth_m (largest distance of a far-side
+    failed particle from the fissure, 0 if none), far_offset_m (along the fissure from the
+    intersection to the start of the far-side crack, None if none), n_far, reached (or dilated),
+    opened, tip_branch; None where the fissure does not cross the path."""
+    hit = path_intersection(seg, a0)
+    if hit is None:
+        return None
+    xi, wing = hit
+    p1, t, n, L = segment_frame(seg)
+    if n[0] * xi < 0:
+        n = -n                          # the normal points away from the notch centre
+    rx, ry = np.asarray(x0, float) - xi, np.asarray(y0, float)
+    sc = rx * n[0] + ry * n[1]
+    tc = rx * t[0] + ry * t[1]
+    failed = np.asarray(failed, bool)
+    wing_side = np.asarray(x0, float) * wing > a0
+    far = failed & wing_side & (sc > 0)
+    far_depth = float(sc[far].max()) if far.any() else 0.0
+    far_offset = None
+    if far.any():
+        k = np.argmin(np.where(far, sc, np.inf))
+        far_offset = float(abs(tc[k]))
+    reached = bool(np.any(failed & wing_side & (sc < 0) & (sc >= -REACH_DX * dx)
+                          & (np.abs(tc) <= 0.5 * L + dx)))
+    crossed = far_depth >= CROSS_DEPTH_DX * dx
+    if crossed and far_offset <= CROSS_OFFSET_DX * dx:
+        outcome = "crossed"
+    elif opened:
+        outcome = "turned"
+    elif crossed:
+        outcome = "crossed_offset"
+    elif reached:
+        outcome = "arrested"
+    else:
+        outcome = "not_reached"
+    p_i = np.array([xi, 0.0])
+    ends = [float(abs((p1 - p_i) @ t)), float(abs((p1 + L * t - p_i) @ t))]
+    tip_branch = bool(crossed and far_offset is not None
+                      and min(abs(far_offset - e) for e in ends) <= CROSS_OFFSET_DX * dx)
+    return {"outcome": outcome, "wing": wing, "intersection": [float(xi), 0.0], "far_depth_m": far_depth,
+            "far_offset_m": far_offset, "n_far": int(far.sum()), "reached": bool(reached or opened),
+            "opened": bool(opened), "tip_branch": tip_branch}
+
+
+def analyze_fissures(dump, d):
+    """Per natural fissure: its mean and largest opening (segment_opening), whether the fluid
+    dilated it (mean opening >= OPEN_FRACTION of the notch's, measured the same way), and the
+    outcome of the wing that meets it (classify_interaction; None off the path). Also the notch's
+    mean opening."""
+    c = dump["columns"]
+    x0, y0 = c["f_x0[1]"], c["f_x0[2]"]
+    ux, uy = c["x"] - x0, c["y"] - y0
+    failed = c["i_mode"].astype(int) >= an.MODE_TENSILE
+    dx, a0 = d["dx"], d["a0"]
+    _, wn = segment_opening(x0, y0, ux, uy, notch_segment(a0), dx, ~failed)
+    w_notch = float(np.mean(wn)) if wn.size else float("nan")
+    out = []
+    for seg in d["natural_fissures"]:
+        tt, w = segment_opening(x0, y0, ux, uy, seg, dx, ~failed)
+        wm = float(np.mean(w)) if w.size else None
+        opened = bool(wm is not None and w_notch > 0 and wm >= OPEN_FRACTION * w_notch)
+        rec = {"segment": [float(v) for v in seg], "opening_mean_m": wm,
+               "opening_max_m": float(np.max(w)) if w.size else None, "dilated": opened,
+               "interaction": classify_interaction(x0, y0, failed, seg, a0, dx, opened)}
+        out.append(rec)
+    return {"notch_opening_mean_m": w_notch, "fissures": out,
+            "outcomes": [f["interaction"]["outcome"] for f in out if f["interaction"]],
+            "n_dilated": int(sum(f["dilated"] for f in out))}
+
+
 # ---------------------------------------------------------------- pictures
 
 def plot_pressure(out, ts, d, res, title):
@@ -306,6 +510,9 @@ def plot_fracture(out, dump, d, title):
     ax.scatter(x[failed & wet], y[failed & wet], s=s, c="b", marker="s", linewidths=0,
                label="failed, wet cluster (%d)" % np.sum(failed & wet))
     ax.plot([-d["a0"], d["a0"]], [0, 0], "k-", lw=1.5, label="notch")
+    for k, seg in enumerate(d.get("natural_fissures") or []):
+        ax.plot([seg[0], seg[2]], [seg[1], seg[3]], "-", color="darkorange", lw=0.8,
+                label="natural fissures (%d)" % len(d["natural_fissures"]) if k == 0 else None)
     ax.legend(fontsize=6, loc="upper right")
     ax.tick_params(labelsize=6)
     ax.set_title(title, fontsize=7)
@@ -335,16 +542,19 @@ def run_case(args, out, progress=True, command=None):
     os.makedirs(out, exist_ok=True)
     for f in os.listdir(out):
         if f in ("summary.json", CSV, "log.lammps", "lammps.screen", "pressure.png", "fracture.png",
-                 "notch.fissures") or (f.startswith("dump.hydrofrac.") and f.endswith(".gz")):
+                 "notch.fissures", FISSURES) or (f.startswith("dump.hydrofrac.") and f.endswith(".gz")):
             os.unlink(os.path.join(out, f))
     defaults = lammps.deck_defaults(deck)
     allvars = dict(defaults)
     allvars.update(dict(args.var))
-    for k in ("nx", "W", "a0", "Kf", "Vs", "Q", "Sxx", "Syy", "tmax"):
+    for k in ("nx", "W", "a0", "Kf", "Vs", "Q", "Sxx", "Syy", "tmax", "fissfile"):
         if k in dict(args.var):
             raise UsageError("--var %s is set by sphfrac run --test hydrofrac (use its options: --nx, "
                              "--width, --notch, --fluid-modulus, --storage, --rate, --insitu)" % k)
     dvars, d = deck_variables(args, allvars)
+    if d["natural_fissures"]:
+        with open(os.path.join(out, FISSURES), "w") as fh:
+            fh.write(fissure_file_text(d["a0"], d["natural_fissures"]))
     for k, v in args.var:
         dvars[k] = v
     allvars.update(dvars)
@@ -372,6 +582,15 @@ def run_case(args, out, progress=True, command=None):
             "insitu_Pa": {"sxx": d["sxx"], "syy": d["syy"]}, "material": d["material"],
             "plane_strain_modulus_Pa": d["Ep"]}
     summ.update(res)
+    summ["face_friction"] = d["friction"]
+    summ["n_wet_fissures"] = int(ts["n_wet_fissures"][-1]) if "n_wet_fissures" in ts else None
+    if d["natural_fissures"]:
+        summ["natural_fissures"] = {"scheme": getattr(args, "scheme", None),
+                                    "seed": getattr(args, "seed", None)
+                                    if getattr(args, "scheme", None) not in (None, "intact") else None,
+                                    "fissure_list": getattr(args, "fissure_list", None),
+                                    "number": len(d["natural_fissures"]), "fissure_file": FISSURES}
+        summ["natural_fissures"].update(analyze_fissures(dump, d))
     summ.update(lammps.run_keys(done, cmd, lmp, deck, prefix, out, args.lmp, args.mpirun, args.var, allvars,
                                 lmp_wall, command))
     title = "hydrofrac, nx %d, a0 %g m:\n%s" % (d["nx"], d["a0"], headline(summ))

@@ -102,23 +102,29 @@ def principal_direction_deg(x, y):
 # ---------------------------------------------------------------- specimens
 
 
+def preset_segments(scheme, seed, nx, width, height, generator=None):
+    """The fissure segments (x1, y1, x2, y2) of a preset drawn by the fissure generator over the
+    width x height specimen (origin at its lower left corner), as 'sphfrac fissures' draws them."""
+    params = {"preset": scheme, "seed": int(seed), "nx": int(nx),
+              "width": float(width), "height": float(height), "output": "unused"}
+    if generator:
+        params["generator"] = generator
+    try:
+        cfg = fissures.config(**params)
+        rng = LCG(cfg["a"], cfg["c"], cfg["M"], cfg["seed"], name=cfg["generator"])
+        kept, _ = fissures.generate(cfg, rng)
+    except (fissures.UsageError, fissures.GenerationError) as e:
+        raise UsageError("fissure preset %s: %s" % (scheme, e)) from None
+    return [f.seg for f in kept]
+
+
 def _fissure_segments(args, width, height, nx, outline=None):
     """Segments of a --scheme preset (generated over the width x height specimen by the fissure
     generator), --fissure-list (each row must reach into the specimen `outline`, the info of
     specimens.disc / rectangle / semidisc) and --flaw."""
     segs = []
     if args.scheme and args.scheme != "intact":
-        params = {"preset": args.scheme, "seed": int(args.seed), "nx": int(nx),
-                  "width": float(width), "height": float(height), "output": "unused"}
-        if getattr(args, "generator", None):
-            params["generator"] = args.generator
-        try:
-            cfg = fissures.config(**params)
-            rng = LCG(cfg["a"], cfg["c"], cfg["M"], cfg["seed"], name=cfg["generator"])
-            kept, _ = fissures.generate(cfg, rng)
-        except (fissures.UsageError, fissures.GenerationError) as e:
-            raise UsageError("fissure preset %s: %s" % (args.scheme, e)) from None
-        segs += [f.seg for f in kept]
+        segs += preset_segments(args.scheme, args.seed, nx, width, height, getattr(args, "generator", None))
     if getattr(args, "fissure_list", None):
         # the same CSV rows as 'sphfrac fissures --fissure-list' (xc,yc,length,angle_deg)
         try:
