@@ -41,6 +41,7 @@ sys.path.insert(0, os.path.join(REPO, "tools"))
 import numpy as np  # noqa: E402
 
 from sphfraclib import analysis as an  # noqa: E402
+from sphfraclib import hydrofrac as hf  # noqa: E402
 
 OUTCOME_STYLE = {"crossed": ("o", "tab:green"), "crossed_offset": ("s", "tab:olive"),
                  "turned": ("^", "tab:blue"), "arrested": ("x", "tab:red"),
@@ -110,6 +111,15 @@ def run_case(a, angle, sH, sh, mu, force):
     return out, time.time() - t0
 
 
+def reclassify(case, summ):
+    """The natural_fissures analysis of a finished case, computed again from its final dump with the
+    tool's current rules (hydrofrac.analyze_fissures), so that the table follows the library."""
+    dump = an.read_dump(os.path.join(case, "dump.hydrofrac.final.gz"))
+    d = {"dx": summ["specimen"]["dx_m"], "a0": summ["specimen"]["notch_half_length_m"],
+         "natural_fissures": [f["segment"] for f in summ["natural_fissures"]["fissures"]]}
+    return hf.analyze_fissures(dump, d)
+
+
 def early_failures(case, summ):
     """Failed particles whose failure came while the cluster pressure was below 10 % of the
     breakdown pressure (before the injection loaded anything: failures of the in-situ stress
@@ -131,13 +141,14 @@ def collect(a, cases):
         if not os.path.isfile(sp):
             continue
         s = json.load(open(sp))
-        nf = s.get("natural_fissures") or {}
+        nf = reclassify(case, s)
         wings = [f["interaction"] for f in nf.get("fissures", []) if f.get("interaction")]
         wmax = [f.get("opening_mean_m") for f in nf.get("fissures", [])]
         row = {"case": os.path.basename(case), "angle": angle, "sigma_H_MPa": sH * 1e-6,
                "sigma_h_MPa": sh * 1e-6, "mu": mu,
                "sigma_n_fissure_MPa": (sH * math.sin(math.radians(angle)) ** 2
                                        + sh * math.cos(math.radians(angle)) ** 2) * 1e-6,
+               "first_failure_MPa": (s["pressure_at_first_failure_Pa"] or float("nan")) * 1e-6,
                "breakdown_MPa": s["breakdown_pressure_Pa"] * 1e-6,
                "final_p_MPa": s["final_pressure_Pa"] * 1e-6,
                "V_inj_m2": s["injected_volume_m3"], "n_failed": s["n_failed"],
@@ -180,15 +191,15 @@ def write_table(rows, path_csv, path_md, a):
         w.writeheader()
         for r in rows:
             w.writerow({k: r.get(k) for k in keys})
-    lines = ["| beta deg | sigma_H MPa | sigma_h MPa | mu | sigma_n on fissure MPa | breakdown MPa | "
-             "final p MPa | outcome (right, left wing) | far-side depth mm | far-side start from "
+    lines = ["| beta deg | sigma_H MPa | sigma_h MPa | mu | sigma_n on fissure MPa | p first failure MPa | "
+             "p peak MPa | final p MPa | outcome (right, left wing) | far-side depth mm | far-side start from "
              "intersection mm | fissure opening um (right, left) | early failures | R&P (90 deg) | wall s |",
-             "|" + "---|" * 14]
+             "|" + "---|" * 15]
     for r in rows:
         rp = "" if "rp_crosses" not in r else ("cross" if r["rp_crosses"] else "no cross")
-        lines.append("| %g | %g | %g | %g | %.3g | %.3f | %.3f | **%s** (%s, %s) | %s | %s | %s | %d | %s | %.0f |"
+        lines.append("| %g | %g | %g | %g | %.3g | %.3f | %.3f | %.3f | **%s** (%s, %s) | %s | %s | %s | %d | %s | %.0f |"
                      % (r["angle"], r["sigma_H_MPa"], r["sigma_h_MPa"], r["mu"], r["sigma_n_fissure_MPa"],
-                        r["breakdown_MPa"], r["final_p_MPa"], r["outcome"], r["right"], r["left"],
+                        r["first_failure_MPa"], r["breakdown_MPa"], r["final_p_MPa"], r["outcome"], r["right"], r["left"],
                         r["far_depth_mm"], r["far_offset_mm"], r["fissure_opening_um"],
                         r["early_failures"], rp, r["wall_s"]))
     with open(path_md, "w") as fh:

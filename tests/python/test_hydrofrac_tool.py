@@ -146,8 +146,9 @@ def test_path_intersection():
     ("none", True, "turned"),
     ("straight", False, "crossed"),
     ("straight", True, "crossed"),
-    ("offset", False, "crossed_offset"),
+    ("offset", False, "turned"),          # re-initiated at the end of the fissure
     ("offset", True, "turned"),
+    ("midway", False, "crossed_offset"),
     ("short", False, "not_reached"),
 ])
 def test_classify_interaction(far, opened, expect):
@@ -167,6 +168,9 @@ def test_classify_interaction(far, opened, expect):
     elif far == "offset":
         # a crack from the upper end of the fissure (0.15, 0.087), going on along +x
         failed |= (np.abs(y - 0.085) < 1e-9) & (x > 0.15) & (x < 0.21)
+    elif far == "midway":
+        # from a point halfway along the upper half of the fissure (0.125, 0.043)
+        failed |= (np.abs(y - 0.045) < 1e-9) & (x > 0.127) & (x < 0.19)
     r = hf.classify_interaction(x, y, failed, seg, 0.05, dx, opened)
     assert r["outcome"] == expect, r
     assert r["wing"] == 1 and r["intersection"][0] == pytest.approx(0.1)
@@ -240,3 +244,32 @@ def test_injection_reaches_a_natural_fissure(tmp_path):
     assert any(fi["interaction"]["reached"] for fi in nf["fissures"])
     ts = hf.read_csv(str(out / "hydrofrac.csv"))
     assert ts["n_wet_fissures"][0] == 1 and ts["n_wet_fissures"][-1] == s["n_wet_fissures"]
+
+
+def _crossing_study():
+    import importlib.util
+    path = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                        "examples", "hydrofrac", "crossing_study.py")
+    spec = importlib.util.spec_from_file_location("crossing_study", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_renshaw_pollard_criterion_of_the_crossing_study():
+    cs = _crossing_study()
+    # (0.35 + 0.35/mu)/1.06: 0.9906 at mu = 0.5, 0.6604 at mu = 1
+    assert cs.rp_ratio(0.5) == pytest.approx(1.05 / 1.06, rel=1e-12)
+    assert cs.rp_ratio(1.0) == pytest.approx(0.70 / 1.06, rel=1e-12)
+    # sigma_H / (T0 + sigma_h) against the ratio (compression positive)
+    assert cs.rp_critical_sigma_H(1e6, 0.0, 0.5) == pytest.approx(0.9906e6, rel=1e-4)
+    assert cs.rp_critical_sigma_H(1e6, 1e6, 0.5) == pytest.approx(1.9811e6, rel=1e-4)
+    assert cs.rp_crosses(1.0e6, 0.0, 1e6, 0.5) and not cs.rp_crosses(0.98e6, 0.0, 1e6, 0.5)
+    with pytest.raises(ValueError):
+        cs.rp_ratio(0.0)
+    # the two fissures are mirror images across the y axis
+    assert cs.fissure_rows(60, 0.09, 0.2) == [(0.09, 0.0, 0.2, 60), (-0.09, 0.0, 0.2, 120.0)]
+    # a case's outcome is its farthest-going wing
+    assert cs.case_outcome(["arrested", "crossed"]) == "crossed"
+    assert cs.case_outcome(["not_reached", "turned"]) == "turned"
+    assert cs.case_outcome([None, None]) is None

@@ -366,11 +366,11 @@ def classify_interaction(x0, y0, failed, seg, a0, dx, opened):
     * crossed: failed particles beyond the fissure (on the side away from the notch centre) reach
       CROSS_DEPTH_DX spacings from it, and the far-side crack starts (its failed particle nearest the
       fissure) within CROSS_OFFSET_DX spacings of the intersection;
-    * turned: not crossed directly, and the fluid dilated the fissure (opened: the caller's test of
-      its opening); the fracture may go on from a point along the fissure (tip_branch: a far-side
-      crack starts within CROSS_OFFSET_DX spacings of an end of the fissure);
-    * crossed_offset: a far-side crack as for crossed, starting farther along a fissure that the fluid
-      did not dilate;
+    * turned: not crossed directly, and the fracture went into the fissure: the fluid dilated it
+      (opened: the caller's test of its opening), or a far-side crack starts within CROSS_OFFSET_DX
+      spacings of an end of the fissure (tip_branch: the fracture re-initiated at the fissure's end);
+    * crossed_offset: a far-side crack as for crossed, starting elsewhere along a fissure that the
+      fluid did not dilate;
     * arrested: not crossed, not dilated, and the wing reached the fissure (a failed particle on the
       near side within REACH_DX spacings of it);
     * not_reached: none of these.
@@ -400,9 +400,12 @@ def classify_interaction(x0, y0, failed, seg, a0, dx, opened):
     reached = bool(np.any(failed & wing_side & (sc < 0) & (sc >= -REACH_DX * dx)
                           & (np.abs(tc) <= 0.5 * L + dx)))
     crossed = far_depth >= CROSS_DEPTH_DX * dx
+    p_i = np.array([xi, 0.0])
+    ends = [float(abs((p1 - p_i) @ t)), float(abs((p1 + L * t - p_i) @ t))]
+    tip_branch = bool(crossed and min(abs(far_offset - e) for e in ends) <= CROSS_OFFSET_DX * dx)
     if crossed and far_offset <= CROSS_OFFSET_DX * dx:
         outcome = "crossed"
-    elif opened:
+    elif opened or tip_branch:
         outcome = "turned"
     elif crossed:
         outcome = "crossed_offset"
@@ -410,10 +413,6 @@ def classify_interaction(x0, y0, failed, seg, a0, dx, opened):
         outcome = "arrested"
     else:
         outcome = "not_reached"
-    p_i = np.array([xi, 0.0])
-    ends = [float(abs((p1 - p_i) @ t)), float(abs((p1 + L * t - p_i) @ t))]
-    tip_branch = bool(crossed and far_offset is not None
-                      and min(abs(far_offset - e) for e in ends) <= CROSS_OFFSET_DX * dx)
     return {"outcome": outcome, "wing": wing, "intersection": [float(xi), 0.0], "far_depth_m": far_depth,
             "far_offset_m": far_offset, "n_far": int(far.sum()), "reached": bool(reached or opened),
             "opened": bool(opened), "tip_branch": tip_branch}
