@@ -29,7 +29,6 @@ import gzip
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
 import time
@@ -45,7 +44,7 @@ from sphfraclib import hydrofrac as hf  # noqa: E402
 
 OUTCOME_STYLE = {"crossed": ("o", "tab:green"), "crossed_offset": ("s", "tab:olive"),
                  "turned": ("^", "tab:blue"), "arrested": ("x", "tab:red"),
-                 "not_reached": ("v", "0.6")}
+                 "not_reached": ("v", "0.6"), "prefailed": ("*", "0.4")}
 
 
 def rp_ratio(mu):
@@ -74,6 +73,20 @@ def fissure_rows(angle, d, L):
 
 def case_name(angle, sH, sh, mu):
     return "b%g_sH%g_sh%g_mu%g" % (angle, sH * 1e-6, sh * 1e-6, mu)
+
+
+def cases_in(out):
+    """(angle, sigma_H, sigma_h, mu) of every case directory of out (by its name, case_name)."""
+    import re
+    pat = re.compile(r"^b([0-9.]+)_sH([0-9.]+)_sh([0-9.]+)_mu([0-9.]+)$")
+    found = []
+    for d in sorted(os.listdir(out)):
+        m = pat.match(d)
+        if m and os.path.isfile(os.path.join(out, d, "summary.json")):
+            b, sH, sh, mu = (float(v) for v in m.groups())
+            found.append((b, sH * 1e6, sh * 1e6, mu))
+    # sorted by friction, sigma_h, angle (90 first), sigma_H
+    return sorted(found, key=lambda c: (c[3], c[2], -c[0], c[1]))
 
 
 def parse_list(text, name, scale=1.0):
@@ -160,10 +173,15 @@ def collect(a, cases):
                "far_offset_mm": [None if w["far_offset_m"] is None else round(w["far_offset_m"] * 1e3, 1)
                                  for w in wings],
                "tip_branch": [w.get("tip_branch") for w in wings],
+               "fracture_reached": [bool(w.get("failed_near") or w["far_depth_m"] > 0) for w in wings],
                "fissure_opening_um": [None if w is None else round(w * 1e6, 2) for w in wmax],
                "notch_opening_um": round(nf.get("notch_opening_mean_m", float("nan")) * 1e6, 2),
                "wall_s": round(s.get("wall_time_s", float("nan")), 1)}
         row["outcome"] = case_outcome([row["right"], row["left"]])
+        if row["early_failures"] > 0:
+            # the in-situ stress alone broke the plate (wing cracks of slipping fissures) before the
+            # injection loaded it: no hydraulic outcome
+            row["outcome"] = "prefailed"
         if angle == 90:
             row["rp_crosses"] = rp_crosses(sH, sh, a.sigt, mu)
         rows.append(row)
@@ -172,6 +190,7 @@ def collect(a, cases):
 
 #: the order in which a case's two wings decide its outcome (the wing that got farthest)
 _RANK = ("crossed", "crossed_offset", "turned", "arrested", "not_reached")
+#: early failures: failed while the cluster pressure was below 10 % of the peak (see early_failures)
 
 
 def case_outcome(wing_outcomes):
@@ -193,14 +212,16 @@ def write_table(rows, path_csv, path_md, a):
             w.writerow({k: r.get(k) for k in keys})
     lines = ["| beta deg | sigma_H MPa | sigma_h MPa | mu | sigma_n on fissure MPa | p first failure MPa | "
              "p peak MPa | final p MPa | outcome (right, left wing) | far-side depth mm | far-side start from "
-             "intersection mm | fissure opening um (right, left) | early failures | R&P (90 deg) | wall s |",
-             "|" + "---|" * 15]
+             "intersection mm | fissure opening um (right, left) | fracture reached (right, left) | early failures | "
+             "R&P (90 deg) | wall s |",
+             "|" + "---|" * 16]
     for r in rows:
         rp = "" if "rp_crosses" not in r else ("cross" if r["rp_crosses"] else "no cross")
-        lines.append("| %g | %g | %g | %g | %.3g | %.3f | %.3f | %.3f | **%s** (%s, %s) | %s | %s | %s | %d | %s | %.0f |"
+        lines.append("| %g | %g | %g | %g | %.3g | %.3f | %.3f | %.3f | **%s** (%s, %s) | %s | %s | %s | %s | %d | %s | %.0f |"
                      % (r["angle"], r["sigma_H_MPa"], r["sigma_h_MPa"], r["mu"], r["sigma_n_fissure_MPa"],
                         r["first_failure_MPa"], r["breakdown_MPa"], r["final_p_MPa"], r["outcome"], r["right"], r["left"],
                         r["far_depth_mm"], r["far_offset_mm"], r["fissure_opening_um"],
+                        ", ".join("yes" if v else "no" for v in r["fracture_reached"]),
                         r["early_failures"], rp, r["wall_s"]))
     with open(path_md, "w") as fh:
         fh.write("\n".join(lines) + "\n")
@@ -212,35 +233,46 @@ def plot_map(rows, path, a):
     fig = Figure(figsize=(9.5, 4.2))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(121)
-    mus = sorted({r["mu"] for r in rows})
+    # the left panel: the main series (the smallest sigma_h, the first friction); all orthogonal
+    # cases are on the right, where Renshaw & Pollard's criterion is one curve
+    sh0 = min(r["sigma_h_MPa"] for r in rows)
+    mu0 = rows[0]["mu"]
+    main_rows = [r for r in rows if r["sigma_h_MPa"] == sh0 and r["mu"] == mu0]
+    mus = [mu0]
     seen = set()
-    for r in rows:
+    for r in main_rows:
         for k, wing in ((-1, r["left"]), (1, r["right"])):
             if wing is None:
                 continue
+            if r["outcome"] == "prefailed":
+                wing = "prefailed"
             m, col = OUTCOME_STYLE[wing]
             dx = 1.2 * k + (0 if len(mus) == 1 else 4 * (mus.index(r["mu"]) - 0.5 * (len(mus) - 1)))
             ax.scatter([r["angle"] + dx], [r["sigma_H_MPa"] - r["sigma_h_MPa"]], marker=m, c=col, s=40,
                        label=wing if wing not in seen else None)
             seen.add(wing)
     for mu in mus:
-        sh = [r["sigma_h_MPa"] for r in rows if r["mu"] == mu][0]
+        sh = sh0
         crit = rp_critical_sigma_H(a.sigt, sh * 1e6, mu) * 1e-6 - sh
         ax.plot([84, 96], [crit, crit], "k--", lw=1)
         ax.text(96.5, crit, "R&P, mu %g" % mu, fontsize=6, va="center")
     ax.set_xlabel("approach angle beta [deg] (markers: left wing, right wing)")
     ax.set_ylabel(r"differential stress $\sigma_H - \sigma_h$ [MPa]")
-    ax.set_xticks(sorted({r["angle"] for r in rows}))
+    ax.set_xticks(sorted({r["angle"] for r in main_rows}))
     ax.set_xlim(38, 104)
     ax.legend(fontsize=6, loc="upper left")
-    ax.set_title("outcome per wing (T0 = %g MPa)" % (a.sigt * 1e-6), fontsize=8)
+    ax.set_title("outcome per wing: sigma_h = %g MPa, mu = %g (T0 = %g MPa)" % (sh0, mu0, a.sigt * 1e-6),
+                 fontsize=8)
     ax2 = fig.add_subplot(122)
     r90 = [r for r in rows if r["angle"] == 90]
+    seen2 = set()
     for r in r90:
         x = r["sigma_H_MPa"] / (a.sigt * 1e-6 + r["sigma_h_MPa"])
-        y = r["mu"]
+        y = r["mu"] + (0.03 if r["sigma_h_MPa"] > sh0 else 0.0)
         m, col = OUTCOME_STYLE[r["outcome"]]
-        ax2.scatter([x], [y], marker=m, c=col, s=50)
+        ax2.scatter([x], [y], marker=m, c=col, s=50, edgecolors="k" if r["sigma_h_MPa"] > sh0 and m != "x" else None,
+                    label=r["outcome"] if r["outcome"] not in seen2 else None)
+        seen2.add(r["outcome"])
     mu_g = np.linspace(0.15, 1.5, 200)
     ax2.plot([rp_ratio(m) for m in mu_g], mu_g, "k--", lw=1, label="Renshaw & Pollard (1995)")
     ax2.set_xlabel(r"$\sigma_H / (T_0 + \sigma_h)$")
@@ -250,43 +282,54 @@ def plot_map(rows, path, a):
     ax2.text(0.05, 1.45, "arrest / turn (R&P)", fontsize=7)
     ax2.text(2.0, 0.1, "cross (R&P)", fontsize=7)
     ax2.legend(fontsize=6, loc="center right")
-    ax2.set_title("orthogonal approach (beta = 90 deg): case outcome", fontsize=8)
+    ax2.set_title("orthogonal approach (beta = 90 deg): case outcome\n(black edge, raised 0.03: "
+                  "sigma_h > %g MPa)" % sh0, fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 
 
-def picture(case, dest, title):
-    """The fracture picture of a case (its fracture.png redrawn with a tighter view and the wet
-    cluster), written to dest."""
-    from matplotlib.figure import Figure
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+def draw_case(ax, case, title):
+    """The fracture of a case on its initial positions (the central 0.4 m): failed particles, wet
+    ones blue, the notch, the fissures (thick where the fluid dilated them)."""
     s = json.load(open(os.path.join(case, "summary.json")))
     dump = an.read_dump(os.path.join(case, "dump.hydrofrac.final.gz"))
     c = dump["columns"]
     x, y = c["f_x0[1]"], c["f_x0[2]"]
     failed = c["i_mode"].astype(int) >= an.MODE_TENSILE
     wet = c["f_fluid"] > 0
-    fig = Figure(figsize=(4.2, 4.4))
-    FigureCanvasAgg(fig)
-    ax = fig.add_axes([0.12, 0.1, 0.84, 0.78])
+    nf = reclassify(case, s)
     ax.set_aspect("equal")
     lim = 0.2
     v = (np.abs(x) < lim) & (np.abs(y) < lim)
-    ax.scatter(x[v & ~failed], y[v & ~failed], s=4, c="0.88", marker="s", linewidths=0)
-    ax.scatter(x[v & failed & ~wet], y[v & failed & ~wet], s=6, c="r", marker="s", linewidths=0,
+    ax.scatter(x[v & ~failed], y[v & ~failed], s=2, c="0.88", marker="s", linewidths=0)
+    ax.scatter(x[v & failed & ~wet], y[v & failed & ~wet], s=5, c="r", marker="s", linewidths=0,
                label="failed, dry")
-    ax.scatter(x[v & failed & wet], y[v & failed & wet], s=6, c="b", marker="s", linewidths=0,
+    ax.scatter(x[v & failed & wet], y[v & failed & wet], s=5, c="b", marker="s", linewidths=0,
                label="failed, wet")
     a0 = s["specimen"]["notch_half_length_m"]
-    ax.plot([-a0, a0], [0, 0], "k-", lw=1.5, label="notch")
-    for f in s["natural_fissures"]["fissures"]:
+    ax.plot([-a0, a0], [0, 0], "k-", lw=1.5)
+    for f in nf["fissures"]:
         g = f["segment"]
-        ax.plot([g[0], g[2]], [g[1], g[3]], "-", color="darkorange", lw=1.2 if f["dilated"] else 0.7)
+        ax.plot([g[0], g[2]], [g[1], g[3]], "-", color="darkorange", lw=2.0 if f["dilated"] else 0.8)
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
-    ax.tick_params(labelsize=6)
-    ax.legend(fontsize=6, loc="lower right")
-    ax.set_title(title, fontsize=7)
+    ax.tick_params(labelsize=5)
+    ax.set_title(title, fontsize=6)
+
+
+def picture_grid(cases_titles, dest, ncol=3):
+    from matplotlib.figure import Figure
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    n = len(cases_titles)
+    nrow = (n + ncol - 1) // ncol
+    fig = Figure(figsize=(3.0 * ncol, 3.1 * nrow))
+    FigureCanvasAgg(fig)
+    for k, (case, title) in enumerate(cases_titles):
+        ax = fig.add_subplot(nrow, ncol, k + 1)
+        draw_case(ax, case, title)
+        if k == 0:
+            ax.legend(fontsize=5, loc="lower right")
+    fig.tight_layout()
     fig.savefig(dest, dpi=120)
 
 
@@ -312,6 +355,9 @@ def main(argv=None):
                         "along it")
     p.add_argument("--force", action="store_true", help="rerun cases that have a summary.json")
     p.add_argument("--report-only", action="store_true", help="run nothing, only tabulate and draw")
+    p.add_argument("--all", action="store_true",
+                   help="tabulate and draw every case directory of --out (not only this grid)")
+    p.add_argument("--pictures", help="comma-separated case names for crossing_cases.png (default all)")
     p.add_argument("--results", help="also write the table, map and pictures here (crossing_*)")
     a = p.parse_args(argv)
     angles = parse_list(a.angles, "angles")
@@ -332,6 +378,8 @@ def main(argv=None):
             out, wall = run_case(a, b, sH, sh_, mu, a.force)
             if wall is not None:
                 print("[%d/%d] %s: %.0f s" % (k + 1, len(cases), os.path.basename(out), wall), flush=True)
+    if a.all:
+        cases = cases_in(a.out)
     rows = collect(a, cases)
     if not rows:
         raise SystemExit("crossing_study: no finished case in %s" % a.out)
@@ -340,13 +388,13 @@ def main(argv=None):
         os.makedirs(dst, exist_ok=True)
         write_table(rows, os.path.join(dst, "crossing_table.csv"), os.path.join(dst, "crossing_table.md"), a)
         plot_map(rows, os.path.join(dst, "crossing_map.png"), a)
-    if a.results:
-        for r in rows:
-            title = ("beta %g deg, sigma_H %g, sigma_h %g MPa, mu %g: %s"
-                     % (r["angle"], r["sigma_H_MPa"], r["sigma_h_MPa"], r["mu"], r["outcome"]))
-            picture(os.path.join(a.out, r["case"]), os.path.join(a.results, "crossing_%s.png" % r["case"]),
-                    title)
-        shutil.copyfile(os.path.join(a.out, "crossing_table.md"), os.path.join(a.results, "crossing_table.md"))
+    pick = [r for r in rows if r["case"] in a.pictures.split(",")] if a.pictures else rows
+    if pick:
+        titles = [(os.path.join(a.out, r["case"]),
+                   "beta %g, sigma_H %g, sigma_h %g MPa, mu %g:\n%s"
+                   % (r["angle"], r["sigma_H_MPa"], r["sigma_h_MPa"], r["mu"], r["outcome"])) for r in pick]
+        for dst in dests:
+            picture_grid(titles, os.path.join(dst, "crossing_cases.png"))
     for r in rows:
         print("%-28s %-15s right %-14s left %-14s p_b %.3f MPa  early %d" % (
             r["case"], r["outcome"], r["right"], r["left"], r["breakdown_MPa"], r["early_failures"]))

@@ -67,8 +67,8 @@ def row_of(a, seed):
             "n_dilated_fissures": nf["n_dilated"],
             "extent_x_m": float(x.max() - x.min()) if x.size else 0.0,
             "extent_y_m": float(y.max() - y.min()) if y.size else 0.0,
-            "ke_over_elastic_max": s.get("ke_over_elastic_max"), "wall_s": s.get("wall_time_s"),
-            "stopped": s.get("lammps", {}).get("done", {}).get("stopped") if isinstance(s.get("lammps"), dict) else None}
+            "final_half_length_failed_m": s["final_half_length_failed_m"],
+            "ke_over_elastic_max": s.get("ke_over_elastic_max"), "wall_s": s.get("wall_time_s")}
 
 
 def draw(a, seeds, path):

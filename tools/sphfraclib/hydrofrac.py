@@ -211,6 +211,7 @@ def deck_variables(args, allvars):
     segs = natural_fissures(args, W, nx)
     if segs:
         dvars["fissfile"] = FISSURES
+        dvars["wetonly"] = "1"      # dry failures at the fissures must not stop the run
     derived = {"W": W, "nx": nx, "dx": W / nx, "a0": a0, "Ep": Ep, "Kf": Kf, "Vs": Vs, "Q": Q,
                "vend": vend, "tmax": tmax, "sxx": sxx, "syy": syy, "cp": cp, "material": m,
                "natural_fissures": segs, "friction": float(allvars.get("friction", 0.0))}
@@ -378,7 +379,8 @@ def classify_interaction(x0, y0, failed, seg, a0, dx, opened):
     Returns a dict: outcome, wing, intersection [x, 0], far_depth_m (largest distance of a far-side
     failed particle from the fissure, 0 if none), far_offset_m (along the fissure from the
     intersection to the start of the far-side crack, None if none), n_far, reached (or dilated),
-    opened, tip_branch; None where the fissure does not cross the path."""
+    failed_near (a failed particle within REACH_DX spacings on the near side: the fracture itself got
+    there, not only the fluid), opened, tip_branch; None where the fissure does not cross the path."""
     hit = path_intersection(seg, a0)
     if hit is None:
         return None
@@ -415,7 +417,7 @@ def classify_interaction(x0, y0, failed, seg, a0, dx, opened):
         outcome = "not_reached"
     return {"outcome": outcome, "wing": wing, "intersection": [float(xi), 0.0], "far_depth_m": far_depth,
             "far_offset_m": far_offset, "n_far": int(far.sum()), "reached": bool(reached or opened),
-            "opened": bool(opened), "tip_branch": tip_branch}
+            "failed_near": reached, "opened": bool(opened), "tip_branch": tip_branch}
 
 
 def analyze_fissures(dump, d):
@@ -546,7 +548,7 @@ def run_case(args, out, progress=True, command=None):
     defaults = lammps.deck_defaults(deck)
     allvars = dict(defaults)
     allvars.update(dict(args.var))
-    for k in ("nx", "W", "a0", "Kf", "Vs", "Q", "Sxx", "Syy", "tmax", "fissfile"):
+    for k in ("nx", "W", "a0", "Kf", "Vs", "Q", "Sxx", "Syy", "tmax", "fissfile", "wetonly"):
         if k in dict(args.var):
             raise UsageError("--var %s is set by sphfrac run --test hydrofrac (use its options: --nx, "
                              "--width, --notch, --fluid-modulus, --storage, --rate, --insitu)" % k)
