@@ -63,12 +63,21 @@ def test_tension_friction_with_scheme():
     assert faces.summary_keys(dict(a.var)) == {"faces_stiffness": 1.0, "face_friction": 0.3}
 
 
+def test_hydrofrac_friction_is_the_deck_variable():
+    # the hydrofrac deck has its faces on; --friction becomes its variable 'friction'
+    a = _ns(test="hydrofrac", friction=0.3)
+    faces.apply_face_options(a)
+    assert dict(a.var) == {"friction": "0.3"}
+
+
 @pytest.mark.parametrize("kw,text", [
     (dict(scheme="A2", friction=-0.1), "--friction: the friction coefficient must be a finite number >= 0"),
     (dict(scheme="A2", friction=float("nan")), "must be a finite number >= 0"),
     (dict(scheme="intact", friction=0.5), "--friction needs fissures"),
     (dict(data="/nonexistent/x.data", friction=0.5), "--friction needs fissures"),
-    (dict(test="brazilian", friction=0.5), "--friction applies to --test tension and ucs"),
+    (dict(test="brazilian", friction=0.5), "--friction applies to --test tension, ucs and hydrofrac"),
+    (dict(test="hydrofrac", friction=0.5, face_stiffness=2.0), "--face-stiffness does not apply to --test hydrofrac"),
+    (dict(test="hydrofrac", friction=0.5, var=[("friction", "0.1")]), "--friction and --var friction"),
     (dict(test="ucs", friction=0.5), "--friction needs fissures (--fissure-list or --scheme)"),
     (dict(test="ucs", flaw=[0.01, 45], friction=0.5), "give the friction of the flaw as --flaw-friction"),
     (dict(test="ucs", flaw_friction=0.5), "--flaw-friction needs --flaw LEN ANGLE"),
