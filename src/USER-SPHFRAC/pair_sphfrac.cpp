@@ -70,7 +70,7 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
     fpar(nullptr), prefailed(nullptr), friction(nullptr), cohesion(nullptr), lam(nullptr), shear(nullptr),
     cp(nullptr), dp(nullptr), w_spacing(nullptr), inv_w_spacing(nullptr), alpha_c_mean(nullptr), dt_stable(0.0), cpmax(0.0), dim(2),
     nmax(0), acc(nullptr), Bg(nullptr), vsetup(nullptr), comm_vh(0), comm_corr(0), rstore(nullptr),
-    rstore_ok(nullptr), rstore_on(0), face_history(nullptr), fluid(nullptr), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_builds(0), idx_rho(-1),
+    rstore_ok(nullptr), rstore_on(0), face_history(nullptr), fluid(nullptr), cache_valid(0), list_epoch(0), near_epoch(-1), near_all(1), near_enabled(1), near_cuts(0), near_builds(0), idx_rho(-1),
     idx_mode(-1), idx_tfail(-1), idx_kappa(-1), radius_max(0.0), sigt_min(0.0), binsize(0.0),
     ncracked_built(-1), recheck_cuts(0), time_compute(0.0), time_nonlocal(0.0), time_crackcut(0.0),
     clock_restored(0), restart_check(0), restart_format(0), spacing_checked(0), energy_ref(0.0), work_ref(0.0), esum_ready(0)
@@ -89,7 +89,9 @@ PairSPHFrac::PairSPHFrac(LAMMPS *lmp) :
   bonds_stale = 1;
   rate_records = force_records = corr_pk = nullptr;    // (rate_prepare, force_prepare, correction_pass)
   for (int k = 0; k < 6; k++) idx_s[k] = -1;
-  for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = -1;
+  for (int k = 0; k < 3; k++) idx_cn[k] = idx_vh[k] = idx_x0[k] = -1;
+  idx_x0set = -1;
+  comm_crackscale = 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -237,7 +239,7 @@ void PairSPHFrac::init_style()
     if (!bad.empty()) error->all(FLERR, "pair sphfrac: failure {} {}", fmodel->name, bad);
     sigt_min = (sigt_min == 0.0) ? fp.sigt : MIN(sigt_min, fp.sigt);
     if (!fmodel->nonlocal) continue;
-    if (fmodel->kind == FAILURE_KIND_FailureNonlocalGmts && dim != 2)
+    if (failure_uses_gmts_window(fmodel->kind) && dim != 2)
       error->all(FLERR, "pair sphfrac: failure {} is implemented in 2D only; use failure nonlocal in 3D", fmodel->name);
     const double kic = FailureNonlocal::kic(fp, mat);
     const double boxmax = MAX(domain->xprd, MAX(domain->yprd, (dim == 3) ? domain->zprd : 0.0));
@@ -245,7 +247,7 @@ void PairSPHFrac::init_style()
       error->all(FLERR, "pair sphfrac: failure {} type {}: averaging radius R = {:.6g} (K_Ic = {:.6g}, sigma_t = "
                  "{:.6g}) exceeds the box size {:.6g}; K_Ic/sigma_t is too large for this specimen",
                  fmodel->name, t, fp.radius, kic, fp.sigt, boxmax);
-    radius_max = MAX(radius_max, fp.radius);
+    radius_max = MAX(radius_max, MAX(fp.radius, fp.radius_shear));
     if (comm->me == 0) {
       const double gf = fp.coeff[FailureNonlocal::GF];
       const double dpt = atom->mass_setflag[t] ? pow(atom->mass[t] / rho0[t], 1.0 / dim) : 0.0;
@@ -253,6 +255,9 @@ void PairSPHFrac::init_style()
                      "(K_Ic/sigma_t)^2/pi = {:.6g}, averaging radius R = {:.6g} = {:.4g} spacings\n", fmodel->name,
                      t, kic, gf > 0.0 ? fmt::format(" (from G_f = {:.6g})", gf) : std::string(),
                      material_length(kic, fp.sigt), fp.radius, dpt > 0.0 ? fp.radius / dpt : 0.0);
+      if (fp.radius_shear > 0.0)
+        utils::logmesg(lmp, "pair sphfrac: failure {} type {}: radius of the shear check's disc average R_s = {:.6g} "
+                       "= {:.4g} spacings\n", fmodel->name, t, fp.radius_shear, dpt > 0.0 ? fp.radius_shear / dpt : 0.0);
       if (fp.radius < 2.0 * h)
         error->warning(FLERR, "pair sphfrac: averaging radius {:.4g} of type {} is below the kernel support "
                        "2h = {:.4g}: the particle spacing does not resolve the material length and the "
@@ -813,6 +818,7 @@ int PairSPHFrac::stale_bonds_in(int from, int to) const
 void PairSPHFrac::ensure_kernel_cache()
 {
   if (cache_valid) return;
+  update_near_list();    // (the crack cuts may have changed since this step's build)
   rate_prepare();
   rate_pack_range(0, atom->nlocal + atom->nghost);
   rate_range(0, list->inum, nullptr, false);
@@ -860,6 +866,10 @@ int PairSPHFrac::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_fla
     for (int ii = 0; ii < n; ii++) buf[m++] = f[list_[ii]];
     return m;
   }
+  if (comm_crackscale) {
+    for (int ii = 0; ii < n; ii++) buf[m++] = crack_scale[list_[ii]];
+    return m;
+  }
   for (int ii = 0; ii < n; ii++) {
     const int j = list_[ii];
     buf[m++] = mode[j];
@@ -889,6 +899,10 @@ void PairSPHFrac::unpack_forward_comm(int n, int first, double *buf)
     for (int i = first; i < last; i++) f[i] = buf[m++];
     return;
   }
+  if (comm_crackscale) {
+    for (int i = first; i < last; i++) crack_scale[i] = buf[m++];
+    return;
+  }
   for (int i = first; i < last; i++) {
     mode[i] = (int) buf[m++];
     rho[i] = buf[m++];
@@ -906,6 +920,10 @@ int PairSPHFrac::pack_reverse_comm(int n, int first, double *buf)
   const int st = acc_stride();
   int m = 0;
   const int last = first + n;
+  if (comm_crackscale) {
+    for (int i = first; i < last; i++) buf[m++] = crack_scale[i];
+    return m;
+  }
   if (comm_chosen) {
     for (int i = first; i < last; i++) {
       buf[m++] = chosen[i];
@@ -933,6 +951,10 @@ void PairSPHFrac::unpack_reverse_comm(int n, int *list_, double *buf)
 {
   const int st = acc_stride();
   int m = 0;
+  if (comm_crackscale) {
+    for (int ii = 0; ii < n; ii++) crack_scale[list_[ii]] += buf[m++];
+    return;
+  }
   if (comm_chosen) {
     for (int ii = 0; ii < n; ii++) {
       chosen[list_[ii]] += buf[m++];

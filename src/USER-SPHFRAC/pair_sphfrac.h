@@ -163,6 +163,21 @@ class PairSPHFrac : public Pair {
   class FixSPHFracFluid *fluid;
   bool faces_on() const { return faces > 0.0 || fluid != nullptr; }
   void faces_init();
+  // the initial positions of the atoms (fix property/atom of its own, restored from a restart file;
+  // set at the first init that finds an atom without them): the reference of the opening that
+  // the volume of a wet crack cut counts (sphfrac_crackface.h); only with fix sphfrac/fluid
+  // inject, failure and crack cuts (idx_x0[0] < 0 otherwise)
+  static constexpr const char *INITIAL_FIX_ID = "SPHFRAC_INITIAL";
+  int idx_x0[3], idx_x0set;
+  void initial_positions_init();
+  // per atom (local + ghost): the sum of the area shares of the face pairs of its crack cut, then
+  // the factor crack_face_scale() of the fluid's force and volume on them (set by faces_prepare
+  // with fix sphfrac/fluid inject and crack cuts, empty otherwise)
+  std::vector<double> crack_scale;
+  int comm_crackscale;    // forward / reverse comm of crack_scale only
+  void crack_face_scales();
+  bool face_pair_area(int i, int j, const double *d, double r2, const double *hv, const double *nraw, double *n,
+                      double &a) const;
   void build_face_list();
   void faces_prepare(int setup);
   void faces_measure();
@@ -194,10 +209,14 @@ class PairSPHFrac : public Pair {
   // the last build, near_j (index) and near_pos (list position) at near_off[ii] ..; built again
   // with the neighbor list and when an intact particle moved more than half the margin since
   // (then no entry left out can have come inside the support).  Where the margin leaves nothing
-  // out (near_all) it is the list itself and the positions are not watched.
+  // out (near_all) the positions are not watched.  The pairs cut by a fissure or crack are left
+  // out too (the rate loop's test, once per build instead of every step; built again when the
+  // crack cuts change); the whole list (SPHFRAC_NEARLIST=off) keeps them, and the rate loop
+  // tests them there.
   std::vector<int> near_off, near_j, near_pos;
   std::vector<double> near_x0;
   int near_epoch, near_all, near_enabled;    // near_enabled 0: environment SPHFRAC_NEARLIST=off
+  int near_cuts;                             // the near list leaves out the cut pairs
   double near_builds;    // (count; extract("near_builds"))
   // (pair_sphfrac_nearlist.cpp)
   void update_near_list();

@@ -93,7 +93,8 @@ void kernel_inplace(double *_noalias wr, double *_noalias fr, int n, double norm
 }
 }    // namespace
 
-// pairs of list entries iifrom .. iito-1: the interacting pairs of each i compacted in list order
+// pairs of list entries iifrom .. iito-1 (the near list's entries, update_near_list; CUTS: it may
+// hold cut pairs, the whole list, and the loop tests them): the interacting pairs of each i compacted in list order
 // (pair_count[ii] of them at pair_start[ii] ..: neighbour pair_j, list position pair_list_pos, W pair_w, (dW/dr)/r pair_dw_over_r) and,
 // with ACC, the sums of L, M and drho into a (stride AccRec<DIM>::N, i's own sums in registers,
 // j's scattered; with NEWTON also into ghost atoms)
@@ -116,7 +117,7 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
   int *_noalias cj = pair_j.data(), *_noalias cpos = pair_list_pos.data(), *_noalias nb = pair_count.data();
   int *_noalias cstart = pair_start.data();
   // list positions are read only with fissure/crack cuts (rechecked in the force loop) or contact
-  const bool need_pos = CUTS || contact > 0.0;
+  const bool need_pos = !seg.empty() || crackcut > 0.0 || contact > 0.0;
 
   for (int ib = iifrom; ib < iito; ib += KBLOCK) {
     const int ie = (iito - ib < KBLOCK) ? iito : ib + KBLOCK;
@@ -127,8 +128,9 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
     // the list is read, not these arrays); then the kernel on all pairs of the block in one loop
     // without branches that the compiler vectorises (square roots and divisions of several pairs
     // at once).  Not kept: outside the support (also every pair with a failed particle, FAR_AWAY,
-    // and every pair of a failed i) or cut by a fissure/crack.  (A pair at the rim, r^2 < 4h^2
-    // with W rounded to 0, is kept: it adds exact zeros.)
+    // and every pair of a failed i) or cut by a fissure/crack (left out of the near list, or with
+    // CUTS tested here).  (A pair at the rim, r^2 < 4h^2 with W rounded to 0, is kept: it adds
+    // exact zeros.)
     int cur = pairoff[ib];
     for (int ii = ib; ii < ie; ii++) {
       const int i = ilist[ii];
@@ -186,7 +188,8 @@ void PairSPHFrac::rate_pairs(int iifrom, int iito, double *a)
 
 template <int ISA> void PairSPHFrac::rate_range_isa(int iifrom, int iito, double *a, bool accumulate)
 {
-  const bool cuts = !seg.empty() || crackcut > 0.0;
+  // cut pairs to test: only where the near list holds them (SPHFRAC_NEARLIST=off)
+  const bool cuts = (!seg.empty() || crackcut > 0.0) && !near_cuts;
   const bool newton = force->newton_pair;
 #define SPHFRAC_RATE(D, N, C)                                                 \
   (accumulate ? rate_pairs<D, N, C, 1, ISA>(iifrom, iito, a) : rate_pairs<D, N, C, 0, ISA>(iifrom, iito, a))

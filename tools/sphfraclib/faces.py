@@ -31,8 +31,9 @@ def add_face_options(p):
         "pair_coeff ... friction MU on every type of the specimen); off by default.")
     g.add_argument("--friction", type=float, metavar="MU",
                    help="tension (fissures of --scheme / --data), ucs (--fissure-list, --scheme) and "
-                        "brazilian (--fissure-list): "
-                        "switch the crack faces on with Coulomb friction MU >= 0 on every cut")
+                        "brazilian (--fissure-list): switch the crack faces on with Coulomb friction "
+                        "MU >= 0 on every cut; hydrofrac (faces always on): the friction MU of every "
+                        "cut (default 0)")
     g.add_argument("--flaw-friction", type=float, metavar="MU",
                    help="ucs --flaw: close the flaw (faces on) with Coulomb friction MU >= 0; "
                         "implies --flaw-aperture closed")
@@ -69,9 +70,14 @@ def face_settings(args):
     flaw = getattr(args, "flaw", None)
     if mu is not None:
         _check_mu("--friction", mu)
+        if test == "hydrofrac":
+            if k is not None:
+                raise UsageError("--face-stiffness does not apply to --test hydrofrac (its deck "
+                                 "keeps the faces of every cut on, faces 10); give --friction MU only")
+            return None, mu
         if test not in ("tension", "ucs", "brazilian"):
-            raise UsageError("--friction applies to --test tension, ucs and brazilian (their decks "
-                             "take the friction through coeffextra), not to --test %s" % test)
+            raise UsageError("--friction applies to --test tension, ucs, brazilian and hydrofrac (their "
+                             "decks take the friction), not to --test %s" % test)
         if test == "brazilian" and not getattr(args, "fissure_list", None):
             raise UsageError("--friction needs fissures: --test brazilian --fissure-list FILE")
         if test == "tension" and not _has_fissures(args):
@@ -114,6 +120,13 @@ def apply_face_options(args):
         return
     k, mu = face_settings(args)
     args.faces_applied = True
+    if getattr(args, "test", "tension") == "hydrofrac":
+        # the hydrofrac deck has the faces on and takes the friction as its variable 'friction'
+        if mu is not None:
+            if any(n == "friction" for n, _ in args.var):
+                raise UsageError("--friction and --var friction: give one of them")
+            args.var = list(args.var) + [("friction", "%.10g" % mu)]
+        return
     if k is None:
         return
     pextra = [v for n, v in args.var if n == "pairextra"]
