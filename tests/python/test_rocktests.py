@@ -90,6 +90,89 @@ def test_disc_and_flats():
         sp.disc(-1, 40)
 
 
+@pytest.mark.parametrize("angle", [15.0, 30.0, 45.0, 89.0])
+def test_disc_lattice_rotated(angle):
+    """--lattice-angle: the square lattice (spacing dx) rotated about the disc centre, the
+    outline and the flats unchanged, the same number of particles within a few boundary cells."""
+    x0, y0, _ = sp.disc(0.05, 40, 10.0)
+    x, y, info = sp.disc(0.05, 40, 10.0, angle)
+    dx = info["dx"]
+    assert info["lattice_angle_deg"] == angle
+    assert np.all(x * x + y * y <= 0.025 ** 2)
+    assert np.abs(y).max() <= 0.025 * math.cos(math.radians(5)) + 1e-12
+    assert abs(x.size - x0.size) < 0.03 * x0.size
+    # lattice directions: in the rotated frame every particle sits on the grid of spacing dx
+    c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+    u, v = (c * x + s * y) / dx, (-s * x + c * y) / dx
+    assert np.allclose(u - np.floor(u), 0.5, atol=1e-9) and np.allclose(v - np.floor(v), 0.5, atol=1e-9)
+    # and it is not the aligned lattice
+    assert not np.allclose((x / dx) - np.floor(x / dx), 0.5, atol=1e-6)
+
+
+def test_disc_lattice_angle_zero_is_the_aligned_lattice():
+    x0, y0, i0 = sp.disc(0.05, 40, 10.0)
+    x, y, i = sp.disc(0.05, 40, 10.0, 0.0)
+    assert np.array_equal(x0, x) and np.array_equal(y0, y) and "lattice_angle_deg" not in i
+    # rotating the full grid by 0 about the centre gives the same points (the same phase)
+    u, v = sp.rotated_grid(0.025, 0.05 / 40, 0.0)
+    keep = (u * u + v * v <= 0.025 ** 2) & (np.abs(v) <= 0.025 * math.cos(math.radians(5)))
+    assert sorted(zip(np.round(u[keep], 12), np.round(v[keep], 12))) == \
+        sorted(zip(np.round(x0, 12), np.round(y0, 12)))
+
+
+@pytest.mark.parametrize("angle", [-1.0, 90.0, float("nan")])
+def test_disc_lattice_angle_rejected(angle):
+    with pytest.raises(sp.SpecimenError, match="lattice angle must lie in"):
+        sp.disc(0.05, 40, 10.0, angle)
+
+
+def test_brazilian_crack_as_a_pure_cut(tmp_path):
+    """--fissure-width 0 on a brazilian --fissure-list crack: the pair cut alone, no particle
+    starts failed; auto keeps the band of particles within dx/2 (as before)."""
+    f = tmp_path / "c.csv"
+    f.write_text("xc,yc,length,angle_deg\n0,0,0.03,60\n")
+    class A:
+        test = "brazilian"
+        nx = 60
+        diameter = 0.1
+        flat_angle = None
+        lattice_angle = 30.0
+        loading = "grips"
+        fissure_list = str(f)
+        scheme = None
+        flaw = None
+        rho = 2600.0
+    A.fissure_width = "auto"
+    band = rt.build_specimen("brazilian", A, str(tmp_path / "a.data"))
+    A.fissure_width = "0"
+    cut = rt.build_specimen("brazilian", A, str(tmp_path / "b.data"))
+    assert band["nfissure_particles"] >= 0.03 / (0.1 / 60) - 2 and cut["nfissure_particles"] == 0
+    assert band["segments"] == cut["segments"] and band["nfissures"] == cut["nfissures"] == 1
+
+
+def test_specimen_command_prints_the_grip_variables(tmp_path):
+    r = run_tool("specimen", "--test", "brazilian", "--nx", "20", "--loading", "grips", "--lattice-angle",
+                 "30", "-o", str(tmp_path / "g.data"))
+    assert r.returncode == 0, r.stderr
+    assert "(deck: -var diameter 0.05 -var loading grips -var flat 10.0 -var gripdepth 2)" in r.stdout
+
+
+def test_brazilian_loading_vars():
+    """The deck variables of --loading / --lattice-angle: none for the default (platens on the
+    aligned lattice, so the committed runs stay as they were), the exact diameter on a rotated
+    lattice, and loading, flat angle and grip depth with grips."""
+    class A:
+        loading = None
+        lattice_angle = None
+    spec = {"diameter": 0.1, "flat_angle_deg": 20.0}
+    assert rt.brazilian_loading_vars(A, spec) == {}
+    A.loading = "grips"
+    assert rt.brazilian_loading_vars(A, spec) == {"diameter": "0.1", "loading": "grips", "flat": "20.0",
+                                                  "gripdepth": str(rt.GRIP_DEPTH)}
+    spec["lattice_angle_deg"] = 30.0
+    assert rt.brazilian_loading_vars(A, spec)["diameter"] == "0.1"
+
+
 def test_semidisc_notch_between_columns(tmp_path):
     x, y, info = sp.semidisc(0.05, 40, 0.025)
     dx = info["dx"]
@@ -148,6 +231,20 @@ def test_specimen_command(tmp_path):
     (["--test", "scb", "--span", "0.01"], "outside the ISRM range [0.5, 0.8]"),
     (["--test", "brazilian", "--flat-angle", "70"], "--flat-angle must lie in [0, 60)"),
     (["--test", "brazilian", "--diameter", "-1"], "--diameter must be > 0"),
+    (["--test", "brazilian", "--lattice-angle", "30"], "--lattice-angle 30 with --loading platens"),
+    (["--test", "brazilian", "--lattice-angle", "90", "--loading", "grips"],
+     "--lattice-angle must lie in [0, 90)"),
+    (["--test", "brazilian", "--lattice-angle", "-5", "--loading", "grips"],
+     "--lattice-angle must lie in [0, 90)"),
+    (["--test", "brazilian", "--loading", "grips", "--flat-angle", "0"],
+     "--loading grips needs flats to grip"),
+    (["--test", "brazilian", "--loading", "jaws"], "invalid choice: 'jaws'"),
+    (["--test", "ucs", "--lattice-angle", "30"], "--lattice-angle applies to --test brazilian only"),
+    (["--test", "brazilian", "--fissure-width", "0"], "--fissure-width with --test brazilian applies to "
+     "the cracks of --fissure-list"),
+    (["--test", "ucs", "--fissure-width", "0"], "--fissure-width applies to --test tension presets and "
+     "--test brazilian --fissure-list, not to --test ucs"),
+    (["--test", "scb", "--loading", "grips"], "--loading applies to --test brazilian only"),
     (["--test", "ucs", "--flaw", "-0.01", "45"], "the length must be > 0"),
     (["--test", "ucs", "--data", "x.data"], "--data applies to --test tension only"),
     (["--test", "cube"], "invalid choice: 'cube'"),
@@ -223,6 +320,81 @@ def test_brazilian_intact_serial_and_mpi(tmp_path):
     assert absolute_paths((tmp_path / "b1" / "summary.json").read_text()) == []
     p = _run(tmp_path, "b2", *common, "--np", "2")
     _same(s, p, ("tensile_strength_Pa", "peak_load_N_per_m", "n_tensile", "n_shear"))
+
+
+def test_brazilian_grips_on_a_rotated_lattice(tmp_path):
+    """--loading grips: the flats' particles as rigid frictionless grips split the disc along the
+    loaded diameter on the aligned and on a 30-degree lattice, at nearly the same load (the platens
+    on the rotated lattice would press its staircase flats on single particles)."""
+    need_lmp()
+    common = ["--test", "brazilian", "--nx", "32", "--flat-angle", "20", "--loading", "grips",
+              "--var", "v", "0.01"]
+    a = _run(tmp_path, "g0", *common)
+    r = _run(tmp_path, "g30", *common, "--lattice-angle", "30")
+    print("grips nx 32: P %.4g / %.4g N/m (0 / 30 deg), first failure r/D %.3f / %.3f"
+          % (a["peak_load_N_per_m"], r["peak_load_N_per_m"],
+             a["first_failure"]["distance_from_centre_over_D"],
+             r["first_failure"]["distance_from_centre_over_D"]))
+    assert r["specimen"]["lattice_angle_deg"] == 30.0 and "lattice_angle_deg" not in a["specimen"]
+    assert r["settings"]["geometry"]["lattice_angle"] == 30.0
+    assert a["settings"]["geometry"]["loading"] == "grips"
+    assert "lattice_angle" not in a["settings"]["geometry"]
+    for s in (a, r):
+        assert s["status"] == "ok"
+        assert abs(s["tensile_strength_Pa"] / 1e6 - 1) < 0.2
+        assert s["first_failure"]["mode"] == "tensile"
+        assert s["split_coverage"] >= 0.8
+    # 6 % apart at nx 32 (2.7 % at nx 40, within 2 % at nx 60: results.md); the platens on the
+    # rotated lattice do not reach a peak at all
+    assert r["peak_load_N_per_m"] == pytest.approx(a["peak_load_N_per_m"], rel=0.1)
+    # the grip of the top flat: its particles' x-span is the flat's chord within a spacing
+    dx = a["specimen"]["dx"]
+    chord = 0.05 * math.sin(math.radians(10))
+    assert abs(a["contact_width_at_peak_m"] - chord) <= dx
+
+
+def test_brazilian_grips_elastic_centre_stress_on_a_rotated_lattice(tmp_path):
+    """The elastic stress at the centre of the disc loaded by the grips, per 2P/(pi D), on the
+    aligned and on a 45-degree lattice (artificial stress off: with the default astress 0.3 4 the
+    centre stress of the 45-degree lattice is about 19 % higher, results.md): an isotropic disc
+    loaded by tractions has a field independent of the lattice."""
+    need_lmp()
+    from sphfraclib import mixedmode as mm
+    ratios = []
+    for a in ("0", "45"):
+        out = tmp_path / ("e" + a)
+        r = run_tool("run", "--test", "brazilian", "--nx", "32", "--flat-angle", "20", "--loading",
+                     "grips", "--lattice-angle", a, "--var", "pairextra", "astress 0 4",
+                     "--var", "maxdisp", "7e-6", "--dumpevery", "1000", "--out", str(out), "-q")
+        assert "no peak" in r.stderr, r.stdout + r.stderr      # stopped in the elastic range
+        load = np.genfromtxt(str(out / "load.csv"), delimiter=",", names=True)
+        assert load["n_failed"][-1] == 0
+        step = max(int(f.name.split(".")[-2]) for f in out.glob("dump.brazilian.*.gz")
+                   if f.name.split(".")[-2].isdigit())
+        d = mm._read_final_dump(str(out / ("dump.brazilian.%d.gz" % step)))
+        s0 = 2 * np.interp(step, load["step"], load["load"]) / (math.pi * 0.05)
+        c = np.hypot(d["x"], d["y"]) < 0.003
+        ratios.append(d["d_sxx"][c].mean() / s0)
+    print("centre sxx / (2P/(pi D)): %.3f (aligned), %.3f (45 deg)" % tuple(ratios))
+    assert 0.9 < ratios[0] < 1.02
+    assert ratios[1] == pytest.approx(ratios[0], rel=0.03)
+
+
+@pytest.mark.parametrize("extra,text", [
+    (["-var", "loading", "jaws"], "loading jaws: allowed platens or grips"),
+    (["-var", "loading", "grips", "-var", "flat", "0"], "loading grips needs flats"),
+    (["-var", "loading", "grips", "-var", "flat", "1", "-var", "gripdepth", "0"], "a grip has no particles"),
+])
+def test_brazilian_deck_rejects_bad_loading(tmp_path, extra, text):
+    need_lmp()
+    import subprocess
+    r = run_tool("specimen", "--test", "brazilian", "--nx", "16", "-o", str(tmp_path / "d.data"))
+    assert r.returncode == 0, r.stderr
+    p = subprocess.run([LMP, "-in", os.path.join(REPO, "examples", "brazilian", "in.brazilian"),
+                        "-var", "data", "d.data", "-log", "none"] + extra,
+                       cwd=str(tmp_path), capture_output=True, text=True, timeout=120)
+    assert p.returncode != 0
+    assert text in p.stdout + p.stderr
 
 
 def test_ucs_intact_serial_and_mpi(tmp_path):

@@ -30,9 +30,10 @@ def add_face_options(p):
         "Closed cuts carry compression and Coulomb friction (pair_style sphfrac ... faces K, "
         "pair_coeff ... friction MU on every type of the specimen); off by default.")
     g.add_argument("--friction", type=float, metavar="MU",
-                   help="tension (fissures of --scheme / --data) and ucs (--fissure-list, --scheme): "
-                        "switch the crack faces on with Coulomb friction MU >= 0 on every cut; "
-                        "hydrofrac (faces always on): the friction MU of every cut (default 0)")
+                   help="tension (fissures of --scheme / --data), ucs (--fissure-list, --scheme) and "
+                        "brazilian (--fissure-list): switch the crack faces on with Coulomb friction "
+                        "MU >= 0 on every cut; hydrofrac (faces always on): the friction MU of every "
+                        "cut (default 0)")
     g.add_argument("--flaw-friction", type=float, metavar="MU",
                    help="ucs --flaw: close the flaw (faces on) with Coulomb friction MU >= 0; "
                         "implies --flaw-aperture closed")
@@ -74,9 +75,11 @@ def face_settings(args):
                 raise UsageError("--face-stiffness does not apply to --test hydrofrac (its deck "
                                  "keeps the faces of every cut on, faces 10); give --friction MU only")
             return None, mu
-        if test not in ("tension", "ucs"):
-            raise UsageError("--friction applies to --test tension, ucs and hydrofrac (their decks "
-                             "take the friction), not to --test %s" % test)
+        if test not in ("tension", "ucs", "brazilian"):
+            raise UsageError("--friction applies to --test tension, ucs, brazilian and hydrofrac (their "
+                             "decks take the friction), not to --test %s" % test)
+        if test == "brazilian" and not getattr(args, "fissure_list", None):
+            raise UsageError("--friction needs fissures: --test brazilian --fissure-list FILE")
         if test == "tension" and not _has_fissures(args):
             raise UsageError("--friction needs fissures: a --scheme other than intact, or --data FILE "
                              "with its FILE.fissures")
