@@ -158,11 +158,36 @@ inline void jacobi_sym3(const double A_in[3][3], double ev[3], double V[3][3])
   ev[2] = A[2][2];
 }
 
+// the power of two 2^-e, e the binary exponent of x > 0 (finite) limited to +-1000 (2^1074 of a
+// subnormal x would overflow): x times it lies in [1, 2) (in [2^-74, 1) for a subnormal x), exactly
+inline double pow2_normaliser(double x)
+{
+  int e = std::ilogb(x);
+  e = (e > 1000) ? 1000 : ((e < -1000) ? -1000 : e);
+  return std::ldexp(1.0, -e);
+}
+
+// the range of magnitudes that the eigen-solvers below take as they are; inputs outside it are
+// first scaled by a power of two (exact, so the same bits wherever both ways stay normal numbers)
+constexpr double EIGEN_SAFE_LO = 0x1p-200, EIGEN_SAFE_HI = 0x1p200;
+
 // unit eigenvector v of the symmetric matrix s for its eigenvalue l (the largest cross product of
-// two rows of s - l 1); accurate when l is a simple eigenvalue, v = 0 when s = l 1
+// two rows of s - l 1); accurate when l is a simple eigenvalue, v = 0 when s = l 1 (or s is not
+// finite).  The squared norms of the cross products are fourth powers of the rows' entries: rows
+// far from 1 in size (the deviator of a tiny stress, or of a nearly isotropic one) are first
+// scaled by a power of two, so that those neither underflow to 0 nor overflow
 inline void sym3_eigenvector(const double s[6], double l, double v[3])
 {
-  const double r0[3] = {s[0] - l, s[3], s[4]}, r1[3] = {s[3], s[1] - l, s[5]}, r2[3] = {s[4], s[5], s[2] - l};
+  double r0[3] = {s[0] - l, s[3], s[4]}, r1[3] = {s[3], s[1] - l, s[5]}, r2[3] = {s[4], s[5], s[2] - l};
+  double *const rs[3] = {r0, r1, r2};
+  double mx = 0.0;
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < 3; k++) mx = std::fmax(mx, std::fabs(rs[a][k]));
+  if (mx > 0.0 && std::isfinite(mx) && (mx < EIGEN_SAFE_LO || mx > EIGEN_SAFE_HI)) {
+    const double sc = pow2_normaliser(mx);
+    for (int a = 0; a < 3; a++)
+      for (int k = 0; k < 3; k++) rs[a][k] *= sc;
+  }
   const double *rows[3][2] = {{r0, r1}, {r0, r2}, {r1, r2}};
   double best = 0.0;
   v[0] = v[1] = v[2] = 0.0;
@@ -186,9 +211,21 @@ inline void sym3_eigenvector(const double s[6], double l, double v[3])
 // trigonometric solution of the characteristic cubic, its eigenvector, and the other two from the
 // 2x2 matrix of s in the plane normal to it (no cancellation for (near) double roots, where the
 // cubic alone loses half the digits).  Accuracy a few ulps of |s|, like jacobi_sym3, at a fraction
-// of its cost; diagonal matrices exactly.
+// of its cost; diagonal matrices exactly.  Finite for every finite s: a matrix far from 1 in size
+// (its squares would underflow or overflow) is scaled by a power of two first, and the rare case
+// without a usable eigenvector under round-off (rows of s - l 1 parallel) takes jacobi_sym3.
 inline void sym3_eigenvalues(const double s[6], double ev[3])
 {
+  double mx = 0.0;
+  for (int k = 0; k < 6; k++) mx = std::fmax(mx, std::fabs(s[k]));
+  if (mx > 0.0 && std::isfinite(mx) && (mx < EIGEN_SAFE_LO || mx > EIGEN_SAFE_HI)) {
+    const double sc = pow2_normaliser(mx);
+    double ss[6];
+    for (int k = 0; k < 6; k++) ss[k] = s[k] * sc;
+    sym3_eigenvalues(ss, ev);
+    for (int k = 0; k < 3; k++) ev[k] /= sc;
+    return;
+  }
   const double p1 = s[3] * s[3] + s[4] * s[4] + s[5] * s[5];
   if (p1 == 0.0) {
     double a = s[0], b = s[1], c = s[2], t;
@@ -214,6 +251,16 @@ inline void sym3_eigenvalues(const double s[6], double ev[3])
   const double ls = top ? q + 2.0 * p * std::cos(phi) : q + 2.0 * p * std::cos(phi + 2.0 * 3.14159265358979323846 / 3.0);
   double v[3];
   sym3_eigenvector(s, ls, v);
+  if (!(v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0)) {
+    const double A[3][3] = {{s[0], s[3], s[4]}, {s[3], s[1], s[5]}, {s[4], s[5], s[2]}};
+    double V[3][3];
+    jacobi_sym3(A, ev, V);
+    double t;
+    if (ev[0] < ev[1]) t = ev[0], ev[0] = ev[1], ev[1] = t;
+    if (ev[1] < ev[2]) t = ev[1], ev[1] = ev[2], ev[2] = t;
+    if (ev[0] < ev[1]) t = ev[0], ev[0] = ev[1], ev[1] = t;
+    return;
+  }
   // orthonormal u1, u2 normal to v
   const int k = (std::fabs(v[0]) <= std::fabs(v[1]) && std::fabs(v[0]) <= std::fabs(v[2])) ? 0
                 : (std::fabs(v[1]) <= std::fabs(v[2]) ? 1 : 2);
@@ -318,8 +365,9 @@ inline double mc_ucs(double coh, double phi)
 // tests allow (1e-13 |s|; measured 3.4e-15).  That error bound needs the squares and products
 // sym3_eigenvalues forms (of the deviatoric part d = the off-diagonal entries and the differences
 // of the diagonal ones: up to d^4) to stay normal numbers: no bounds (false) for a non-diagonal s
-// with max |d| < 1e-70 (e.g. 1e6 1 + 1e-100 off-diagonal, where the eigenvector underflows and
-// sym3_eigenvalues returns NaN), for sum |s_ab| >= 1e70, and for non-finite s.
+// with max |d| < 1e-70 (e.g. 1e6 1 + 1e-100 off-diagonal, where sym3_eigenvalues scales the rows
+// of its eigenvector problem, outside the argument above), for sum |s_ab| >= 1e70, and for
+// non-finite s.
 inline bool sym3_eigen_bounds(const double s[6], double &hi, double &lo)
 {
   const double a3 = std::fabs(s[3]), a4 = std::fabs(s[4]), a5 = std::fabs(s[5]);

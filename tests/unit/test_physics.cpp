@@ -354,8 +354,8 @@ TEST(Principal, EigenBoundsHoldForTheComputedEigenvalues)
     EXPECT_LE(ev[0], hi) << k;
     EXPECT_GE(ev[2], lo) << k;
   }
-  // no bounds where they could not be trusted: a deviatoric part below 1e-70 (sym3_eigenvalues
-  // returns NaN for this one), huge or non-finite entries; diagonal ones are always exact
+  // no bounds where they could not be trusted: a deviatoric part below 1e-70, huge or non-finite
+  // entries; diagonal ones are always exact
   double hi, lo, ev[3];
   const double flat[6] = {1e6, 1e6, 1e6, 1e-100, 2e-100, -1e-100};
   sym3_eigenvalues(flat, ev);
@@ -373,6 +373,64 @@ TEST(Principal, EigenBoundsHoldForTheComputedEigenvalues)
   EXPECT_EQ(ev[2], -2e-300);
   EXPECT_GE(hi, ev[0]);
   EXPECT_LE(lo, ev[2]);
+}
+
+TEST(Principal, EigenvaluesStayFiniteForTinyAndHugeStresses)
+{
+  // far ahead of the loading wave of a large specimen the stress is tiny, but not zero: 1e-82 Pa
+  // (this one, from a 180^3 block after 18 steps) made the fourth powers of the eigenvector's
+  // cross products underflow, and the eigenvalues and the artificial stress NaN
+  const double wave_tail[6] = {3.52e-82, 8.07e-82, 2.32e-82, -2.64e-82, 4.98e-84, -9.97e-84};
+  double ev[3], r[6], smax, smin;
+  sym3_eigenvalues(wave_tail, ev);
+  const double A[3][3] = {{wave_tail[0], wave_tail[3], wave_tail[4]},
+                          {wave_tail[3], wave_tail[1], wave_tail[5]},
+                          {wave_tail[4], wave_tail[5], wave_tail[2]}};
+  double evj[3], V[3][3];
+  jacobi_sym3(A, evj, V);
+  std::sort(evj, evj + 3, [](double a, double b) { return a > b; });
+  for (int k = 0; k < 3; k++) EXPECT_NEAR(ev[k], evj[k], 1e-13 * 8.07e-82) << k;
+  artificial_stress(wave_tail, 2600.0, 0.3, SOLID_3D, r);
+  for (int k = 0; k < 6; k++) EXPECT_TRUE(std::isfinite(r[k])) << k;
+  principal_extremes_artificial(wave_tail, 2600.0, 0.3, SOLID_3D, smax, smin, r);
+  EXPECT_EQ(smax, ev[0]);
+  EXPECT_EQ(smin, ev[2]);
+  for (int k = 0; k < 6; k++) EXPECT_TRUE(std::isfinite(r[k])) << k;
+
+  // scaling by a power of two is exact: a stress far outside the working range gives the scaled
+  // eigenvalues of the same stress inside it, bit for bit, and the same artificial stress
+  Uniform11 rnd{4242};
+  for (int n = 0; n < 2000; n++) {
+    double s[6];
+    for (int k = 0; k < 6; k++) s[k] = 1e6 * rnd();
+    double ev0[3], r0[6];
+    sym3_eigenvalues(s, ev0);
+    artificial_stress(s, 2600.0, 0.3, SOLID_3D, r0);
+    for (int e : {-1050, -900, -300, 300, 900}) {
+      double ss[6], evs[3], rs[6];
+      for (int k = 0; k < 6; k++) ss[k] = std::ldexp(s[k], e);
+      sym3_eigenvalues(ss, evs);
+      artificial_stress(ss, 2600.0, 0.3, SOLID_3D, rs);
+      for (int k = 0; k < 3; k++) {
+        ASSERT_TRUE(std::isfinite(evs[k])) << n << " " << e;
+        // (below 2^-1022 the entries themselves are rounded: there the eigenvalues to their precision)
+        if (e > -1000) EXPECT_EQ(evs[k], std::ldexp(ev0[k], e)) << n << " " << e << " " << k;
+        else EXPECT_NEAR(evs[k], std::ldexp(ev0[k], e), std::ldexp(1e-6 * 1e6, e) + 1e-320) << n << " " << k;
+      }
+      for (int k = 0; k < 6; k++) {
+        ASSERT_TRUE(std::isfinite(rs[k])) << n << " " << e;
+        if (e > -1000) EXPECT_EQ(rs[k], std::ldexp(r0[k], e)) << n << " " << e << " " << k;
+      }
+    }
+  }
+
+  // a nearly isotropic stress: the deviator (1e-100) far below the mean (1e6); before the rows of
+  // the eigenvector problem were scaled, NaN
+  const double flat[6] = {1e6, 1e6, 1e6, 1e-100, 2e-100, -1e-100};
+  sym3_eigenvalues(flat, ev);
+  for (int k = 0; k < 3; k++) EXPECT_DOUBLE_EQ(ev[k], 1e6) << k;
+  artificial_stress(flat, 2600.0, 0.3, SOLID_3D, r);
+  for (int k = 0; k < 6; k++) EXPECT_TRUE(std::isfinite(r[k])) << k;
 }
 
 // artificial_stress() without the shortcut of definite stresses: the eigenvalues, then the branches
