@@ -211,9 +211,9 @@ inline void sym3_eigenvector(const double s[6], double l, double v[3])
 // trigonometric solution of the characteristic cubic, its eigenvector, and the other two from the
 // 2x2 matrix of s in the plane normal to it (no cancellation for (near) double roots, where the
 // cubic alone loses half the digits).  Accuracy a few ulps of |s|, like jacobi_sym3, at a fraction
-// of its cost; diagonal matrices exactly.  Finite for every finite s: a matrix far from 1 in size
-// (its squares would underflow or overflow) is scaled by a power of two first, and the rare case
-// without a usable eigenvector under round-off (rows of s - l 1 parallel) takes jacobi_sym3.
+// of its cost; diagonal matrices exactly.  A matrix far from 1 in size (its squares would
+// underflow or overflow: the stress far ahead of a loading wave, 1e-82 Pa) is scaled by a power of
+// two first, which gives the same bits as the scaled matrix inside the range would.
 inline void sym3_eigenvalues(const double s[6], double ev[3])
 {
   double mx = 0.0;
@@ -251,16 +251,6 @@ inline void sym3_eigenvalues(const double s[6], double ev[3])
   const double ls = top ? q + 2.0 * p * std::cos(phi) : q + 2.0 * p * std::cos(phi + 2.0 * 3.14159265358979323846 / 3.0);
   double v[3];
   sym3_eigenvector(s, ls, v);
-  if (!(v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0)) {
-    const double A[3][3] = {{s[0], s[3], s[4]}, {s[3], s[1], s[5]}, {s[4], s[5], s[2]}};
-    double V[3][3];
-    jacobi_sym3(A, ev, V);
-    double t;
-    if (ev[0] < ev[1]) t = ev[0], ev[0] = ev[1], ev[1] = t;
-    if (ev[1] < ev[2]) t = ev[1], ev[1] = ev[2], ev[2] = t;
-    if (ev[0] < ev[1]) t = ev[0], ev[0] = ev[1], ev[1] = t;
-    return;
-  }
   // orthonormal u1, u2 normal to v
   const int k = (std::fabs(v[0]) <= std::fabs(v[1]) && std::fabs(v[0]) <= std::fabs(v[2])) ? 0
                 : (std::fabs(v[1]) <= std::fabs(v[2]) ? 1 : 2);
