@@ -169,7 +169,10 @@ bool PairSPHFrac::face_pair_area(int i, int j, const double *d, double r2, const
 void PairSPHFrac::crack_face_scales()
 {
   crack_scale.clear();
-  if (!fluid || !fluid->injecting() || !(crackcut > 0.0) || !face_history) return;
+  // 2D only: in 3D the scaled shares of a ring of failed particles around a disc notch fail the
+  // particles beside the crack plane (penny injection at R/dx = 4: 27 of 75 failed particles more
+  // than one spacing off the plane, none unscaled), so 3D crack cuts keep their kernel shares
+  if (!fluid || !fluid->injecting() || !(crackcut > 0.0) || !face_history || dim != 2) return;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   crack_scale.assign(nall, 0.0);
   double **x = atom->x;
