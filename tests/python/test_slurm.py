@@ -368,3 +368,26 @@ def test_case_states_from_task_files_and_queue(tmp_path):
     # squeue unreadable: the tasks without a final record are 'unknown', not lost or missing
     got = {n: slurm.case_state(entries[n], "squeue failed: x") for n in names}
     assert [got[n][0] for n in names] == ["unknown"] * 4 + ["failed", "cancelled"]
+
+
+def test_a_done_case_still_listed_by_squeue_is_not_queued(tmp_path):
+    """A case whose task wrote its results but is still listed by squeue while it exits counts as
+    done, not also as queued (the resubmission's counts then add up to the cases)."""
+    from sphfraclib import slurm
+    root = tmp_path / "sw"
+    sub = root / "slurm" / "001"
+    sub.mkdir(parents=True)
+    names = ["A1_s1_nx24", "A1_s2_nx24"]
+    with open(sub / "tasks.json", "w") as fh:
+        json.dump({"cases": [{"out": str(root / n)} for n in names]}, fh)
+    with open(sub / "job.json", "w") as fh:
+        json.dump({"job_id": "7"}, fh)
+    (root / names[1]).mkdir()
+    with open(root / names[1] / "summary.json", "w") as fh:
+        json.dump({"status": "ok"}, fh)
+    queue = {("7", 0): "PENDING", ("7", 1): "RUNNING"}
+    entries = slurm.case_entries(str(root))
+    # case 1 is done (summary.json written) but squeue still shows its task: only case 0 is queued
+    assert slurm.queued_cases(entries, queue, [names[0]]) == {names[0]: "Slurm job 7_0 (PENDING)"}
+    # both not done: both queued
+    assert sorted(slurm.queued_cases(entries, queue, names)) == names

@@ -278,6 +278,21 @@ def job_script(opts, root, subdir, labels):
     return "\n".join(L)
 
 
+def queued_cases(entries, queue, todo_labels):
+    """{case name: detail} of the cases among todo_labels (the cases not done) that an earlier
+    submission still has pending or running in queue (queue_states()).  A done case is never
+    queued: its task may still be listed by squeue for a moment after it wrote its results."""
+    todo = set(todo_labels)
+    out = {}
+    for n, info in entries.items():
+        if n not in todo:
+            continue
+        st, detail = case_state(info, queue)
+        if st in ("pending", "running"):
+            out[n] = detail
+    return out
+
+
 # ---------------------------------------------------------------- submit
 
 def submit(opts, root, todo, skipped, meta, meta_path, tabulate, describe=""):
@@ -293,10 +308,7 @@ def submit(opts, root, todo, skipped, meta, meta_path, tabulate, describe=""):
             sys.stderr.write("sphfrac sweep: error: cannot tell which cases of earlier submissions "
                              "are still queued: %s\n" % queue)
             return 1
-        for n, info in entries.items():
-            st, detail = case_state(info, queue)
-            if st in ("pending", "running"):
-                queued[n] = detail
+        queued = queued_cases(entries, queue, [_case_label(c) for c in todo])
     cfgs = [task_config(c) for c in todo if _case_label(c) not in queued]
     labels = [_case_label(c) for c in cfgs]
     ranks = opts.ranks
