@@ -1,6 +1,7 @@
 // Unit tests of failure nonlocal/gmts/shear (sphfrac_failure_gmts_shear.h): the two radii (the
 // window of nonlocal/gmts, the shear disc of nonlocal/shear), the trigger (directional tension
 // first, then nonlocal/shear's Mohr-Coulomb check on the disc average) and the registry entry.
+#include "failure_params.h"
 #include "sphfrac_failure_models.h"
 
 #include <gtest/gtest.h>
@@ -13,16 +14,7 @@ using namespace SPHFRAC_NS;
 namespace {
 FailureParams params(const char *model, double sigt, double coh, double phideg, double kic)
 {
-  const FailureModel *m = find_failure_model(model);
-  FailureParams p;
-  p.model = m;
-  p.coeff[FailureNonlocal::SIGT] = sigt;
-  p.coeff[FailureNonlocal::COH] = coh;
-  p.coeff[FailureNonlocal::PHI] = phideg * SPHFRAC_PI / 180.0;
-  p.coeff[FailureNonlocal::KIC] = kic;
-  const FailureMaterial mat{17e9, 0.2, PLANE_STRESS, 2};
-  m->derive(p, mat);
-  return p;
+  return nonlocal_params(model, sigt, coh, phideg, kic);
 }
 }    // namespace
 

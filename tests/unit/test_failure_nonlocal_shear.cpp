@@ -2,6 +2,7 @@
 // failure_mode_cs in uniaxial and confined compression, its convexity (the bound that lets the pair
 // style evaluate the average only near particles whose own ratio reaches 1), the check on the
 // averaged stress and the registry entry.
+#include "failure_params.h"
 #include "sphfrac_failure_models.h"
 
 #include <gtest/gtest.h>
@@ -14,16 +15,7 @@ using namespace SPHFRAC_NS;
 namespace {
 FailureParams shear_params(double sigt, double coh, double phideg, double kic)
 {
-  const FailureModel *m = find_failure_model("nonlocal/shear");
-  FailureParams p;
-  p.model = m;
-  p.coeff[FailureNonlocal::SIGT] = sigt;
-  p.coeff[FailureNonlocal::COH] = coh;
-  p.coeff[FailureNonlocal::PHI] = phideg * SPHFRAC_PI / 180.0;
-  p.coeff[FailureNonlocal::KIC] = kic;
-  const FailureMaterial mat{17e9, 0.2, PLANE_STRESS, 2};
-  m->derive(p, mat);
-  return p;
+  return nonlocal_params("nonlocal/shear", sigt, coh, phideg, kic);
 }
 FailureInput averaged(double s1, double s3)
 {

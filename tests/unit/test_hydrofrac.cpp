@@ -482,10 +482,11 @@ TEST(PennyDecks, InjectionDeckBreaksDownAndStops)
   close_lammps(lmp);
 }
 
-TEST(Mpi, PennyInjectionOneAndTwoRanksAgree)
+// an injection deck on 1 rank and on all ranks: same wet count, volume and pressure
+static void expect_injection_one_and_all_ranks_agree(const std::string &deck)
 {
   double p[2] = {0, 0}, V[2] = {0, 0}, nw[2] = {0, 0};
-  const int me = run_on_one_and_all_ranks(penny_injection(300), [&](LAMMPS *lmp, bool one) {
+  const int me = run_on_one_and_all_ranks(deck, [&](LAMMPS *lmp, bool one) {
     p[one] = evaluate(lmp, "f_fluid[1]");
     V[one] = evaluate(lmp, "f_fluid[2]");
     nw[one] = evaluate(lmp, "f_fluid[4]");
@@ -498,18 +499,12 @@ TEST(Mpi, PennyInjectionOneAndTwoRanksAgree)
   }
 }
 
+TEST(Mpi, PennyInjectionOneAndTwoRanksAgree)
+{
+  expect_injection_one_and_all_ranks_agree(penny_injection(300));
+}
+
 TEST(Mpi, InjectionOneAndTwoRanksAgree)
 {
-  double p[2] = {0, 0}, V[2] = {0, 0}, nw[2] = {0, 0};
-  const int me = run_on_one_and_all_ranks(injection(900), [&](LAMMPS *lmp, bool one) {
-    p[one] = evaluate(lmp, "f_fluid[1]");
-    V[one] = evaluate(lmp, "f_fluid[2]");
-    nw[one] = evaluate(lmp, "f_fluid[4]");
-  });
-  if (me == 0) {
-    ASSERT_GT(nw[1], 0.0);
-    EXPECT_EQ(nw[0], nw[1]);
-    EXPECT_NEAR(V[0], V[1], 1e-9 * V[1]);
-    EXPECT_NEAR(p[0], p[1], 1e-7 * p[1] + 1e-3);
-  }
+  expect_injection_one_and_all_ranks_agree(injection(900));
 }

@@ -480,28 +480,27 @@ TEST(NonlocalGmtsShear, IsGmtsInTensionAndNonlocalShearInShear)
   expect_restart_continues(ref, got);
 }
 
-TEST(Rejected3D, GmtsShearIn3D)
+// a 2D-only failure model in a 3D box: refused, saying so
+static void expect_2d_only_failure_rejected_in_3d(const std::string &model)
 {
   LAMMPS *lmp = open_lammps();
   const std::string msg = error_of(lmp, "units si\ndimension 3\nboundary f f f\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
                                         "region b block 0 0.1 0 0.1 0 0.1\ncreate_box 1 b\n"
                                         "create_atoms 1 single 0.05 0.05 0.05\nmass 1 1.0\n"
-                                        "pair_style sphfrac h 0.01 failure nonlocal/gmts/shear\n"
+                                        "pair_style sphfrac h 0.01 failure " + model + "\n"
                                         "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 KIc 1e4\nrun 0\n");
   EXPECT_NE(msg.find("2D only"), std::string::npos) << msg;
   close_lammps(lmp);
 }
 
+TEST(Rejected3D, GmtsShearIn3D)
+{
+  expect_2d_only_failure_rejected_in_3d("nonlocal/gmts/shear");
+}
+
 TEST(Rejected3D, GmtsIn3D)
 {
-  LAMMPS *lmp = open_lammps();
-  const std::string msg = error_of(lmp, "units si\ndimension 3\nboundary f f f\natom_style atomic\natom_modify map array\ncomm_modify vel yes\n"
-                                        "region b block 0 0.1 0 0.1 0 0.1\ncreate_box 1 b\n"
-                                        "create_atoms 1 single 0.05 0.05 0.05\nmass 1 1.0\n"
-                                        "pair_style sphfrac h 0.01 failure nonlocal/gmts\n"
-                                        "pair_coeff * * 2600 17e9 0.2 1e6 3e6 30 KIc 1e4\nrun 0\n");
-  EXPECT_NE(msg.find("2D only"), std::string::npos) << msg;
-  close_lammps(lmp);
+  expect_2d_only_failure_rejected_in_3d("nonlocal/gmts");
 }
 
 TEST(HoekBrown, StrongerRockFailsLater)
